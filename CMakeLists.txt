@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(minitask5)
+
+find_package(catkin REQUIRED)
+
+catkin_python_setup()
+
+catkin_package()
+
+catkin_install_python(PROGRAMS
+  scripts/map_publisher
+  scripts/world_to_map
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+install(DIRECTORY config launch worlds
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  file(GLOB MINITASK5_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/rostest/*.test)
+  foreach(test_file ${MINITASK5_ROSTESTS})
+    add_rostest(${test_file})
+  endforeach()
+endif()

@@ -1,0 +1,1 @@
+"""The thin ROS layer: message conversion, ``~parameters`` and node wiring around the core."""

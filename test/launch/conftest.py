@@ -1,0 +1,141 @@
+"""Launch-level fixtures: one roscore per pytest session on a free port, nodes ended by PID.
+
+These tests need the workspace environment (``source tools/env.sh``; ``make test`` does it).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import time
+from pathlib import Path
+from typing import Callable, Dict, Iterator, List, Optional
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def free_port() -> int:
+    """A TCP port on loopback that nothing listens on right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
+
+
+def end_process(proc: subprocess.Popen, timeout: float = 10.0) -> None:
+    """Ask ``proc`` (and its process group) to stop with SIGINT, as Ctrl-C would; kill it if it lingers."""
+    if proc.poll() is not None:
+        return
+    for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def _wait_for_master(uri: str, proc: subprocess.Popen, timeout: float = 30.0) -> None:
+    import xmlrpc.client
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"roscore exited with code {proc.returncode}")
+        try:
+            xmlrpc.client.ServerProxy(uri).getPid("/pytest")
+            return
+        except OSError:
+            time.sleep(0.1)
+    raise RuntimeError(f"roscore at {uri} did not answer within {timeout} s")
+
+
+@pytest.fixture(scope="session")
+def ros_master(tmp_path_factory) -> Iterator[str]:
+    """Start ``roscore`` on a free port for this session; yields its URI."""
+    if shutil.which("rosrun") is None or subprocess.run(
+            ["rospack", "find", "minitask5"], capture_output=True).returncode != 0:
+        pytest.exit("launch-level tests need the workspace: run 'make setup' and 'source tools/env.sh'", 2)
+    port = free_port()
+    uri = f"http://127.0.0.1:{port}"
+    os.environ["ROS_MASTER_URI"] = uri
+    os.environ.setdefault("ROS_IP", "127.0.0.1")
+    os.environ["ROS_HOME"] = str(tmp_path_factory.mktemp("ros_home"))
+    log = open(Path(os.environ["ROS_HOME"]) / "roscore.out", "wb")
+    proc = subprocess.Popen(["roscore", "-p", str(port)], stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    try:
+        _wait_for_master(uri, proc)
+        yield uri
+    finally:
+        end_process(proc)
+        log.close()
+
+
+@pytest.fixture(scope="session")
+def ros_client(ros_master: str):
+    """This test process as a ROS node (rospy allows one init per process)."""
+    import rospy
+
+    rospy.init_node("pytest_client", anonymous=True, disable_signals=True)
+    yield rospy
+    rospy.signal_shutdown("pytest session over")
+
+
+class NodeRunner:
+    """Starts processes for one test and ends each by PID afterwards."""
+
+    def __init__(self, log_dir: Path):
+        self.log_dir = log_dir
+        self.procs: List[subprocess.Popen] = []
+
+    def start(self, *args: str, env: Optional[Dict[str, str]] = None) -> subprocess.Popen:
+        """Start ``args`` (e.g. "rosrun", "minitask5", "sim") with output captured to a log file."""
+        log_path = self.log_dir / f"{len(self.procs)}_{Path(args[min(2, len(args) - 1)]).name}.log"
+        log = open(log_path, "wb")
+        proc = subprocess.Popen(list(args), stdout=log, stderr=subprocess.STDOUT,
+                                env={**os.environ, **(env or {})}, start_new_session=True)
+        proc.log_path = log_path  # type: ignore[attr-defined]
+        log.close()
+        self.procs.append(proc)
+        return proc
+
+    def output(self, proc: subprocess.Popen) -> str:
+        return Path(proc.log_path).read_text(errors="replace")  # type: ignore[attr-defined]
+
+    def end_all(self) -> None:
+        for proc in reversed(self.procs):
+            end_process(proc)
+
+
+@pytest.fixture
+def nodes(ros_master: str, tmp_path: Path) -> Iterator[NodeRunner]:
+    runner = NodeRunner(tmp_path)
+    try:
+        yield runner
+    finally:
+        runner.end_all()
+
+
+@pytest.fixture
+def clean_params(ros_client):
+    """Removes parameters a test set on the shared master."""
+    names: List[str] = []
+
+    def set_param(name: str, value) -> None:
+        ros_client.set_param(name, value)
+        names.append(name)
+
+    yield set_param
+    for name in names:
+        if ros_client.has_param(name):
+            ros_client.delete_param(name)
+
+
+Setter = Callable[[str, object], None]
