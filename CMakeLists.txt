@@ -9,6 +9,7 @@ catkin_package()
 
 catkin_install_python(PROGRAMS
   scripts/map_publisher
+  scripts/sim
   scripts/world_to_map
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, Tuple
@@ -18,6 +17,7 @@ import cv2
 import numpy as np
 import yaml
 
+from minitask5.files import write_atomic
 from minitask5.geometry import Circle, Footprint, Polygon
 from minitask5.robot import WAFFLE
 from minitask5.world import World
@@ -130,22 +130,6 @@ def rasterize_world(world: World, resolution: float = 0.05, margin: float = 0.5,
 # --------------------------------------------------------------------------- map_server files
 
 
-def _write_atomic(path: Path, payload: bytes) -> None:
-    """Write ``payload`` to ``path`` through a temporary file and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(payload)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def grid_to_pgm_pixels(grid: GridMap) -> np.ndarray:
     """map_server image pixels (uint8, row 0 = top = highest y) for ``grid``."""
     pixels = np.full(grid.data.shape, PGM_UNKNOWN, dtype=np.uint8)
@@ -160,7 +144,7 @@ def save_map(grid: GridMap, out_dir: os.PathLike | str, name: str) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     pixels = grid_to_pgm_pixels(grid)
     header = f"P5\n# minitask5 map {name}\n{grid.width} {grid.height}\n255\n".encode("ascii")
-    _write_atomic(folder / f"{name}.pgm", header + pixels.tobytes())
+    write_atomic(folder / f"{name}.pgm", header + pixels.tobytes())
     meta = {
         "image": f"{name}.pgm",
         "resolution": float(grid.resolution),
@@ -171,7 +155,7 @@ def save_map(grid: GridMap, out_dir: os.PathLike | str, name: str) -> Path:
         "mode": "trinary",
     }
     yaml_path = folder / f"{name}.yaml"
-    _write_atomic(yaml_path, yaml.safe_dump(meta, sort_keys=False).encode("utf-8"))
+    write_atomic(yaml_path, yaml.safe_dump(meta, sort_keys=False).encode("utf-8"))
     return yaml_path
 
 

@@ -1,0 +1,267 @@
+"""Node ``sim``: the embedded headless simulator, standing in for Gazebo + turtlebot3_gazebo.
+
+Subscribes ``cmd_vel`` (geometry_msgs/Twist). Publishes ``/clock``, ``scan``, ``odom``,
+``camera/rgb/image_raw`` + ``camera/rgb/camera_info``, tf (``map -> odom -> base_footprint``
+and the waffle's static frames), and for evaluation only ``sim/ground_truth`` and
+``sim/stats``. Parameters: see :data:`minitask5.sim.settings.SIM_PARAMS` (README table).
+
+The node owns the clock: it steps the core in fixed sim-time steps and publishes each
+sensor when it is due, pacing itself with :class:`minitask5.sim.pacing.Pacer`.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import threading
+import time
+from typing import List, Optional, Tuple
+
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Quaternion, TransformStamped, Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_msgs.msg import Header, String
+from tf2_msgs.msg import TFMessage
+
+from minitask5.files import write_atomic
+from minitask5.params import ParamError, read_params
+from minitask5.robot import WAFFLE
+from minitask5.sim.pacing import Pacer
+from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
+from minitask5.sim.simulator import Simulator
+from minitask5.world import WorldError, open_world
+
+Pose3 = Tuple[float, float, float]
+
+
+def yaw_quaternion(yaw: float) -> Quaternion:
+    return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def transform(parent: str, child: str, xyz: Tuple[float, float, float], quat: Quaternion,
+              stamp: rospy.Time) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = parent
+    msg.child_frame_id = child
+    msg.transform.translation.x, msg.transform.translation.y, msg.transform.translation.z = xyz
+    msg.transform.rotation = quat
+    return msg
+
+
+def static_transforms() -> List[TransformStamped]:
+    """The waffle's fixed frames, as robot_state_publisher gives them for turtlebot3_description."""
+    zero = rospy.Time(0)
+    identity = Quaternion(0.0, 0.0, 0.0, 1.0)
+    optical = Quaternion(-0.5, 0.5, -0.5, 0.5)  # rpy (-pi/2, 0, -pi/2): z forward, x right, y down
+    camera_link = (0.064, -0.065, 0.094)
+    rgb_in_link = tuple(WAFFLE.camera_xyz[i] - camera_link[i] for i in range(3))
+    return [
+        transform("base_footprint", "base_link", (0.0, 0.0, WAFFLE.base_link_z), identity, zero),
+        transform("base_link", "base_scan", WAFFLE.scan_xyz, identity, zero),
+        transform("base_link", "camera_link", camera_link, identity, zero),
+        transform("camera_link", "camera_rgb_frame", rgb_in_link, identity, zero),
+        transform("camera_rgb_frame", "camera_rgb_optical_frame", (0.0, 0.0, 0.0), optical, zero),
+    ]
+
+
+class SimNode:
+    """Wires the simulator core to ROS topics; the loop in :meth:`run` owns sim time."""
+
+    def __init__(self, sim: Simulator, settings: NodeSettings):
+        self.sim = sim
+        self.settings = settings
+        self.pacer = Pacer(settings.speed, settings.sync_lag, settings.sync_timeout)
+        self._lock = threading.Lock()
+        self._pending_cmd: Optional[Tuple[float, float]] = None
+        spawn = sim.world.robot_pose
+        self._fixed_map_to_odom: Pose3 = (spawn.x, spawn.y, spawn.yaw)
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
+        self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
+        self.image_pub = rospy.Publisher("camera/rgb/image_raw", Image, queue_size=2)
+        self.info_pub = rospy.Publisher("camera/rgb/camera_info", CameraInfo, queue_size=2)
+        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=50)
+        self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=10)
+        self.stats_pub = rospy.Publisher("sim/stats", String, queue_size=1, latch=True)
+        self.static_tf = tf2_ros.StaticTransformBroadcaster()
+        self.static_tf.sendTransform(static_transforms())
+        rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
+        for topic in settings.sync_topics:
+            rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
+        self.camera_info = self._camera_info()
+        self._stats_written = False
+
+    # ----------------------------------------------------------------- callbacks: store only
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        with self._lock:
+            self._pending_cmd = (msg.linear.x, msg.angular.z)
+
+    def _on_heartbeat(self, msg: Header, topic: str) -> None:
+        with self._lock:
+            self.pacer.beat(topic, msg.stamp.to_sec(), time.monotonic())
+
+    # ----------------------------------------------------------------- loop
+
+    def run(self) -> None:
+        """Step the world until shutdown or ``~time_limit``; publish each output when due."""
+        dt = self.sim.config.physics_dt
+        due = {"odom": 0.0, "scan": 0.0, "camera": 0.0, "stats": 0.0}
+        periods = {"odom": 1.0 / self.settings.odom_rate, "scan": 1.0 / self.settings.laser_rate,
+                   "camera": 1.0 / self.settings.camera_rate if self.settings.camera_rate > 0 else math.inf,
+                   "stats": 1.0}
+        self._publish_clock()
+        while not rospy.is_shutdown():
+            if self.settings.time_limit > 0 and self.sim.time >= self.settings.time_limit - 1e-9:
+                rospy.loginfo(f"sim: time limit {self.settings.time_limit} s reached")
+                break
+            self._wait_until_due(self.sim.time + dt)
+            with self._lock:
+                pending, self._pending_cmd = self._pending_cmd, None
+            if pending is not None:
+                self.sim.command(*pending)
+            self.sim.step()
+            self._publish_clock()
+            now = self.sim.time + 1e-9
+            for name, handler in (("odom", self._publish_odometry), ("scan", self._publish_scan),
+                                  ("camera", self._publish_camera), ("stats", self._publish_stats)):
+                if now >= due[name]:
+                    handler()
+                    due[name] += periods[name] * max(1, math.floor((now - due[name]) / periods[name]) + 1)
+        self.write_stats()
+
+    def _wait_until_due(self, sim_time: float) -> None:
+        wait = self.pacer.realtime_wait(sim_time, time.monotonic())
+        if wait > 0:
+            time.sleep(wait)
+        waited = False
+        while not rospy.is_shutdown():
+            with self._lock:
+                blocking = self.pacer.blocking(sim_time, time.monotonic())
+            if not blocking:
+                break
+            waited = True
+            time.sleep(0.0005)
+        if waited:
+            self.pacer.wall_start = None  # re-anchor real-time pacing after waiting for a node
+
+    # ----------------------------------------------------------------- publishers
+
+    def _stamp(self) -> rospy.Time:
+        return rospy.Time.from_sec(self.sim.time)
+
+    def _publish_clock(self) -> None:
+        self.clock_pub.publish(Clock(clock=self._stamp()))
+
+    def _map_to_odom(self) -> Pose3:
+        if self.settings.localization == "perfect":
+            return self.sim.map_to_odom()
+        return self._fixed_map_to_odom
+
+    def _publish_odometry(self) -> None:
+        stamp = self._stamp()
+        odom = self.sim.odom
+        msg = Odometry()
+        msg.header.stamp = stamp
+        msg.header.frame_id = "odom"
+        msg.child_frame_id = "base_footprint"
+        msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x, odom.y
+        msg.pose.pose.orientation = yaw_quaternion(odom.yaw)
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.v, odom.w
+        msg.pose.covariance[0] = msg.pose.covariance[7] = 1e-3
+        msg.pose.covariance[35] = 1e-3
+        msg.twist.covariance[0] = msg.twist.covariance[35] = 1e-3
+        self.odom_pub.publish(msg)
+        mx, my, myaw = self._map_to_odom()
+        self.tf_pub.publish(TFMessage([
+            transform("map", "odom", (mx, my, 0.0), yaw_quaternion(myaw), stamp),
+            transform("odom", "base_footprint", (odom.x, odom.y, 0.0), yaw_quaternion(odom.yaw), stamp),
+        ]))
+        truth = Odometry()
+        truth.header.stamp = stamp
+        truth.header.frame_id = "map"
+        truth.child_frame_id = "base_footprint"
+        body = self.sim.body
+        truth.pose.pose.position.x, truth.pose.pose.position.y = body.x, body.y
+        truth.pose.pose.orientation = yaw_quaternion(body.yaw)
+        truth.twist.twist.linear.x, truth.twist.twist.angular.z = body.v, body.w
+        self.truth_pub.publish(truth)
+
+    def _publish_scan(self) -> None:
+        cfg = self.sim.config.laser
+        msg = LaserScan()
+        msg.header.stamp = self._stamp()
+        msg.header.frame_id = "base_scan"
+        msg.angle_min, msg.angle_max, msg.angle_increment = cfg.angle_min, cfg.angle_max, cfg.angle_increment
+        msg.time_increment = 0.0
+        msg.scan_time = 1.0 / self.settings.laser_rate
+        msg.range_min, msg.range_max = cfg.range_min, cfg.range_max
+        msg.ranges = self.sim.scan().tolist()
+        self.scan_pub.publish(msg)
+
+    def _publish_camera(self) -> None:
+        if self.image_pub.get_num_connections() == 0 and self.info_pub.get_num_connections() == 0:
+            return  # nobody looks: skip the render, as Gazebo's camera does
+        pixels = self.sim.image()
+        stamp = self._stamp()
+        msg = Image()
+        msg.header.stamp = stamp
+        msg.header.frame_id = "camera_rgb_optical_frame"
+        msg.height, msg.width = pixels.shape[0], pixels.shape[1]
+        msg.encoding = "rgb8"
+        msg.is_bigendian = 0
+        msg.step = msg.width * 3
+        msg.data = pixels.tobytes()
+        self.image_pub.publish(msg)
+        self.camera_info.header.stamp = stamp
+        self.info_pub.publish(self.camera_info)
+
+    def _camera_info(self) -> CameraInfo:
+        cfg = self.sim.config.camera
+        info = CameraInfo()
+        info.header.frame_id = "camera_rgb_optical_frame"
+        info.width, info.height = cfg.width, cfg.height
+        info.distortion_model = "plumb_bob"
+        info.D = [0.0] * 5
+        info.K = [cfg.fx, 0.0, cfg.cx, 0.0, cfg.fx, cfg.cy, 0.0, 0.0, 1.0]
+        info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        info.P = [cfg.fx, 0.0, cfg.cx, 0.0, 0.0, cfg.fx, cfg.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+        return info
+
+    def _publish_stats(self) -> None:
+        self.stats_pub.publish(String(data=json.dumps(self.sim.stats())))
+
+    def write_stats(self) -> None:
+        """Publish the final statistics and write them to ``~stats_path`` (once, atomically)."""
+        if self._stats_written:
+            return
+        self._stats_written = True
+        stats = self.sim.stats()
+        self.stats_pub.publish(String(data=json.dumps(stats)))
+        if self.settings.stats_path:
+            write_atomic(self.settings.stats_path, json.dumps(stats, indent=2) + "\n")
+        rospy.loginfo(f"sim: {stats['sim_time_s']} s simulated, {stats['path_length_m']} m driven, "
+                      f"{stats['collisions']} collisions, {stats['tile_entries']} tile entries"
+                      + (f"; stats in {self.settings.stats_path}" if self.settings.stats_path else ""))
+
+
+def main() -> None:
+    rospy.init_node("sim")
+    try:
+        values = read_params(SIM_PARAMS, rospy.get_param, source=rospy.get_name())
+        config, settings = sim_config(values)
+        world = open_world(settings.world)
+        sim = Simulator(world, config)
+    except (ParamError, WorldError, ValueError) as err:
+        rospy.logfatal(f"sim: {err}")
+        sys.exit(1)
+    node = SimNode(sim, settings)
+    rospy.on_shutdown(node.write_stats)
+    rospy.loginfo(f"sim: world {world.name} from {world.source}, seed {config.seed}, speed "
+                  f"{settings.speed or 'as fast as possible'}x, laser {settings.laser_rate} Hz, camera "
+                  f"{settings.camera_rate} Hz at {config.camera.width}x{config.camera.height}")
+    node.run()

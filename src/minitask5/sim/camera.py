@@ -1,0 +1,192 @@
+"""A pinhole RGB camera rendered by column ray casting, with the floor projected per pixel.
+
+The camera looks along the robot's heading with no tilt (the waffle's R200), so vertical
+edges stay vertical: each image column is one horizontal ray; a solid hit at depth z (m,
+along the optical axis) spans the rows between its top and its floor contact. Solids are
+painted far to near, so nearer ones hide farther ones. Floor pixels are intersected with
+the ground plane and coloured blue inside tiles. Colours are the world's linear RGB scaled
+to 0-255, with Lambert-like shading by incidence angle, as Gazebo classic renders them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import cv2
+import numpy as np
+
+from minitask5.robot import WAFFLE
+from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
+from minitask5.sim.scene import Scene
+
+MAX_LAYERS = 8  # nearest hits painted per column; farther ones are behind a tall one in practice
+NEAR_PLANE = 0.02  # m: floor polygons are clipped at this depth before projection
+
+
+def _clip_near(polygon: np.ndarray, near: float) -> np.ndarray:
+    """Clip a polygon of (depth, lateral) points to depth >= ``near`` (Sutherland-Hodgman, one plane)."""
+    kept = []
+    count = polygon.shape[0]
+    for i in range(count):
+        a, b = polygon[i], polygon[(i + 1) % count]
+        a_in, b_in = a[0] >= near, b[0] >= near
+        if a_in:
+            kept.append(a)
+        if a_in != b_in:
+            t = (near - a[0]) / (b[0] - a[0])
+            kept.append(a + t * (b - a))
+    return np.array(kept).reshape(-1, 2)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """Image size (px), horizontal field of view (rad), depth limit (m), looks and noise."""
+
+    width: int = 640
+    height: int = 480
+    hfov: float = WAFFLE.camera_hfov
+    max_depth: float = 30.0
+    floor_color: Tuple[float, float, float] = (0.72, 0.72, 0.72)
+    sky_color: Tuple[float, float, float] = (0.70, 0.70, 0.70)
+    tile_color: Tuple[float, float, float] = (0.0, 0.0, 1.0)
+    noise_std: float = 0.0  # per-pixel Gaussian noise, in 0-255 units
+    lighting_variation: float = 0.0  # frame brightness varies uniformly within +-this fraction
+
+    @property
+    def fx(self) -> float:
+        """Focal length in pixels (square pixels: fy = fx)."""
+        return (self.width / 2.0) / math.tan(self.hfov / 2.0)
+
+    @property
+    def cx(self) -> float:
+        return self.width / 2.0
+
+    @property
+    def cy(self) -> float:
+        return self.height / 2.0
+
+
+class Camera:
+    """Renders rgb8 images of a :class:`Scene` from a camera pose in ``map``."""
+
+    def __init__(self, scene: Scene, config: CameraConfig):
+        self.config = config
+        self.segments, seg_box = scene.segments(0.0)
+        self.circles, circle_ids = scene.circles_taller_than(0.0)
+        self.heights = np.concatenate([scene.box_heights[seg_box], scene.circle_heights[circle_ids]])
+        self.colors = np.concatenate([scene.box_colors[seg_box], scene.circle_colors[circle_ids]]) * 255.0
+        edges = self.segments[:, 1] - self.segments[:, 0]
+        normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
+        self.segment_normals = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+        self.tiles = scene.tile_corners
+        cols = np.arange(config.width) + 0.5
+        rows = np.arange(config.height) + 0.5
+        self.col_slope = (cols - config.cx) / config.fx  # image x / depth, positive to the right
+        self.col_cos = 1.0 / np.sqrt(1.0 + self.col_slope ** 2)  # depth = distance * col_cos
+        self.rows = rows[:, None]
+        below = rows > config.cy
+        self.floor_rows = np.flatnonzero(below)
+        self.floor_depth_per_height = config.fx / (rows[below] - config.cy)  # depth = this * camera height
+        self._background_cache: Optional[Tuple[float, np.ndarray]] = None
+
+    def render(self, x: float, y: float, z: float, yaw: float, rng: np.random.Generator) -> np.ndarray:
+        """An (H, W, 3) uint8 RGB image from a camera at (x, y) m, ``z`` m above the floor, heading ``yaw``."""
+        cfg = self.config
+        forward = np.array([math.cos(yaw), math.sin(yaw)])
+        right = np.array([math.sin(yaw), -math.cos(yaw)])
+        image = self._background(z).copy()
+        self._paint_tiles(image, np.array([x, y]), z, forward, right)
+        self._paint_solids(image, np.array([x, y]), z, forward, right)
+        brightness = 1.0
+        if cfg.lighting_variation > 0:
+            brightness += float(rng.uniform(-cfg.lighting_variation, cfg.lighting_variation))
+        if cfg.noise_std > 0:
+            noisy = image.astype(np.float32) * brightness
+            noisy += rng.standard_normal(image.shape, dtype=np.float32) * np.float32(cfg.noise_std)
+            return np.clip(noisy, 0, 255).astype(np.uint8)
+        if brightness != 1.0:
+            return cv2.convertScaleAbs(image, alpha=brightness)
+        return image
+
+    def _background(self, z: float) -> np.ndarray:
+        """Sky above the horizon and the bare floor below it, darkening with depth (cached per height)."""
+        if self._background_cache is not None and self._background_cache[0] == z:
+            return self._background_cache[1]
+        cfg = self.config
+        image = np.empty((cfg.height, cfg.width, 3), dtype=np.uint8)
+        image[:] = np.round(np.array(cfg.sky_color) * 255.0).astype(np.uint8)
+        depth = self.floor_depth_per_height * z
+        near = depth <= cfg.max_depth
+        shade = 1.0 - 0.25 * np.clip(depth[near] / cfg.max_depth, 0.0, 1.0)
+        floor = np.array(cfg.floor_color) * 255.0
+        image[self.floor_rows[near]] = np.round(shade[:, None, None] * floor[None, None, :]).astype(np.uint8)
+        self._background_cache = (z, image)
+        return image
+
+    def _paint_tiles(self, image: np.ndarray, origin: np.ndarray, z: float,
+                     forward: np.ndarray, right: np.ndarray) -> None:
+        """Fill each tile's perspective projection (clipped at the near plane) in the tile colour."""
+        cfg = self.config
+        color = tuple(float(c) * 255.0 * 0.95 for c in cfg.tile_color)
+        for quad in self.tiles:
+            rel = quad - origin
+            depth, lateral = rel @ forward, rel @ right
+            polygon = _clip_near(np.stack([depth, lateral], axis=1), NEAR_PLANE)
+            if polygon.shape[0] < 3:
+                continue
+            u = cfg.cx + cfg.fx * polygon[:, 1] / polygon[:, 0]
+            v = cfg.cy + cfg.fx * z / polygon[:, 0]
+            pixels = np.round(np.stack([u, v], axis=1) * 16.0 - 8.0).astype(np.int32)
+            cv2.fillPoly(image, [pixels], color, lineType=cv2.LINE_8, shift=4)
+
+    def _paint_solids(self, image: np.ndarray, origin: np.ndarray, z: float,
+                      forward: np.ndarray, right: np.ndarray) -> None:
+        cfg = self.config
+        directions = forward[None, :] + self.col_slope[:, None] * right[None, :]
+        directions *= self.col_cos[:, None]
+        distances = np.concatenate([ray_segment_distances(origin, directions, self.segments),
+                                    ray_circle_distances(origin, directions, self.circles)], axis=1)
+        depth = distances * self.col_cos[:, None]  # (W, P)
+        depth[depth > cfg.max_depth] = np.inf
+        layers = min(MAX_LAYERS, depth.shape[1])
+        if layers == 0:
+            return
+        order = np.argsort(depth, axis=1)[:, :layers]  # nearest first, (W, L)
+        cols = np.arange(cfg.width)[:, None]
+        layer_depth = depth[cols, order]
+        tops = cfg.cy - cfg.fx * (self.heights[order] - z) / layer_depth
+        bottoms = cfg.cy + cfg.fx * z / layer_depth
+        hides_all_behind = (tops <= 0.0) & np.isfinite(layer_depth)
+        first_full = np.where(hides_all_behind.any(axis=1), hides_all_behind.argmax(axis=1), layers)
+        visible = np.isfinite(layer_depth) & (np.arange(layers)[None, :] <= first_full[:, None])
+        colors = self._shaded_colors(origin, directions, distances[cols, order], order)  # (W, L, 3)
+        layer_of_pixel = np.full((cfg.height, cfg.width), -1, dtype=np.int16)
+        for layer in range(layers - 1, -1, -1):
+            columns = visible[:, layer]
+            if not columns.any():
+                continue
+            covered = (self.rows >= tops[:, layer][None, :]) & (self.rows <= bottoms[:, layer][None, :])
+            covered &= columns[None, :]
+            layer_of_pixel[covered] = layer
+        painted_rows, painted_cols = np.nonzero(layer_of_pixel >= 0)
+        layer_colors = np.clip(colors[painted_cols, layer_of_pixel[painted_rows, painted_cols]], 0, 255)
+        image[painted_rows, painted_cols] = layer_colors.astype(np.uint8)
+
+    def _shaded_colors(self, origin: np.ndarray, directions: np.ndarray, distances: np.ndarray,
+                       order: np.ndarray) -> np.ndarray:
+        """Colour (W, L, 3) of each painted hit, shaded by the angle between ray and surface normal."""
+        n_segments = self.segments.shape[0]
+        is_segment = order < n_segments
+        normals = np.zeros(order.shape + (2,))
+        normals[is_segment] = self.segment_normals[order[is_segment]]
+        finite = np.where(np.isfinite(distances), distances, 0.0)
+        hit_points = origin[None, None, :] + directions[:, None, :] * finite[..., None]
+        circle_index = np.clip(order - n_segments, 0, max(self.circles.shape[0] - 1, 0))
+        if self.circles.shape[0]:
+            radial = hit_points - self.circles[circle_index, :2]
+            radial /= np.maximum(np.linalg.norm(radial, axis=-1, keepdims=True), 1e-12)
+            normals[~is_segment] = radial[~is_segment]
+        incidence = np.abs(np.sum(normals * directions[:, None, :], axis=-1))
+        shade = 0.45 + 0.55 * incidence
+        return (self.colors[order] * shade[..., None]).astype(np.float32)

@@ -1,0 +1,218 @@
+"""The whole simulated robot: drive, collisions, tile entries, odometry, laser and camera.
+
+Time advances in fixed physics steps (``physics_dt`` s of sim time); sensors are sampled
+on demand by the caller at their own rates. Poses are in ``map`` (true) or ``odom``
+(odometry, which drifts). Every random source is drawn from one seed.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from minitask5.robot import WAFFLE
+from minitask5.sim.camera import Camera, CameraConfig
+from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes, rectangle_overlaps_circles
+from minitask5.sim.drive import BodyState, DriveLimits, integrate_pose, ramp_velocities
+from minitask5.sim.laser import Laser, LaserConfig
+from minitask5.sim.scene import build_scene
+from minitask5.world import World
+
+CONTACT_MARGIN = 0.002  # m: a footprint this close to a solid is touching it
+CONTACT_SEARCH_STEPS = 12  # bisections that find how far a blocked step may go
+
+
+@dataclass(frozen=True)
+class OdometryNoise:
+    """Odometry error: per-step relative noise on distance and turn, and a yaw random walk (rad/sqrt(s))."""
+
+    linear: float = 0.01
+    angular: float = 0.02
+    yaw_drift: float = 0.001
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything the simulated robot needs besides the world."""
+
+    physics_dt: float = 0.01  # s
+    laser: LaserConfig = field(default_factory=LaserConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    drive: DriveLimits = field(default_factory=DriveLimits)
+    odometry_noise: OdometryNoise = field(default_factory=OdometryNoise)
+    seed: int = 0
+
+
+@dataclass
+class Event:
+    """A collision or tile entry: sim time (s), true base_footprint position (m, map), what was hit."""
+
+    time: float
+    x: float
+    y: float
+    what: str
+
+    def as_dict(self) -> Dict[str, Any]:
+        return {"time": round(self.time, 3), "x": round(self.x, 3), "y": round(self.y, 3), "what": self.what}
+
+
+class Simulator:
+    """A TurtleBot3 waffle in a world, stepped in sim time."""
+
+    def __init__(self, world: World, config: SimConfig = SimConfig()):
+        self.world = world
+        self.config = config
+        self.scene = build_scene(world)
+        self._solid_boxes = OrientedBoxes.from_corners(self.scene.box_corners)
+        self._tile_boxes = OrientedBoxes.from_corners(self.scene.tile_corners)
+        self._half = np.array([WAFFLE.length / 2.0, WAFFLE.width / 2.0])
+        self.laser = Laser(self.scene, config.laser)
+        self.camera = Camera(self.scene, config.camera)
+        streams = np.random.SeedSequence(config.seed).spawn(3)
+        self.laser_rng, self.camera_rng, self.odom_rng = (np.random.default_rng(s) for s in streams)
+        spawn = world.robot_pose
+        self.body = BodyState(spawn.x, spawn.y, spawn.yaw)
+        self.odom = BodyState(0.0, 0.0, 0.0)  # odometry starts at the odom origin
+        self.time = 0.0
+        self.path_length = 0.0
+        self.collisions: List[Event] = []
+        self.tile_entries: List[Event] = []
+        self._command = (0.0, 0.0)
+        self._command_time = -math.inf
+        self._in_contact = False
+        self._inside_tiles = self._tiles_touched(spawn.x, spawn.y, spawn.yaw)
+        blocked = self._solid_touched(spawn.x, spawn.y, spawn.yaw, 0.0)
+        if blocked is not None:
+            raise ValueError(f"{world.source}: robot: field 'pose': the waffle at the spawn overlaps {blocked}")
+
+    # ----------------------------------------------------------------- commands and motion
+
+    def command(self, v: float, w: float) -> None:
+        """Set the body velocity command (m/s, rad/s), as a /cmd_vel message does, at the current time."""
+        v, w = float(v), float(w)
+        self._command = (v if math.isfinite(v) else 0.0, w if math.isfinite(w) else 0.0)
+        self._command_time = self.time
+
+    def step(self) -> None:
+        """Advance the simulation by one physics step."""
+        dt = self.config.physics_dt
+        limits = self.config.drive
+        cmd_v, cmd_w = self._command
+        if self.time - self._command_time > limits.cmd_timeout:
+            cmd_v, cmd_w = 0.0, 0.0
+        ramp_velocities(self.body, cmd_v, cmd_w, dt, limits)
+        start = (self.body.x, self.body.y, self.body.yaw)
+        fraction, hit, near = self._free_fraction(start, self.body.v, self.body.w, dt)
+        x, y, yaw = integrate_pose(*start, self.body.v, self.body.w, fraction * dt)
+        self.path_length += math.hypot(x - start[0], y - start[1])
+        self._integrate_odometry(self.body.v * fraction, self.body.w * fraction, dt)
+        self.body.x, self.body.y, self.body.yaw = x, y, yaw
+        if hit is not None:
+            self.body.v = self.body.w = 0.0  # stopped at contact
+        self.time += dt
+        self._update_contacts(hit, near)
+        self._update_tiles()
+
+    def _free_fraction(self, start: Tuple[float, float, float], v: float, w: float,
+                       dt: float) -> Tuple[float, Optional[str], bool]:
+        """How much of the step (0..1) can be driven before touching a solid, what it touches, and
+        whether the end pose is within the contact margin of a solid."""
+        end = integrate_pose(*start, v, w, dt)
+        if self._solid_touched(*end, CONTACT_MARGIN) is None:
+            return 1.0, None, False
+        hit = self._solid_touched(*end, 0.0)
+        if hit is None:
+            return 1.0, None, True
+        low, high = 0.0, 1.0
+        for _ in range(CONTACT_SEARCH_STEPS):
+            mid = 0.5 * (low + high)
+            if self._solid_touched(*integrate_pose(*start, v, w, mid * dt), 0.0) is None:
+                low = mid
+            else:
+                high = mid
+        return low, hit, True
+
+    def _footprint_center(self, x: float, y: float, yaw: float) -> np.ndarray:
+        return np.array([x + WAFFLE.footprint_center_x * math.cos(yaw),
+                         y + WAFFLE.footprint_center_x * math.sin(yaw)])
+
+    def _solid_touched(self, x: float, y: float, yaw: float, margin: float) -> Optional[str]:
+        """Name of a solid that the footprint at (x, y, yaw) overlaps (grown by ``margin`` m), else None."""
+        center = self._footprint_center(x, y, yaw)
+        boxes = rectangle_overlaps_boxes(center, self._half, yaw, self._solid_boxes, margin)
+        if boxes.any():
+            return self.scene.box_names[int(np.argmax(boxes))]
+        circles = rectangle_overlaps_circles(center, self._half, yaw, self.scene.circles, margin)
+        if circles.any():
+            return self.scene.circle_names[int(np.argmax(circles))]
+        return None
+
+    def _tiles_touched(self, x: float, y: float, yaw: float) -> np.ndarray:
+        center = self._footprint_center(x, y, yaw)
+        return rectangle_overlaps_boxes(center, self._half, yaw, self._tile_boxes)
+
+    def _update_contacts(self, hit: Optional[str], near: bool) -> None:
+        touching = hit
+        if touching is None and near:
+            touching = self._solid_touched(self.body.x, self.body.y, self.body.yaw, CONTACT_MARGIN)
+        if touching and not self._in_contact:
+            self.collisions.append(Event(self.time, self.body.x, self.body.y, touching))
+        self._in_contact = touching is not None
+
+    def _update_tiles(self) -> None:
+        inside = self._tiles_touched(self.body.x, self.body.y, self.body.yaw)
+        for index in np.flatnonzero(inside & ~self._inside_tiles):
+            self.tile_entries.append(Event(self.time, self.body.x, self.body.y, f"tile {int(index)}"))
+        self._inside_tiles = inside
+
+    def _integrate_odometry(self, v: float, w: float, dt: float) -> None:
+        noise = self.config.odometry_noise
+        n_lin, n_ang, n_drift = self.odom_rng.standard_normal(3)
+        v_odom = v * (1.0 + noise.linear * n_lin)
+        w_odom = w * (1.0 + noise.angular * n_ang) + noise.yaw_drift * n_drift / math.sqrt(dt) * (v != 0 or w != 0)
+        self.odom.x, self.odom.y, self.odom.yaw = integrate_pose(self.odom.x, self.odom.y, self.odom.yaw,
+                                                                 v_odom, w_odom, dt)
+        self.odom.v, self.odom.w = v_odom, w_odom
+
+    # ----------------------------------------------------------------- sensors
+
+    def sensor_pose(self, offset: Tuple[float, float, float]) -> Tuple[float, float, float]:
+        """Map pose (x, y, yaw) of a sensor mounted at ``offset`` (x, y, z in base_link) on the true body."""
+        c, s = math.cos(self.body.yaw), math.sin(self.body.yaw)
+        return self.body.x + c * offset[0] - s * offset[1], self.body.y + s * offset[0] + c * offset[1], self.body.yaw
+
+    def scan(self) -> np.ndarray:
+        """A laser scan (float32 ranges, m) from the true base_scan pose."""
+        x, y, yaw = self.sensor_pose(WAFFLE.scan_xyz)
+        return self.laser.scan(x, y, yaw, self.laser_rng)
+
+    def image(self) -> np.ndarray:
+        """An rgb8 camera image (H, W, 3) from the true camera_rgb_frame pose."""
+        x, y, yaw = self.sensor_pose(WAFFLE.camera_xyz)
+        return self.camera.render(x, y, WAFFLE.camera_height, yaw, self.camera_rng)
+
+    def map_to_odom(self) -> Tuple[float, float, float]:
+        """The transform map -> odom (x, y, yaw) that makes map -> base_footprint the true pose."""
+        yaw = self.body.yaw - self.odom.yaw
+        c, s = math.cos(yaw), math.sin(yaw)
+        x = self.body.x - (c * self.odom.x - s * self.odom.y)
+        y = self.body.y - (s * self.odom.x + c * self.odom.y)
+        return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
+
+    # ----------------------------------------------------------------- statistics
+
+    def stats(self) -> Dict[str, Any]:
+        """What happened so far, as JSON-ready data (sim time s, path m, counts and event lists)."""
+        return {
+            "world": self.world.name,
+            "seed": self.config.seed,
+            "sim_time_s": round(self.time, 3),
+            "path_length_m": round(self.path_length, 3),
+            "collisions": len(self.collisions),
+            "tile_entries": len(self.tile_entries),
+            "pose": [round(self.body.x, 3), round(self.body.y, 3), round(self.body.yaw, 4)],
+            "contacts": [e.as_dict() for e in self.collisions],
+            "entries": [e.as_dict() for e in self.tile_entries],
+        }
