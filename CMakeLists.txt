@@ -8,6 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS
+  scripts/demo_drive
   scripts/map_publisher
   scripts/sim
   scripts/world_to_map

@@ -52,7 +52,7 @@ localization: perfect
 stats_path: ''
 # std_msgs/Header heartbeat topics of the nodes that sim time must not outrun (each node's decision cycle). [-]
 sync_topics: []
-# How far sim time may run ahead of the slowest heartbeat. [s]
-sync_lag: 0.1
+# How far sim time may run ahead of the slowest heartbeat; must exceed the synced nodes' cycle period, or the simulator waits for a cycle that is not due yet. [s]
+sync_lag: 0.25
 # A heartbeat silent this long is no longer waited for. [s (wall)]
 sync_timeout: 2.0

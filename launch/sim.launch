@@ -11,6 +11,7 @@
   <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file"/>
   <arg name="stats_path" default="" doc="write the sim's final statistics JSON here"/>
   <arg name="time_limit" default="0.0" doc="sim seconds after which the simulator stops (0: never)"/>
+  <arg name="sync_topics" default="[]" doc="heartbeat topics (std_msgs/Header) that sim time must not outrun"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -21,6 +22,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="stats_path" value="$(arg stats_path)"/>
     <param name="time_limit" value="$(arg time_limit)"/>
+    <rosparam param="sync_topics" subst_value="true">$(arg sync_topics)</rosparam>
   </node>
 
   <group if="$(arg navigator)">

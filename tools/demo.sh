@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# The main job until the simulator and explorer land: export the training world's map and print
-# what it holds. Replaced by a full mission in the embedded simulator (issue 3, issue 6).
+# The main job until the explorer lands (issue 6): the embedded simulator on the COMP4034 training
+# world, headless and faster than real time, with a short reactive drive that prints what the
+# laser and camera saw and what the simulator counted.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck disable=SC1091
 source "$repo/tools/env.sh"
-out="$repo/out/demo"
-mkdir -p "$out"
-echo "[demo] rasterising world comp4034_training into a map_server map in $out"
-rosrun minitask5 world_to_map comp4034_training "$out"
+port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://127.0.0.1:$port"
+echo "[demo] simulator + demo_drive on comp4034_training (40 s of sim time, as fast as possible)"
+SECONDS=0
+roslaunch -p "$port" minitask5 demo_drive.launch 2>&1 | grep --line-buffered -E '^\[demo_drive\]|\[(FATAL|ERROR)\]|sim: ' || true
+echo "[demo] done in $SECONDS s of wall time"

@@ -3,7 +3,9 @@
 With a real-time factor ``speed`` > 0, sim time t is due at wall time start + t / speed.
 With ``speed`` 0 the simulator runs as fast as it can, but never more than ``lag`` seconds
 of sim time ahead of the last heartbeat of any synced node (a node reports the sim time
-of each decision cycle it finished). A heartbeat silent for ``timeout`` wall seconds is
+of each decision cycle it finished). ``lag`` must exceed the longest cycle period of a synced
+node: a node's next cycle is only due once sim time has reached it, so a smaller lag would
+make the simulator wait for a cycle that cannot come. A heartbeat silent for ``timeout`` wall seconds is
 no longer waited for until it speaks again, so a dead node cannot freeze the simulation.
 """
 from __future__ import annotations
@@ -25,7 +27,7 @@ class Pacer:
     """Decides how long the simulator should wait before stepping to a sim time."""
 
     speed: float
-    lag: float = 0.1
+    lag: float = 0.25
     timeout: float = 2.0
     heartbeats: Dict[str, Heartbeat] = field(default_factory=dict)
     wall_start: Optional[float] = None

@@ -42,7 +42,8 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("stats_path", str, "", "-", "Where to write the final statistics JSON on shutdown ('' for nowhere)."),
     P("sync_topics", list, [], "-", "std_msgs/Header heartbeat topics of the nodes that sim time must not "
       "outrun (each node's decision cycle)."),
-    P("sync_lag", float, 0.1, "s", "How far sim time may run ahead of the slowest heartbeat.", 0.0),
+    P("sync_lag", float, 0.25, "s", "How far sim time may run ahead of the slowest heartbeat; must exceed "
+      "the synced nodes' cycle period, or the simulator waits for a cycle that is not due yet.", 0.0),
     P("sync_timeout", float, 2.0, "s (wall)", "A heartbeat silent this long is no longer waited for.", 0.1),
 )
 

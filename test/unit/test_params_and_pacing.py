@@ -1,0 +1,70 @@
+"""Declared parameters (validation, config files agree) and sim pacing."""
+from pathlib import Path
+
+import pytest
+
+from minitask5.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
+from minitask5.sim.pacing import Pacer
+from minitask5.sim.settings import SIM_PARAMS, sim_config
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_config_sim_yaml_holds_every_default():
+    assert check_yaml_defaults(SIM_PARAMS, REPO / "config" / "sim.yaml") == []
+
+
+def test_readme_lists_every_sim_parameter():
+    readme = (REPO / "README.md").read_text()
+    missing = [s.name for s in SIM_PARAMS if f"`~{s.name}`" not in readme]
+    assert missing == []
+
+
+def test_validation_names_the_parameter():
+    spec = ParamSpec("speed", float, 1.0, "x", "", minimum=0.0)
+    assert spec.validate(2) == 2.0 and isinstance(spec.validate(2), float)
+    with pytest.raises(ParamError, match=r"/sim: parameter ~speed: must be >= 0.0 x, got -1"):
+        spec.validate(-1, "/sim")
+    with pytest.raises(ParamError, match=r"parameter ~speed: must be a number, got str 'fast'"):
+        spec.validate("fast")
+    with pytest.raises(ParamError, match=r"~flag: must be true or false"):
+        ParamSpec("flag", bool, False, "-", "").validate(1)
+    with pytest.raises(ParamError, match=r"~mode: must be one of a, b, got 'c'"):
+        ParamSpec("mode", str, "a", "-", "", choices=("a", "b")).validate("c")
+    with pytest.raises(ParamError, match=r"~count: must be an integer"):
+        ParamSpec("count", int, 1, "-", "").validate(1.5)
+
+
+def test_read_params_uses_the_getter_and_defaults():
+    given = {"~speed": 0.0, "~world": "x"}
+    values = read_params(SIM_PARAMS, lambda name, default: given.get(name, default))
+    config, settings = sim_config(values)
+    assert settings.speed == 0.0 and settings.world == "x"
+    assert config.physics_dt == pytest.approx(0.01) and config.camera.width == 640
+    table = markdown_table(SIM_PARAMS)
+    assert "| `~speed` | float | x | `1.0` |" in table
+
+
+def test_inverted_laser_limits_are_refused():
+    values = read_params(SIM_PARAMS, lambda name, default: {"~laser_range_max": 0.1}.get(name, default))
+    with pytest.raises(ValueError, match="~laser_range_max"):
+        sim_config(values)
+
+
+def test_realtime_pacing_waits_for_due_time():
+    pacer = Pacer(speed=2.0)
+    assert pacer.realtime_wait(0.0, wall_now=100.0) == 0.0
+    assert pacer.realtime_wait(1.0, wall_now=100.1) == pytest.approx(0.4)
+    assert pacer.realtime_wait(1.0, wall_now=101.0) == 0.0
+    assert Pacer(speed=0.0).realtime_wait(50.0, 0.0) == 0.0
+
+
+def test_sync_blocks_on_lagging_heartbeats_until_they_time_out():
+    pacer = Pacer(speed=0.0, lag=0.1, timeout=2.0)
+    assert pacer.blocking(5.0, wall_now=0.0) == []  # nobody registered yet
+    pacer.beat("/explorer/heartbeat", 1.0, wall_time=10.0)
+    pacer.beat("/navigator/heartbeat", 1.05, wall_time=10.0)
+    assert pacer.blocking(1.08, wall_now=10.1) == []
+    assert pacer.blocking(1.12, wall_now=10.1) == ["/explorer/heartbeat"]
+    assert pacer.blocking(1.2, wall_now=10.1) == ["/explorer/heartbeat", "/navigator/heartbeat"]
+    assert pacer.blocking(1.2, wall_now=12.5) == []  # both silent for 2.5 s: not waited for
