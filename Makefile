@@ -22,7 +22,7 @@ unit:
 	@PYENV_VERSION=system /usr/bin/python3 -m pytest -q test/unit
 
 lint: setup
-	@source tools/env.sh && flake8 src test scripts/* && catkin_lint -W2 --strict .ws/src/minitask5
+	@source tools/env.sh && flake8 src test scripts/* tools/*.py && catkin_lint -W2 --strict .ws/src/minitask5
 
 demo: setup
 	@bash tools/demo.sh

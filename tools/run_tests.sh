@@ -13,7 +13,7 @@ failed=()
 say() { printf '[test] %s\n' "$*"; }
 
 say "lint: flake8"
-if ! flake8 src test scripts/*; then failed+=(flake8); fi
+if ! flake8 src test scripts/* tools/*.py; then failed+=(flake8); fi
 
 say "lint: catkin_lint"
 if ! catkin_lint -W2 --strict --quiet "$repo/.ws/src/minitask5" 2> >(grep -v -e rosdep -e 'unknown dependencies' >&2); then

@@ -262,6 +262,7 @@ def main() -> None:
     node = SimNode(sim, settings)
     rospy.on_shutdown(node.write_stats)
     pace = f"{settings.speed}x real time" if settings.speed > 0 else "as fast as the synced nodes allow"
-    rospy.loginfo(f"sim: world {world.name} from {world.source}, seed {config.seed}, {pace}, laser {settings.laser_rate} Hz, camera "
+    rospy.loginfo(f"sim: world {world.name} from {world.source}, seed {config.seed}, {pace}, "
+                  f"laser {settings.laser_rate} Hz, camera "
                   f"{settings.camera_rate} Hz at {config.camera.width}x{config.camera.height}")
     node.run()
