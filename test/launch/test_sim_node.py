@@ -1,0 +1,77 @@
+"""The sim node as a process: outputs, bad parameters, stats on shutdown, pacing by heartbeats."""
+import itertools
+import json
+import math
+import signal
+import time
+
+import pytest
+
+NAMES = itertools.count()
+
+
+def start_sim(nodes, *params):
+    # a fresh node name per start: private parameters of an earlier node stay on the master
+    return nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_{next(NAMES)}", *params)
+
+
+def wait_exit(proc, timeout=30.0):
+    deadline = time.monotonic() + timeout
+    while proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return proc.returncode
+
+
+def test_bad_parameter_is_refused_with_its_name(nodes):
+    proc = start_sim(nodes, "_speed:=-2.0")
+    assert wait_exit(proc) == 1
+    assert "parameter ~speed: must be >= 0.0 x, got -2.0" in nodes.output(proc)
+
+
+def test_bad_world_is_refused_with_file_and_field(nodes, tmp_path):
+    bad = tmp_path / "w.yaml"
+    bad.write_text("name: w\nrobot: {pose: [0, 0, 0]}\ntiles: [{center: [0, 0], size: [0.5, 0.5], yaw: north}]\n")
+    proc = start_sim(nodes, f"_world:={bad}")
+    assert wait_exit(proc) == 1
+    assert "w.yaml: tiles[0]: field 'yaw': must be a number" in nodes.output(proc)
+
+
+def test_no_return_as_zero_and_stats_written_on_ctrl_c(nodes, ros_client, tmp_path):
+    from sensor_msgs.msg import LaserScan
+    from std_msgs.msg import String
+
+    stats_path = tmp_path / "out" / "stats.json"
+    proc = start_sim(nodes, "_speed:=4.0", "_laser_no_return_zero:=true", "_camera_rate:=0.0",
+                     f"_stats_path:={stats_path}")
+    scan = ros_client.wait_for_message("/scan", LaserScan, timeout=20.0)
+    ranges = list(scan.ranges)
+    assert 0.0 in ranges and not any(math.isinf(r) for r in ranges)
+    live = json.loads(ros_client.wait_for_message("/sim/stats", String, timeout=20.0).data)
+    assert live["world"] == "comp4034_training" and live["collisions"] == 0
+    proc.send_signal(signal.SIGINT)
+    assert wait_exit(proc) == 0
+    written = json.loads(stats_path.read_text())
+    assert written["sim_time_s"] >= live["sim_time_s"] > 0
+    assert set(written) >= {"path_length_m", "collisions", "tile_entries", "contacts", "entries"}
+    assert not list(stats_path.parent.glob(".stats.json.*"))  # no temporary file left behind
+
+
+def test_sim_time_never_outruns_a_synced_heartbeat(nodes, ros_client):
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Header
+
+    seen = []
+    clock_sub = ros_client.Subscriber("/clock", Clock, lambda msg: seen.append(msg.clock.to_sec()))
+    beat = ros_client.Publisher("/pacing_test/heartbeat", Header, queue_size=1, latch=True)
+    beat.publish(Header(stamp=ros_client.Time.from_sec(0.0)))
+    try:
+        start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/pacing_test/heartbeat]",
+                  "_sync_lag:=0.25", "_sync_timeout:=30.0")
+        time.sleep(4.0)  # as fast as possible, yet held by the heartbeat at 0 s
+        assert seen and max(seen) == pytest.approx(0.25, abs=0.011)
+        beat.publish(Header(stamp=ros_client.Time.from_sec(3.0)))
+        time.sleep(2.0)
+        assert max(seen) == pytest.approx(3.25, abs=0.011)
+    finally:
+        clock_sub.unregister()
+        beat.unregister()
