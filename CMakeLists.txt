@@ -8,9 +8,11 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS
+  scripts/benchmark
   scripts/demo_drive
   scripts/map_publisher
   scripts/sim
+  scripts/sim_snapshot
   scripts/world_to_map
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

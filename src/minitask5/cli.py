@@ -36,3 +36,35 @@ def world_to_map(argv: Optional[List[str]] = None) -> int:
                     "occupied_cells": int((grid.data == OCCUPIED).sum())})
     print(json.dumps(summary))
     return 0
+
+
+def sim_snapshot(argv: Optional[List[str]] = None) -> int:
+    """``sim_snapshot WORLD X Y YAW OUT.png``: the simulated camera's image from a robot pose."""
+    import cv2
+
+    from minitask5.sim.camera import CameraConfig
+    from minitask5.sim.simulator import SimConfig, Simulator
+
+    parser = argparse.ArgumentParser(
+        prog="sim_snapshot",
+        description="Write the simulated camera image seen by a waffle whose base_footprint is at X Y YAW.")
+    parser.add_argument("world", help="world name or path")
+    parser.add_argument("x", type=float, help="base_footprint x in map (m)")
+    parser.add_argument("y", type=float, help="base_footprint y in map (m)")
+    parser.add_argument("yaw", type=float, help="heading in map (rad)")
+    parser.add_argument("out", help="PNG file to write")
+    parser.add_argument("--width", type=int, default=640, help="image width in px (default 640)")
+    parser.add_argument("--height", type=int, default=480, help="image height in px (default 480)")
+    args = parser.parse_args(argv)
+    try:
+        world = open_world(args.world)
+    except WorldError as err:
+        print(f"sim_snapshot: {err}", file=sys.stderr)
+        return 2
+    sim = Simulator(world, SimConfig(camera=CameraConfig(width=args.width, height=args.height)))
+    sim.body.x, sim.body.y, sim.body.yaw = args.x, args.y, args.yaw
+    if not cv2.imwrite(args.out, sim.image()[:, :, ::-1]):
+        print(f"sim_snapshot: cannot write {args.out}", file=sys.stderr)
+        return 1
+    print(f"sim_snapshot: {args.out} from ({args.x}, {args.y}, {args.yaw}) in {world.name}")
+    return 0

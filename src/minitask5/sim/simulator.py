@@ -21,7 +21,7 @@ from minitask5.sim.scene import build_scene
 from minitask5.world import World
 
 CONTACT_MARGIN = 0.002  # m: a footprint this close to a solid is touching it
-CONTACT_SEARCH_STEPS = 12  # bisections that find how far a blocked step may go
+CONTACT_SEARCH_STEPS = 10  # bisections: a step of at most 2.6 mm is resolved to 3 um
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,48 @@
+"""``rosrun minitask5 benchmark WHAT``: print benchmark figures (no ROS master needed)."""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+from typing import List, Optional
+
+from minitask5.world import open_world
+
+
+def _pin_to_one_core() -> str:
+    try:
+        core = min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {core})
+        return f"pinned to core {core}"
+    except (AttributeError, OSError):
+        return "not pinned"
+
+
+def bench_sim(world_name: str, seconds: float) -> None:
+    from minitask5.bench.sim_bench import laser_speedup, real_time_factor
+
+    world = open_world(world_name)
+    print(f"# sim benchmark: world {world.name}, {seconds:.0f} s of sim time per case, physics 100 Hz, "
+          f"laser 5 Hz, camera 10 Hz; {_pin_to_one_core()}; {platform.processor() or platform.machine()}")
+    print("| camera | real-time factor | camera ms/frame | laser ms/scan | physics us/step | driven, collisions |")
+    print("|---|---|---|---|---|---|")
+    for width, height in ((640, 480), (320, 240)):
+        r = real_time_factor(world, width, height, seconds)
+        print(f"| {width}x{height} | {r['real_time_factor']:.1f}x | {r['camera_ms']:.1f} | {r['laser_ms']:.2f} "
+              f"| {r['physics_us']:.0f} | {r['path_m']:.1f} m, {r['collisions']} |")
+    laser = laser_speedup(world)
+    print(f"\nlaser scan: vectorised {laser['vectorised_ms']:.2f} ms, naive per-beam Python "
+          f"{laser['naive_ms']:.1f} ms (baseline): {laser['speedup']:.0f}x faster, "
+          f"same ranges: {'yes' if laser['agree'] else 'NO'}")
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="benchmark", description="Print benchmark figures.")
+    sub = parser.add_subparsers(dest="what", required=True)
+    sim = sub.add_parser("sim", help="simulator real-time factor at 640x480 and 320x240")
+    sim.add_argument("--world", default="comp4034_training")
+    sim.add_argument("--seconds", type=float, default=20.0, help="sim seconds per case (default 20)")
+    args = parser.parse_args(argv)
+    if args.what == "sim":
+        bench_sim(args.world, args.seconds)
+    return 0
