@@ -1,4 +1,5 @@
 """Declared parameters (validation, config files agree) and sim pacing."""
+import sys
 from pathlib import Path
 
 import pytest
@@ -14,10 +15,14 @@ def test_config_sim_yaml_holds_every_default():
     assert check_yaml_defaults(SIM_PARAMS, REPO / "config" / "sim.yaml") == []
 
 
-def test_readme_lists_every_sim_parameter():
+def test_readme_tables_are_the_generated_ones():
+    sys.path.insert(0, str(REPO / "tools"))
+    import param_table
+
     readme = (REPO / "README.md").read_text()
-    missing = [s.name for s in SIM_PARAMS if f"`~{s.name}`" not in readme]
-    assert missing == []
+    assert "<!-- params:sim " in readme
+    assert param_table.readme_with_tables(readme) == readme, "run tools/param_table.py readme"
+    assert all(f"`~{s.name}`" in readme for s in SIM_PARAMS)
 
 
 def test_validation_names_the_parameter():
@@ -68,3 +73,13 @@ def test_sync_blocks_on_lagging_heartbeats_until_they_time_out():
     assert pacer.blocking(1.12, wall_now=10.1) == ["/explorer/heartbeat"]
     assert pacer.blocking(1.2, wall_now=10.1) == ["/explorer/heartbeat", "/navigator/heartbeat"]
     assert pacer.blocking(1.2, wall_now=12.5) == []  # both silent for 2.5 s: not waited for
+
+
+def test_expected_nodes_hold_sim_time_from_the_start_until_startup_timeout():
+    pacer = Pacer(speed=0.0, lag=0.25, timeout=2.0, startup_timeout=30.0)
+    pacer.expect("/explorer/heartbeat", 0.0, wall_time=0.0)
+    assert pacer.blocking(0.25, wall_now=5.0) == []
+    assert pacer.blocking(0.26, wall_now=5.0) == ["/explorer/heartbeat"]  # not heard yet: still waited for
+    assert pacer.blocking(0.26, wall_now=31.0) == []  # never came: the simulation goes on
+    pacer.beat("/explorer/heartbeat", 0.2, wall_time=31.0)
+    assert pacer.blocking(0.5, wall_now=32.0) == ["/explorer/heartbeat"]

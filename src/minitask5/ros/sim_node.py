@@ -35,6 +35,7 @@ from minitask5.sim.simulator import Simulator
 from minitask5.world import WorldError, open_world
 
 Pose3 = Tuple[float, float, float]
+CLOCK_REPEAT_WALL_S = 0.05  # while held by a heartbeat, /clock is repeated this often (wall s)
 
 
 def yaw_quaternion(yaw: float) -> Quaternion:
@@ -74,7 +75,8 @@ class SimNode:
     def __init__(self, sim: Simulator, settings: NodeSettings):
         self.sim = sim
         self.settings = settings
-        self.pacer = Pacer(settings.speed, settings.sync_lag, settings.sync_timeout)
+        self.pacer = Pacer(settings.speed, settings.sync_lag, settings.sync_timeout,
+                           settings.sync_startup_timeout)
         self._lock = threading.Lock()
         self._pending_cmd: Optional[Tuple[float, float]] = None
         spawn = sim.world.robot_pose
@@ -91,6 +93,7 @@ class SimNode:
         self.static_tf.sendTransform(static_transforms())
         rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
         for topic in settings.sync_topics:
+            self.pacer.expect(topic, sim.time, time.monotonic())
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
         self.camera_info = self._camera_info()
         self._stats_written = False
@@ -139,12 +142,16 @@ class SimNode:
         if wait > 0:
             time.sleep(wait)
         waited = False
+        last_clock = time.monotonic()
         while not rospy.is_shutdown():
             with self._lock:
                 blocking = self.pacer.blocking(sim_time, time.monotonic())
             if not blocking:
                 break
             waited = True
+            if time.monotonic() - last_clock > CLOCK_REPEAT_WALL_S:
+                self._publish_clock()  # as a paused Gazebo does: late subscribers still learn the time
+                last_clock = time.monotonic()
             time.sleep(0.0005)
         if waited:
             self.pacer.wall_start = None  # re-anchor real-time pacing after waiting for a node

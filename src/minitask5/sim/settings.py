@@ -45,6 +45,8 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("sync_lag", float, 0.25, "s", "How far sim time may run ahead of the slowest heartbeat; must exceed "
       "the synced nodes' cycle period, or the simulator waits for a cycle that is not due yet.", 0.0),
     P("sync_timeout", float, 2.0, "s (wall)", "A heartbeat silent this long is no longer waited for.", 0.1),
+    P("sync_startup_timeout", float, 30.0, "s (wall)", "How long to wait for a synced node's first heartbeat.",
+      0.1),
 )
 
 
@@ -63,6 +65,7 @@ class NodeSettings:
     sync_topics: List[str]
     sync_lag: float
     sync_timeout: float
+    sync_startup_timeout: float
 
 
 def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
@@ -85,5 +88,5 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
         odom_rate=values["odom_rate"], laser_rate=values["laser_rate"], camera_rate=values["camera_rate"],
         localization=values["localization"], stats_path=values["stats_path"],
         sync_topics=[str(t) for t in values["sync_topics"]], sync_lag=values["sync_lag"],
-        sync_timeout=values["sync_timeout"])
+        sync_timeout=values["sync_timeout"], sync_startup_timeout=values["sync_startup_timeout"])
     return config, settings
