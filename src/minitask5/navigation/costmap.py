@@ -1,0 +1,142 @@
+"""A layered costmap in the style of costmap_2d: static map, live obstacles, keepout, inflation.
+
+Values follow costmap_2d: 0 free, 1..252 inflated (cost decays with distance from the nearest
+obstacle), 253 inscribed (the robot's centre may not be here), 254 lethal, 255 unknown.
+Keepout cells (blue tiles) are lethal and kept off by their own, larger radius, since the
+whole footprint must stay off them. Distances in metres, positions in the costmap's frame.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import cv2
+import numpy as np
+
+from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
+
+FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
+
+
+@dataclass(frozen=True)
+class CostmapConfig:
+    """Radii (m) and thresholds of the costmap."""
+
+    robot_radius: float = 0.18  # m: the centre never comes closer than this to an obstacle
+    inflation_radius: float = 0.55  # m: beyond this an obstacle adds no cost
+    cost_scaling_factor: float = 8.0  # 1/m: how fast inflated cost decays (costmap_2d's formula)
+    keepout_radius: float = 0.27  # m: the centre keeps this far from tiles (the waffle's swept radius)
+    lethal_threshold: int = 65  # map occupancy (0..100) at or above which a cell is an obstacle
+    obstacle_range: float = 2.5  # m: laser hits nearer than this mark obstacles
+    raytrace_range: float = 3.0  # m: beams clear marks up to this range
+
+
+class Costmap:
+    """Holds the layers and combines them into costs on the static map's geometry."""
+
+    def __init__(self, config: CostmapConfig = CostmapConfig()):
+        self.config = config
+        self.geometry: Optional[GridGeometry] = None
+        self.static: Optional[np.ndarray] = None  # int8 occupancy of the map topic
+        self.obstacles: Optional[np.ndarray] = None  # bool marks from the laser
+        self._keepout: Optional[np.ndarray] = None
+        self._keepout_geometry: Optional[GridGeometry] = None
+        self._cost: Optional[np.ndarray] = None
+
+    # ----------------------------------------------------------------- layers
+
+    def set_static(self, data: np.ndarray, geometry: GridGeometry) -> None:
+        """Take a new static map (int8 occupancy, -1 unknown); laser marks move onto its geometry."""
+        if self.obstacles is not None and self.geometry is not None and not self.geometry.same_as(geometry):
+            self.obstacles = resample_nearest(self.obstacles, self.geometry, geometry, fill=False)
+        elif self.obstacles is None or self.geometry is None:
+            self.obstacles = np.zeros(geometry.shape, dtype=bool)
+        self.geometry = geometry
+        self.static = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
+        self._cost = None
+
+    def set_keepout(self, data: np.ndarray, geometry: GridGeometry) -> None:
+        """Take a keepout grid (cells of 100 are forbidden) on its own geometry."""
+        self._keepout = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
+        self._keepout_geometry = geometry
+        self._cost = None
+
+    def keepout_mask(self) -> np.ndarray:
+        """Forbidden cells on the costmap's geometry."""
+        assert self.geometry is not None
+        if self._keepout is None or self._keepout_geometry is None:
+            return np.zeros(self.geometry.shape, dtype=bool)
+        return resample_nearest(self._keepout, self._keepout_geometry, self.geometry, fill=0) >= 100
+
+    def update_scan(self, origin: np.ndarray, hits: np.ndarray, no_return_ends: np.ndarray) -> None:
+        """Clear marks along every beam from ``origin`` (2,), then mark ``hits`` (N, 2) within range.
+
+        ``no_return_ends`` (M, 2) are the ends of beams that saw nothing (cleared to raytrace range).
+        """
+        if self.geometry is None or self.obstacles is None:
+            return
+        cfg = self.config
+        hits = np.asarray(hits, dtype=float).reshape(-1, 2)
+        distances = np.linalg.norm(hits - origin, axis=1)
+        clear_ends = np.concatenate([
+            np.where((distances <= cfg.raytrace_range)[:, None], hits,
+                     origin + (hits - origin) * (cfg.raytrace_range / np.maximum(distances, 1e-9))[:, None]),
+            np.asarray(no_return_ends, dtype=float).reshape(-1, 2)])
+        rows, cols = ray_cells(self.geometry, origin, clear_ends)
+        self.obstacles[rows, cols] = False
+        near = hits[distances <= cfg.obstacle_range]
+        rows, cols = self.geometry.cells_of(near)
+        inside = self.geometry.inside(rows, cols)
+        self.obstacles[rows[inside], cols[inside]] = True
+        self._cost = None
+
+    def clear_obstacles(self, center: Optional[np.ndarray] = None, keep_radius: float = 0.0) -> None:
+        """Forget laser marks (all, or only those farther than ``keep_radius`` m from ``center``)."""
+        if self.obstacles is None or self.geometry is None:
+            return
+        if center is None or keep_radius <= 0:
+            self.obstacles[:] = False
+        else:
+            rows, cols = np.nonzero(self.obstacles)
+            far = np.linalg.norm(self.geometry.centers_of(rows, cols) - center, axis=1) > keep_radius
+            self.obstacles[rows[far], cols[far]] = False
+        self._cost = None
+
+    # ----------------------------------------------------------------- combined costs
+
+    def costs(self) -> np.ndarray:
+        """The combined uint8 cost grid (cached until a layer changes)."""
+        if self._cost is None:
+            self._cost = self._combine()
+        return self._cost
+
+    def _combine(self) -> np.ndarray:
+        assert self.static is not None and self.obstacles is not None and self.geometry is not None
+        cfg = self.config
+        res = self.geometry.resolution
+        lethal = (self.static >= cfg.lethal_threshold) | self.obstacles
+        keepout = self.keepout_mask()
+        cost = np.zeros(self.geometry.shape, dtype=np.uint8)
+        cost[self.static < 0] = NO_INFORMATION
+        for mask, radius in ((lethal, cfg.robot_radius), (keepout, cfg.keepout_radius)):
+            if not mask.any():
+                continue
+            distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+            distance = np.maximum(distance * res - res / 2.0, 0.0)  # to the obstacle cell's edge, not centre
+            inflated = np.where(distance <= radius, INSCRIBED,
+                                252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
+            inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
+            inflated = inflated.astype(np.uint8)
+            known = cost != NO_INFORMATION
+            cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
+            cost[mask] = LETHAL
+        return cost.astype(np.uint8)
+
+    def as_occupancy(self) -> np.ndarray:
+        """Costs as nav_msgs/OccupancyGrid values for RViz: 0..98 inflated, 99 inscribed, 100 lethal, -1 unknown."""
+        cost = self.costs().astype(np.int16)
+        out = np.round(cost * 98.0 / 252.0).astype(np.int16)
+        out[cost == INSCRIBED] = 99
+        out[cost == LETHAL] = 100
+        out[cost == NO_INFORMATION] = -1
+        return out.astype(np.int8)

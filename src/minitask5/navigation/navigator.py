@@ -1,0 +1,232 @@
+"""Goal handling with move_base's semantics, over the costmap, planner, controller and safety check.
+
+One goal at a time. Each control cycle :meth:`Navigator.update` takes the robot's pose (m,
+rad, global frame) and the obstacle and tile points around it (base_footprint frame), and
+returns a velocity command and the goal's status. The goal SUCCEEDS within the xy and yaw
+tolerances; it is ABORTED when no plan can be found for ``planner_patience`` seconds, or
+when the robot has made no progress for ``progress_timeout`` seconds, after the recovery
+behaviours (clear the laser marks and rotate in place; back off) have been tried, as
+move_base does: the first starts after half the timeout, each is followed by a quarter
+timeout of path following. A logger (any callable taking a string) is handed in by the ROS layer.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Callable, List, Optional, Tuple
+
+import numpy as np
+
+from minitask5.navigation.controller import ControllerConfig, closest_index, follow, turn_to, wrap
+from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
+from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
+
+Pose = Tuple[float, float, float]
+
+
+class Status(Enum):
+    IDLE = "idle"
+    ACTIVE = "active"
+    SUCCEEDED = "succeeded"
+    ABORTED = "aborted"
+
+
+@dataclass(frozen=True)
+class NavigatorConfig:
+    """Tolerances (m, rad), rates (Hz) and patience (s) of the goal logic."""
+
+    xy_goal_tolerance: float = 0.25
+    yaw_goal_tolerance: float = 0.17
+    planner_frequency: float = 1.0  # Hz: re-plan this often while following
+    planner_patience: float = 5.0  # s without a plan before recovery, then abort
+    progress_timeout: float = 15.0  # s without progress before abort (recovery at half of it)
+    progress_distance: float = 0.1  # m the remaining path must shrink by to count as progress
+    recovery_rotate_timeout: float = 8.0  # s
+    backoff_distance: float = 0.15  # m
+    backoff_speed: float = 0.08  # m/s
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
+
+
+@dataclass
+class Output:
+    """A control cycle's result: command (m/s, rad/s), status, a message when it ends or changes."""
+
+    v: float
+    w: float
+    status: Status
+    message: str = ""
+    new_plan: bool = False
+    limited: bool = False
+
+
+@dataclass
+class _Goal:
+    x: float
+    y: float
+    yaw: float
+    started: float
+    plan: Optional[np.ndarray] = None
+    planned_at: float = -math.inf
+    path_index: int = 0
+    no_plan_since: Optional[float] = None
+    best_remaining: float = math.inf
+    progress_at: float = 0.0
+    recoveries_done: List[str] = field(default_factory=list)
+    recovery: Optional[str] = None
+    recovery_started: float = 0.0
+    recovery_start_pose: Optional[Pose] = None
+    recovery_turned: float = 0.0
+    last_yaw: Optional[float] = None
+    goal_used: Optional[Tuple[float, float]] = None
+
+
+class Navigator:
+    """Drives to one goal at a time over a :class:`Costmap`."""
+
+    def __init__(self, costmap: Costmap, config: NavigatorConfig = NavigatorConfig(),
+                 log: Callable[[str], None] = lambda text: None):
+        self.costmap = costmap
+        self.config = config
+        self.log = log
+        self.goal: Optional[_Goal] = None
+        self.last_plan: Optional[Plan] = None
+
+    def set_goal(self, x: float, y: float, yaw: float, now: float) -> None:
+        """Start driving to (x, y, yaw) in the costmap frame; replaces any current goal."""
+        self.goal = _Goal(x, y, yaw, started=now, progress_at=now)
+
+    def cancel(self) -> None:
+        self.goal = None
+
+    # ----------------------------------------------------------------- the cycle
+
+    def update(self, now: float, pose: Optional[Pose], points: np.ndarray, clearance: float) -> Output:
+        """One control cycle. ``points`` (N, 2): obstacles and tile cells in base_footprint (m)."""
+        goal = self.goal
+        if goal is None:
+            return Output(0.0, 0.0, Status.IDLE)
+        if pose is None:
+            return Output(0.0, 0.0, Status.ACTIVE, "waiting for the robot's pose")
+        cfg = self.config
+        x, y, yaw = pose
+        if math.hypot(goal.x - x, goal.y - y) <= cfg.xy_goal_tolerance:
+            if abs(wrap(goal.yaw - yaw)) <= cfg.yaw_goal_tolerance:
+                self.goal = None
+                return Output(0.0, 0.0, Status.SUCCEEDED, "goal reached")
+            v, w = turn_to(yaw, goal.yaw, cfg.controller)
+            return self._guarded(points, v, w)
+        if goal.recovery is not None:
+            return self._recover(goal, now, pose, points)
+        new_plan = False
+        if goal.plan is None or now - goal.planned_at >= 1.0 / cfg.planner_frequency or self._blocked(goal):
+            new_plan = self._replan(goal, now, pose)
+        if goal.plan is None:
+            return self._no_plan(goal, now)
+        goal.path_index = closest_index(goal.plan, x, y, goal.path_index)
+        remaining = math.hypot(goal.plan[goal.path_index, 0] - x, goal.plan[goal.path_index, 1] - y) + \
+            path_length(goal.plan[goal.path_index:])
+        if remaining < goal.best_remaining - cfg.progress_distance:
+            goal.best_remaining, goal.progress_at = remaining, now
+        stalled = now - goal.progress_at
+        if stalled > cfg.progress_timeout:
+            return self._abort(f"no progress for {stalled:.0f} s (after recovery: "
+                               f"{', '.join(goal.recoveries_done) or 'none possible'})")
+        if stalled > cfg.progress_timeout / 2.0 and self._start_recovery(goal, now, pose):
+            return self._recover(goal, now, pose, points)
+        v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
+        out = self._guarded(points, v, w)
+        out.new_plan = new_plan
+        return out
+
+    # ----------------------------------------------------------------- planning
+
+    def _replan(self, goal: _Goal, now: float, pose: Pose) -> bool:
+        goal.planned_at = now
+        if self.costmap.geometry is None:
+            self.last_plan = Plan(None, math.inf, "no map received yet")
+            goal.plan = None
+            return False
+        plan = plan_path(self.costmap.costs(), self.costmap.geometry, pose[:2], (goal.x, goal.y),
+                         self.config.planner)
+        self.last_plan = plan
+        if plan.path is None:
+            goal.plan = None
+            return False
+        goal.plan, goal.path_index, goal.no_plan_since, goal.goal_used = plan.path, 0, None, plan.goal_used
+        return True
+
+    def _blocked(self, goal: _Goal) -> bool:
+        """Whether the current plan now crosses a closed cell (a new obstacle or tile)."""
+        if goal.plan is None or self.costmap.geometry is None:
+            return False
+        geometry = self.costmap.geometry
+        rows, cols = geometry.cells_of(goal.plan[goal.path_index + 1:])
+        inside = geometry.inside(rows, cols)
+        cost = self.costmap.costs()[rows[inside], cols[inside]]
+        return bool(np.any((cost >= 253) & (cost != 255)))
+
+    def _no_plan(self, goal: _Goal, now: float) -> Output:
+        reason = self.last_plan.reason if self.last_plan else "no plan"
+        if goal.no_plan_since is None:
+            goal.no_plan_since = now
+            self.log(f"navigator: cannot plan to ({goal.x:.2f}, {goal.y:.2f}): {reason}")
+        waited = now - goal.no_plan_since
+        if waited >= self.config.planner_patience:
+            if "clear" not in goal.recoveries_done:
+                goal.recoveries_done.append("clear")
+                self.costmap.clear_obstacles()
+                goal.no_plan_since = now
+                self.log("navigator: no plan; clearing the laser marks and trying again")
+            else:
+                return self._abort(f"no valid plan for {waited:.0f} s: {reason}")
+        return Output(0.0, 0.0, Status.ACTIVE, reason)
+
+    def _abort(self, message: str) -> Output:
+        self.goal = None
+        return Output(0.0, 0.0, Status.ABORTED, message)
+
+    # ----------------------------------------------------------------- recovery
+
+    def _start_recovery(self, goal: _Goal, now: float, pose: Pose) -> bool:
+        for name in ("rotate", "backoff"):
+            if name not in goal.recoveries_done:
+                goal.recoveries_done.append(name)
+                goal.recovery, goal.recovery_started = name, now
+                goal.recovery_start_pose, goal.recovery_turned, goal.last_yaw = pose, 0.0, pose[2]
+                if name == "rotate":
+                    self.costmap.clear_obstacles(np.array(pose[:2]), keep_radius=1.0)
+                self.log(f"navigator: no progress for {now - goal.progress_at:.0f} s; recovery: {name}")
+                return True
+        return False
+
+    def _recover(self, goal: _Goal, now: float, pose: Pose, points: np.ndarray) -> Output:
+        cfg = self.config
+        assert goal.recovery_start_pose is not None and goal.last_yaw is not None
+        elapsed = now - goal.recovery_started
+        if goal.recovery == "rotate":
+            goal.recovery_turned += abs(wrap(pose[2] - goal.last_yaw))
+            goal.last_yaw = pose[2]
+            if goal.recovery_turned < 2.0 * math.pi and elapsed < cfg.recovery_rotate_timeout:
+                if is_safe(points, 0.0, 1.0, cfg.safety):
+                    return Output(0.0, 1.0, Status.ACTIVE, "recovery: rotating")
+        else:
+            moved = math.hypot(pose[0] - goal.recovery_start_pose[0], pose[1] - goal.recovery_start_pose[1])
+            if moved < cfg.backoff_distance and elapsed < 3.0 * cfg.backoff_distance / cfg.backoff_speed:
+                if is_safe(points, -cfg.backoff_speed, 0.0, cfg.safety):
+                    return Output(-cfg.backoff_speed, 0.0, Status.ACTIVE, "recovery: backing off")
+        goal.recovery = None
+        goal.plan = None  # plan afresh after a recovery
+        # the recovery's own time does not count: follow the new plan a quarter timeout before the next
+        goal.progress_at = max(goal.progress_at, now - cfg.progress_timeout / 4.0)
+        return Output(0.0, 0.0, Status.ACTIVE, "recovery done")
+
+    # ----------------------------------------------------------------- safety
+
+    def _guarded(self, points: np.ndarray, v: float, w: float) -> Output:
+        safe_v, safe_w, limited = safe_command(points, v, w, self.config.safety)
+        return Output(safe_v, safe_w, Status.ACTIVE, "slowed or stopped by the safety check" if limited else "",
+                      limited=limited)

@@ -1,0 +1,71 @@
+"""The last check before every command: would the footprint touch anything the laser sees, or a tile?
+
+Obstacle points are in the robot's base_footprint frame (m). A command (v, w) is rolled
+forward as an arc over ``horizon`` seconds, sampled every ``step`` seconds, and the waffle
+rectangle (grown by ``margin``) is tested against the points at every sampled pose.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Tuple
+
+import numpy as np
+
+from minitask5.robot import WAFFLE
+
+
+@dataclass(frozen=True)
+class SafetyConfig:
+    """How far ahead (s) and how closely (m) commands are checked."""
+
+    horizon: float = 1.0  # s
+    step: float = 0.1  # s
+    margin: float = 0.03  # m added around the footprint
+    min_horizon_distance: float = 0.08  # m: a slow command is still checked at least this far ahead
+
+
+def arc_poses(v: float, w: float, horizon: float, step: float, min_distance: float) -> np.ndarray:
+    """Poses (K, 3: x, y, yaw) along the arc of (v, w) from the origin, including the start."""
+    duration = horizon
+    if abs(v) > 1e-6:
+        duration = max(horizon, min_distance / abs(v))
+    t = np.arange(0.0, duration + 1e-9, step)
+    yaw = w * t
+    if abs(w) < 1e-6:
+        return np.stack([v * t, np.zeros_like(t), yaw], axis=1)
+    return np.stack([v / w * np.sin(yaw), v / w * (1.0 - np.cos(yaw)), yaw], axis=1)
+
+
+def footprint_hits(points: np.ndarray, poses: np.ndarray, margin: float) -> bool:
+    """Whether any of ``points`` (N, 2) lies inside the footprint at any of ``poses`` (K, 3)."""
+    if points.shape[0] == 0:
+        return False
+    half_x = WAFFLE.length / 2.0 + margin
+    half_y = WAFFLE.width / 2.0 + margin
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    centre_x = poses[:, 0] + WAFFLE.footprint_center_x * c
+    centre_y = poses[:, 1] + WAFFLE.footprint_center_x * s
+    dx = points[None, :, 0] - centre_x[:, None]
+    dy = points[None, :, 1] - centre_y[:, None]
+    u = c[:, None] * dx + s[:, None] * dy
+    v = -s[:, None] * dx + c[:, None] * dy
+    return bool(np.any((np.abs(u) <= half_x) & (np.abs(v) <= half_y)))
+
+
+def is_safe(points: np.ndarray, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> bool:
+    """Whether driving (v, w) for the horizon keeps the footprint off every point."""
+    poses = arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance)
+    return not footprint_hits(points, poses[1:] if len(poses) > 1 else poses, config.margin)
+
+
+def safe_command(points: np.ndarray, v: float, w: float, config: SafetyConfig = SafetyConfig()
+                 ) -> Tuple[float, float, bool]:
+    """The first safe command among (v, w), slower versions of it, turning only, and stopping.
+
+    Returns (v, w, limited): ``limited`` says the command was changed to stay safe.
+    """
+    candidates: Iterable[Tuple[float, float]] = ((v, w), (0.5 * v, 0.5 * w), (0.25 * v, 0.25 * w), (0.0, w))
+    for cv, cw in candidates:
+        if (cv != 0.0 or cw != 0.0) and is_safe(points, cv, cw, config):
+            return cv, cw, (cv, cw) != (v, w)
+    return 0.0, 0.0, (v, w) != (0.0, 0.0)

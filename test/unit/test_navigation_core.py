@@ -1,0 +1,235 @@
+"""Navigator core: grid graph, costmap layers, planner, safety check, controller and goal logic."""
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
+from minitask5.gridgraph import cost_wave, path_to
+from minitask5.maps import rasterize_world
+from minitask5.navigation.controller import follow
+from minitask5.navigation.costmap import INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
+from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
+from minitask5.navigation.planner import PlannerConfig, path_length, plan_path
+from minitask5.navigation.safety import is_safe, safe_command
+from minitask5.sim.drive import integrate_pose
+from minitask5.world import parse_world
+
+RES = 0.05
+
+
+def room(walls=(), tiles=(), size=4.0):
+    """A closed square room of side ``size`` m centred on the origin, plus inner walls (x, y, length, yaw)."""
+    h = size / 2.0
+    outer = [{"center": [0, h], "size": [size + 0.1, 0.1]}, {"center": [0, -h], "size": [size + 0.1, 0.1]},
+             {"center": [h, 0], "size": [size + 0.1, 0.1], "yaw": math.pi / 2},
+             {"center": [-h, 0], "size": [size + 0.1, 0.1], "yaw": math.pi / 2}]
+    inner = [{"center": [x, y], "size": [length, 0.1], "yaw": yaw} for x, y, length, yaw in walls]
+    world = parse_world({"name": "room", "robot": {"pose": [-1.5, 0.0, 0.0]}, "walls": outer + inner,
+                         "tiles": [{"center": list(c), "size": [0.5, 0.5]} for c in tiles]})
+    grid = rasterize_world(world, RES, margin=0.3)
+    geometry = GridGeometry(RES, grid.origin[0], grid.origin[1], grid.width, grid.height)
+    return world, grid, geometry
+
+
+def costmap_of(grid, geometry, **config):
+    costmap = Costmap(CostmapConfig(**config))
+    costmap.set_static(grid.data, geometry)
+    return costmap
+
+
+# ----------------------------------------------------------------------------- grid helpers
+
+def test_cost_wave_finds_the_shortest_path_around_a_blocked_column():
+    price = np.ones((20, 20))
+    price[2:20, 10] = np.inf  # a wall with a gap at rows 0-1
+    costs, pred = cost_wave(price, 1.0, (10, 2))
+    cells = path_to(pred, 20, (10, 2), (10, 17))
+    assert cells[0] == (10, 2) and cells[-1] == (10, 17)
+    assert all(c[1] != 10 or c[0] < 2 for c in cells)
+    assert costs[10, 17] == pytest.approx(8 * math.sqrt(2) + 1 + 7 * math.sqrt(2) + 2)  # octile, via the gap
+    assert math.isinf(cost_wave(np.where(np.arange(20)[None, :] == 10, np.inf, 1.0) * np.ones((20, 1)),
+                                1.0, (0, 0))[0][0, 19])
+
+
+def test_ray_cells_and_resampling():
+    geometry = GridGeometry(0.1, 0.0, 0.0, 10, 10)
+    rows, cols = ray_cells(geometry, np.array([0.05, 0.05]), np.array([[0.95, 0.05]]))
+    assert rows.tolist() == [0] * 9 and cols.tolist() == list(range(9))  # end cell (col 9) excluded
+    coarse = GridGeometry(0.2, 0.0, 0.0, 5, 5)
+    data = np.arange(25, dtype=np.int8).reshape(5, 5)
+    fine = resample_nearest(data, coarse, geometry, fill=-1)
+    assert fine[0, 0] == 0 and fine[1, 1] == 0 and fine[2, 2] == 6 and fine[9, 9] == 24
+    shifted = resample_nearest(data, coarse, GridGeometry(0.2, 0.6, 0.0, 5, 5), fill=-1)
+    assert shifted[0, 0] == 3 and shifted[0, 2] == -1
+
+
+# ----------------------------------------------------------------------------- costmap
+
+def test_costmap_inflates_walls_marks_and_clears_laser_obstacles():
+    _, grid, geometry = room()
+    costmap = costmap_of(grid, geometry)
+    cost = costmap.costs()
+    wall_row, col = geometry.cell_of(0.0, 2.0)
+    assert cost[wall_row, col] == LETHAL
+    assert cost[geometry.cell_of(0.0, 2.0 - 0.05 - 0.15)] == INSCRIBED  # 0.15 m from the wall face
+    assert 0 < cost[geometry.cell_of(0.0, 2.0 - 0.05 - 0.3)] < INSCRIBED
+    assert cost[geometry.cell_of(0.0, 0.0)] == 0
+    assert cost[geometry.cell_of(0.0, 2.3)] == NO_INFORMATION  # outside, beyond the inscribed radius
+    assert cost[geometry.cell_of(0.0, 2.15)] == INSCRIBED  # unknown but next to the wall: closed
+    costmap.update_scan(np.array([0.0, 0.0]), np.array([[1.0, 0.0]]), np.zeros((0, 2)))
+    assert costmap.costs()[geometry.cell_of(1.0, 0.0)] == LETHAL
+    costmap.update_scan(np.array([0.0, 0.0]), np.array([[1.5, 0.0]]), np.zeros((0, 2)))  # seen through
+    assert costmap.costs()[geometry.cell_of(1.0, 0.0)] != LETHAL
+    assert costmap.costs()[geometry.cell_of(1.5, 0.0)] == LETHAL
+    costmap.clear_obstacles()
+    assert costmap.costs()[geometry.cell_of(1.5, 0.0)] == cost[geometry.cell_of(1.5, 0.0)] < INSCRIBED
+
+
+def test_keepout_is_lethal_and_kept_off_by_the_swept_radius():
+    _, grid, geometry = room()
+    costmap = costmap_of(grid, geometry)
+    keepout = np.zeros(geometry.shape, dtype=np.int8)
+    r0, c0 = geometry.cell_of(0.75, -0.25)
+    r1, c1 = geometry.cell_of(1.25, 0.25)
+    keepout[r0:r1, c0:c1] = 100
+    costmap.set_keepout(keepout, geometry)
+    cost = costmap.costs()
+    assert cost[geometry.cell_of(1.0, 0.0)] == LETHAL
+    assert cost[geometry.cell_of(0.75 - 0.25, 0.0)] == INSCRIBED  # 0.25 m from the tile: still closed
+    assert cost[geometry.cell_of(0.75 - 0.4, 0.0)] < INSCRIBED
+
+
+# ----------------------------------------------------------------------------- planner
+
+def test_planner_goes_around_a_wall_on_the_shortest_side():
+    _, grid, geometry = room(walls=[(0.3, 0.0, 2.6, math.pi / 2)])  # wall x = 0.3, y in [-1.3, 1.3]
+    plan = plan_path(costmap_of(grid, geometry).costs(), geometry, (-1.0, 0.5), (1.0, 0.5))
+    assert plan.path is not None
+    assert plan.path[:, 1].max() > 1.3 + 0.18  # passes north of the wall end, clear of it
+    assert plan.path[:, 1].min() > -0.5  # not the long way round
+    assert 3.0 < path_length(plan.path) < 4.5
+    assert plan.path[0].tolist() == [-1.0, 0.5] and plan.path[-1].tolist() == [1.0, 0.5]
+
+
+def test_planner_honours_inflation_and_keepout():
+    _, grid, geometry = room(tiles=[(0.0, 0.0)])
+    costmap = costmap_of(grid, geometry)
+    keepout = (rasterize_world(parse_world({"name": "k", "robot": {"pose": [-1.5, 0, 0]},
+                                            "walls": [{"center": [0, 0], "size": [0.5, 0.5]}]}),
+                               RES).data == 100).astype(np.int8) * 100
+    k_grid = rasterize_world(parse_world({"name": "k", "robot": {"pose": [-1.5, 0, 0]},
+                                          "walls": [{"center": [0, 0], "size": [0.5, 0.5]}]}), RES)
+    costmap.set_keepout(keepout, GridGeometry(RES, k_grid.origin[0], k_grid.origin[1], k_grid.width, k_grid.height))
+    plan = plan_path(costmap.costs(), geometry, (-1.5, 0.0), (1.5, 0.0))
+    assert plan.path is not None
+    clearance = np.min(np.maximum(np.abs(plan.path[:, 0]), np.abs(plan.path[:, 1])))
+    assert clearance >= 0.25 + 0.27 - RES  # the centre stays a swept radius off the tile's edge
+    walls = np.min(2.0 - 0.05 - np.abs(plan.path[1:-1]))
+    assert walls >= 0.18
+
+
+def test_planner_reports_no_path_to_an_enclosed_goal_and_inside_a_wall():
+    _, grid, geometry = room(walls=[(1.0, 0.6, 1.3, 0.0), (1.0, -0.6, 1.3, 0.0),
+                                    (0.4, 0.0, 1.3, math.pi / 2), (1.6, 0.0, 1.3, math.pi / 2)])
+    cost = costmap_of(grid, geometry).costs()
+    enclosed = plan_path(cost, geometry, (-1.5, 0.0), (1.0, 0.0))
+    assert enclosed.path is None and "not connected" in enclosed.reason
+    in_wall = plan_path(cost, geometry, (-1.5, 0.0), (0.0, 1.99))
+    assert in_wall.path is None and "obstacle" in in_wall.reason
+    near_wall = plan_path(cost, geometry, (-1.5, 0.0), (-1.0, 1.75))  # in inscribed space: moved
+    assert near_wall.path is not None and near_wall.goal_used[1] < 1.75
+
+
+def test_planner_lets_a_robot_near_a_wall_escape_and_treats_unknown_as_configured():
+    _, grid, geometry = room()
+    cost = costmap_of(grid, geometry).costs()
+    assert cost[geometry.cell_of(0.0, 1.8)] == INSCRIBED
+    assert plan_path(cost, geometry, (0.0, 1.8), (0.0, 0.0)).path is not None
+    data = grid.data.copy()
+    col = geometry.cell_of(0.5, 0.0)[1]
+    data[:, col:col + 2][data[:, col:col + 2] == 0] = -1  # an unknown band across the whole room
+    unknown = costmap_of(type(grid)(data, RES, grid.origin), geometry).costs()
+    assert plan_path(unknown, geometry, (-1.5, 0), (1.5, 0), PlannerConfig(allow_unknown=True)).path is not None
+    closed = plan_path(unknown, geometry, (-1.5, 0), (1.5, 0), PlannerConfig(allow_unknown=False))
+    assert closed.path is None and "not connected" in closed.reason
+
+
+# ----------------------------------------------------------------------------- safety and controller
+
+def test_safety_stops_before_a_point_ahead_but_allows_turning_away():
+    wall_ahead = np.array([[0.15, y] for y in np.linspace(-0.3, 0.3, 13)])
+    assert not is_safe(wall_ahead, 0.2, 0.0)
+    v, w, limited = safe_command(wall_ahead, 0.2, 0.0)
+    assert (v, w, limited) == (0.0, 0.0, True)
+    assert is_safe(np.array([[1.5, 0.0]]), 0.2, 0.0)
+    beside = np.array([[-0.1, 0.4]])
+    assert is_safe(beside, 0.0, 1.0)  # 0.4 m to the side is outside the swept radius (0.26 m)
+    behind = np.array([[-0.3, 0.0]])
+    assert not is_safe(behind, -0.1, 0.0) and is_safe(behind, 0.1, 0.0)
+
+
+def test_controller_tracks_a_path_in_a_kinematic_loop():
+    path = np.array([[x, 0.5 * math.sin(x)] for x in np.linspace(0.0, 4.0, 81)])
+    x, y, yaw, index, dt = 0.0, -0.2, 0.5, 0, 0.1
+    worst = 0.0
+    for _ in range(400):
+        index = int(np.argmin(np.hypot(path[index:index + 40, 0] - x, path[index:index + 40, 1] - y))) + index
+        remaining = float(np.sum(np.linalg.norm(np.diff(path[index:], axis=0), axis=1)))
+        if math.hypot(path[-1, 0] - x, path[-1, 1] - y) < 0.1:
+            break
+        v, w = follow(path, (x, y, yaw), index, clearance=2.0, remaining=remaining)
+        assert 0.0 <= v <= 0.26 and abs(w) <= 1.82
+        x, y, yaw = integrate_pose(x, y, yaw, v, w, dt)
+        if x > 0.5:
+            worst = max(worst, float(np.min(np.hypot(path[:, 0] - x, path[:, 1] - y))))
+    assert math.hypot(path[-1, 0] - x, path[-1, 1] - y) < 0.1
+    assert worst < 0.08
+
+
+def test_navigator_reaches_a_goal_with_a_simple_kinematic_robot():
+    _, grid, geometry = room(walls=[(0.3, 0.0, 2.6, math.pi / 2)])
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(), log=messages.append)
+    nav.set_goal(1.0, 0.5, 0.0, now=0.0)
+    pose = (-1.0, 0.5, 0.0)
+    status = Status.ACTIVE
+    t = 0.0
+    while t < 60.0 and status == Status.ACTIVE:
+        out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)
+        status = out.status
+        pose = integrate_pose(*pose, out.v, out.w, 0.1)
+        t += 0.1
+    assert status == Status.SUCCEEDED
+    assert t < 30.0
+
+
+def test_navigator_aborts_an_unreachable_goal_after_planner_patience():
+    _, grid, geometry = room()
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(planner_patience=2.0), log=messages.append)
+    nav.set_goal(0.0, 1.99, 0.0, now=0.0)
+    t, out = 0.0, None
+    while t < 20.0:
+        out = nav.update(t, (-1.5, 0.0, 0.0), np.zeros((0, 2)), clearance=3.0)
+        if out.status != Status.ACTIVE:
+            break
+        t += 0.1
+    assert out.status == Status.ABORTED and "no valid plan" in out.message
+    assert 4.0 <= t <= 5.0  # patience, one clearing of the laser marks, patience again
+    assert any("cannot plan" in m for m in messages)
+
+
+def test_navigator_recovers_then_aborts_when_it_cannot_move():
+    _, grid, geometry = room()
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0), log=messages.append)
+    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    t, out, pose = 0.0, None, (-1.5, 0.0, 0.0)
+    while t < 60.0:
+        out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)  # the robot never moves: wheels stuck
+        if out.status != Status.ACTIVE:
+            break
+        t += 0.1
+    assert out.status == Status.ABORTED and "no progress" in out.message
+    assert any("recovery: rotate" in m for m in messages) and any("recovery: backoff" in m for m in messages)
