@@ -11,6 +11,7 @@ catkin_install_python(PROGRAMS
   scripts/benchmark
   scripts/demo_drive
   scripts/map_publisher
+  scripts/navigator
   scripts/sim
   scripts/sim_snapshot
   scripts/world_to_map

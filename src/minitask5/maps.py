@@ -127,6 +127,18 @@ def rasterize_world(world: World, resolution: float = 0.05, margin: float = 0.5,
     return grid
 
 
+def rasterize_tiles(world: World, resolution: float = 0.05, margin: float = 0.5) -> GridMap:
+    """A keepout grid of ``world``'s blue tiles: 100 in every cell a tile overlaps, 0 elsewhere."""
+    xmin, ymin, xmax, ymax = world.bounds(margin)
+    width = int(math.ceil((xmax - xmin) / resolution))
+    height = int(math.ceil((ymax - ymin) / resolution))
+    grid = GridMap(np.zeros((height, width), dtype=np.int8), resolution, (xmin, ymin))
+    cx, cy = grid.cell_centers()
+    for tile in world.tiles:
+        grid.data[_cells_touching(tile.footprint, cx, cy, resolution)] = OCCUPIED
+    return grid
+
+
 # --------------------------------------------------------------------------- map_server files
 
 

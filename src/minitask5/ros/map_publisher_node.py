@@ -4,6 +4,8 @@ Parameters (private):
   ~map (str, ""): a map_server YAML file to serve, as ``rosrun map_server map_server FILE``.
   ~world (str, ""): instead of ~map, a world (bare name or path) rasterised as a laser SLAM would map it.
   ~resolution (float, 0.05 m/cell): cell size when rasterising ~world.
+  ~layer (str, "obstacles"): with ~world, "obstacles" for what the laser sees, or "tiles" for a keepout
+      grid of the world's blue tiles (100 = tile; ground truth, for testing a navigator).
   ~frame_id (str, "map"): frame of the published grid.
 Publishes ``map`` (nav_msgs/OccupancyGrid) and ``map_metadata`` (nav_msgs/MapMetaData), both latched.
 """
@@ -14,7 +16,7 @@ import sys
 import rospy
 from nav_msgs.msg import MapMetaData, OccupancyGrid
 
-from minitask5.maps import GridMap, MapFileError, load_map, rasterize_world
+from minitask5.maps import GridMap, MapFileError, load_map, rasterize_tiles, rasterize_world
 from minitask5.ros.conversions import grid_to_occupancy_grid
 from minitask5.world import WorldError, open_world
 
@@ -29,8 +31,12 @@ def _load_grid() -> tuple[GridMap, str]:
     resolution = float(rospy.get_param("~resolution", 0.05))
     if resolution <= 0:
         raise ValueError(f"~resolution must be positive, got {resolution}")
+    layer = str(rospy.get_param("~layer", "obstacles"))
+    if layer not in ("obstacles", "tiles"):
+        raise ValueError(f"~layer must be obstacles or tiles, got {layer!r}")
     world = open_world(world_name)
-    return rasterize_world(world, resolution), f"world {world.name} ({world.source})"
+    rasterize = rasterize_world if layer == "obstacles" else rasterize_tiles
+    return rasterize(world, resolution), f"the {layer} of world {world.name} ({world.source})"
 
 
 def main() -> None:

@@ -1,0 +1,62 @@
+"""The navigator node's parameters, and how they become the core's configs."""
+from __future__ import annotations
+
+from typing import Any, Dict, Tuple
+
+from minitask5.navigation.controller import ControllerConfig
+from minitask5.navigation.costmap import CostmapConfig
+from minitask5.navigation.navigator import NavigatorConfig
+from minitask5.navigation.planner import PlannerConfig
+from minitask5.navigation.safety import SafetyConfig
+from minitask5.params import ParamSpec
+
+P = ParamSpec
+NAV_PARAMS: Tuple[ParamSpec, ...] = (
+    P("map_topic", str, "/map", "-", "OccupancyGrid to plan on: a prebuilt /map or the explorer's own grid."),
+    P("keepout_topic", str, "/explorer/keepout", "-", "OccupancyGrid of forbidden cells (100 = blue tile)."),
+    P("global_frame", str, "map", "-", "Frame of plans and goals."),
+    P("robot_base_frame", str, "base_footprint", "-", "The robot's base frame."),
+    P("controller_frequency", float, 10.0, "Hz", "Control cycles per second.", 1.0, 100.0),
+    P("planner_frequency", float, 1.0, "Hz", "Re-planning rate while following a path.", 0.05, 20.0),
+    P("xy_goal_tolerance", float, 0.25, "m", "Distance to the goal that counts as reached.", 0.01),
+    P("yaw_goal_tolerance", float, 0.17, "rad", "Heading error that counts as reached (3.15 ignores yaw).", 0.01),
+    P("planner_patience", float, 5.0, "s", "Time without a valid plan before clearing, then aborting.", 0.1),
+    P("progress_timeout", float, 15.0, "s", "Time without progress before aborting (recovery at half).", 1.0),
+    P("allow_unknown", bool, True, "-", "Plan through unknown cells, as move_base's planners do."),
+    P("unknown_price", float, 2.0, "-", "Path price per metre through unknown cells (free floor is 1).", 1.0),
+    P("robot_radius", float, 0.18, "m", "Closest the robot's centre may come to an obstacle.", 0.05),
+    P("keepout_radius", float, 0.27, "m", "Closest the robot's centre may come to a tile (the swept radius).",
+      0.05),
+    P("inflation_radius", float, 0.55, "m", "Distance beyond which obstacles add no cost.", 0.05),
+    P("cost_scaling_factor", float, 8.0, "1/m", "Decay of inflated cost with distance.", 0.1),
+    P("obstacle_range", float, 2.5, "m", "Laser hits nearer than this are marked as obstacles.", 0.1),
+    P("raytrace_range", float, 3.0, "m", "Laser beams clear old marks up to this range.", 0.1),
+    P("max_vel_x", float, 0.24, "m/s", "Top forward speed when following a path.", 0.01, 0.26),
+    P("max_vel_theta", float, 1.6, "rad/s", "Top turning speed.", 0.1, 1.82),
+    P("lookahead", float, 0.35, "m", "Pure-pursuit lookahead distance.", 0.05),
+    P("safety_horizon", float, 1.0, "s", "How far ahead every command is checked against the scan and tiles.",
+      0.1),
+    P("safety_margin", float, 0.03, "m", "Clearance kept around the footprint by the safety check.", 0.0),
+    P("scan_timeout", float, 0.5, "s", "A scan older than this is stale: the robot stops (never drives blind).",
+      0.05),
+    P("costmap_publish_frequency", float, 1.0, "Hz", "Rate of ~costmap for RViz (0 disables it).", 0.0),
+)
+
+
+def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapConfig]:
+    """The core's configs from validated parameter ``values``."""
+    costmap = CostmapConfig(robot_radius=values["robot_radius"], inflation_radius=values["inflation_radius"],
+                            cost_scaling_factor=values["cost_scaling_factor"],
+                            keepout_radius=values["keepout_radius"], obstacle_range=values["obstacle_range"],
+                            raytrace_range=values["raytrace_range"])
+    controller = ControllerConfig(max_linear=values["max_vel_x"], max_angular=values["max_vel_theta"],
+                                  lookahead=values["lookahead"])
+    planner = PlannerConfig(allow_unknown=values["allow_unknown"], unknown_price=values["unknown_price"])
+    safety = SafetyConfig(horizon=values["safety_horizon"], margin=values["safety_margin"])
+    nav = NavigatorConfig(xy_goal_tolerance=values["xy_goal_tolerance"],
+                          yaw_goal_tolerance=values["yaw_goal_tolerance"],
+                          planner_frequency=values["planner_frequency"],
+                          planner_patience=values["planner_patience"],
+                          progress_timeout=values["progress_timeout"], controller=controller, planner=planner,
+                          safety=safety)
+    return nav, costmap

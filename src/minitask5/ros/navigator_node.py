@@ -1,0 +1,279 @@
+"""Node ``navigator``: a move_base-compatible action server over the navigation core.
+
+Serves ``move_base`` (move_base_msgs/MoveBaseAction) and ``move_base_simple/goal``
+(geometry_msgs/PoseStamped). Subscribes ``~map_topic``, ``~keepout_topic`` (OccupancyGrid)
+and ``scan``; uses tf ``~global_frame -> ~robot_base_frame``. Publishes ``cmd_vel``,
+``~plan`` (nav_msgs/Path), ``~costmap`` (OccupancyGrid) and ``~heartbeat`` (std_msgs/Header,
+the sim time of each control cycle). Parameters: :data:`minitask5.navigation.settings.NAV_PARAMS`.
+
+Callbacks only store what arrives; the control timer does the work.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+from typing import Optional, Tuple
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseGoal, MoveBaseResult
+from nav_msgs.msg import OccupancyGrid, Path
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Header
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.navigator import Navigator, Status
+from minitask5.navigation.settings import NAV_PARAMS, navigator_config
+from minitask5.params import ParamError, read_params
+from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
+from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
+
+NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
+NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
+FRONT_HALF_ANGLE = 0.5  # rad: sector in which the clearance ahead is measured
+
+
+def geometry_of(msg: OccupancyGrid) -> GridGeometry:
+    info = msg.info
+    return GridGeometry(info.resolution, info.origin.position.x, info.origin.position.y, info.width, info.height)
+
+
+def grid_data(msg: OccupancyGrid) -> np.ndarray:
+    return np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
+
+
+class NavigatorNode:
+    def __init__(self, values: dict):
+        self.p = values
+        nav_config, costmap_config = navigator_config(values)
+        self.costmap = Costmap(costmap_config)
+        self.core = Navigator(self.costmap, nav_config, log=rospy.loginfo)
+        self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self._lock = threading.Lock()
+        self._map: Optional[OccupancyGrid] = None
+        self._keepout: Optional[OccupancyGrid] = None
+        self._scan: Optional[LaserScan] = None
+        self._pending_goal: Optional[PoseStamped] = None
+        self._preempt = False
+        self._active = False
+        self._was_moving = False
+        self._last_costmap_pub = rospy.Time(0)
+        self._scan_used: Optional[rospy.Time] = None
+        self._scan_in_base: Optional[Tuple[float, float, float]] = None
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
+        self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1, latch=True)
+        self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
+        rospy.Subscriber(values["map_topic"], OccupancyGrid, self._store("_map"), queue_size=1)
+        rospy.Subscriber(values["keepout_topic"], OccupancyGrid, self._store("_keepout"), queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self._store("_scan"), queue_size=1)
+        rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
+        self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
+        self.server.register_goal_callback(self._on_goal)
+        self.server.register_preempt_callback(self._on_preempt)
+        self.server.start()
+        self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
+
+    # ----------------------------------------------------------------- callbacks: store only
+
+    def _store(self, name: str):
+        def callback(msg) -> None:
+            with self._lock:
+                setattr(self, name, msg)
+        return callback
+
+    def _on_goal(self) -> None:
+        goal: MoveBaseGoal = self.server.accept_new_goal()  # a running goal becomes PREEMPTED
+        with self._lock:
+            self._pending_goal, self._preempt = goal.target_pose, False
+
+    def _on_preempt(self) -> None:
+        with self._lock:
+            self._preempt = True
+
+    def _on_simple_goal(self, msg: PoseStamped) -> None:
+        client = getattr(self, "_self_client", None)
+        if client is None:
+            client = self._self_client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        client.send_goal(MoveBaseGoal(target_pose=msg))
+
+    # ----------------------------------------------------------------- the control cycle
+
+    def _cycle(self, event: rospy.timer.TimerEvent) -> None:
+        now = rospy.Time.now()
+        with self._lock:
+            map_msg, self._map = self._map, None
+            keepout_msg, self._keepout = self._keepout, None
+            scan = self._scan
+            pending, self._pending_goal = self._pending_goal, None
+            preempt, self._preempt = self._preempt, False
+        if map_msg is not None:
+            self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
+        if keepout_msg is not None:
+            self.costmap.set_keepout(grid_data(keepout_msg), geometry_of(keepout_msg))
+        pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        if pending is not None:
+            self._start_goal(pending, now)
+        if preempt and self._active:
+            self.core.cancel()
+            self._finish(Status.IDLE, "preempted")
+        points, clearance, scan_ok = self._use_scan(scan, now)
+        if self._active and pose is None:
+            rospy.logwarn_throttle(5.0, f"navigator: waiting for the robot's pose: {why}")
+        out = self.core.update(now.to_sec(), pose, points, clearance)
+        if self._active and not scan_ok:
+            out.v, out.w = 0.0, 0.0
+            rospy.logwarn_throttle(5.0, f"navigator: no scan newer than {self.p['scan_timeout']} s on "
+                                        f"{rospy.resolve_name('scan')}: stopped (never driving blind)")
+        if self._active:
+            self._publish_command(out.v, out.w)
+            if out.new_plan:
+                self._publish_plan(now)
+            if pose is not None:
+                self._feedback(pose, now)
+            if out.status in (Status.SUCCEEDED, Status.ABORTED):
+                self._finish(out.status, out.message)
+        self._maybe_publish_costmap(now)
+        self.beat_pub.publish(Header(stamp=now))
+
+    def _start_goal(self, target: PoseStamped, now: rospy.Time) -> None:
+        frame = target.header.frame_id or self.p["global_frame"]
+        goal = pose2_of(target.pose)
+        if frame != self.p["global_frame"]:
+            frame_pose, why = lookup_pose2(self.tf, self.p["global_frame"], frame, None, 0.5)
+            if frame_pose is None:
+                self._active = True
+                self._finish(Status.ABORTED, f"cannot use a goal in frame {frame}: {why}")
+                return
+            goal = compose(frame_pose, goal)
+        self.core.set_goal(goal[0], goal[1], goal[2], now.to_sec())
+        self._active = True
+        rospy.loginfo(f"navigator: new goal ({goal[0]:.2f}, {goal[1]:.2f}, {goal[2]:.2f}) in {self.p['global_frame']}")
+
+    def _finish(self, status: Status, message: str) -> None:
+        self._publish_command(0.0, 0.0)
+        self._active = False
+        if not self.server.is_active():
+            return
+        if status == Status.SUCCEEDED:
+            self.server.set_succeeded(MoveBaseResult(), message)
+        elif status == Status.ABORTED:
+            rospy.logwarn(f"navigator: goal aborted: {message}")
+            self.server.set_aborted(MoveBaseResult(), message)
+        else:
+            self.server.set_preempted(MoveBaseResult(), message)
+
+    # ----------------------------------------------------------------- scan handling
+
+    def _use_scan(self, scan: Optional[LaserScan], now: rospy.Time) -> Tuple[np.ndarray, float, bool]:
+        """Mark the costmap with a new scan; obstacle and tile points near the robot (base frame)."""
+        empty = np.zeros((0, 2))
+        if scan is None:
+            return empty, 0.0, False
+        fresh = (now - scan.header.stamp).to_sec() <= self.p["scan_timeout"]
+        if self._scan_in_base is None:
+            self._scan_in_base, _ = lookup_pose2(self.tf, self.p["robot_base_frame"], scan.header.frame_id)
+        if self._scan_in_base is None:
+            rospy.logwarn_throttle(5.0, f"navigator: no transform {self.p['robot_base_frame']} -> "
+                                        f"{scan.header.frame_id}")
+            return empty, 0.0, False
+        classified = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                                   scan.range_max)
+        if self._scan_used != scan.header.stamp:
+            self._scan_used = scan.header.stamp
+            laser_pose, _ = lookup_pose2(self.tf, self.p["global_frame"], scan.header.frame_id, scan.header.stamp)
+            if laser_pose is not None:
+                hits = transform_points(classified.hits, *laser_pose)
+                angles = classified.no_return_angles + laser_pose[2]
+                ends = np.stack([laser_pose[0] + self.p["raytrace_range"] * np.cos(angles),
+                                 laser_pose[1] + self.p["raytrace_range"] * np.sin(angles)], axis=1)
+                self.costmap.update_scan(np.array(laser_pose[:2]), hits, ends)
+        in_base = transform_points(classified.hits, *self._scan_in_base)
+        near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
+        ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
+        clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
+        return np.concatenate([near, self._keepout_points()]), clearance, fresh
+
+    def _keepout_points(self) -> np.ndarray:
+        """Centres of tile cells near the robot, in the base frame."""
+        geometry = self.costmap.geometry
+        if geometry is None:
+            return np.zeros((0, 2))
+        pose, _ = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        if pose is None:
+            return np.zeros((0, 2))
+        rows, cols = np.nonzero(self.costmap.keepout_mask())
+        if rows.size == 0:
+            return np.zeros((0, 2))
+        centres = geometry.centers_of(rows, cols)
+        centres = centres[np.hypot(centres[:, 0] - pose[0], centres[:, 1] - pose[1]) <= NEAR_KEEPOUT_RANGE]
+        return transform_points(centres, *inverse_pose(*pose))
+
+    # ----------------------------------------------------------------- outputs
+
+    def _publish_command(self, v: float, w: float) -> None:
+        moving = v != 0.0 or w != 0.0
+        if moving or self._was_moving:
+            cmd = Twist()
+            cmd.linear.x, cmd.angular.z = v, w
+            self.cmd_pub.publish(cmd)
+        self._was_moving = moving
+
+    def _feedback(self, pose: Pose2, now: rospy.Time) -> None:
+        feedback = MoveBaseFeedback()
+        feedback.base_position.header.stamp = now
+        feedback.base_position.header.frame_id = self.p["global_frame"]
+        feedback.base_position.pose.position.x, feedback.base_position.pose.position.y = pose[0], pose[1]
+        feedback.base_position.pose.orientation = quaternion_of(pose[2])
+        self.server.publish_feedback(feedback)
+
+    def _publish_plan(self, now: rospy.Time) -> None:
+        goal = self.core.goal
+        if goal is None or goal.plan is None:
+            return
+        msg = Path()
+        msg.header.stamp = now
+        msg.header.frame_id = self.p["global_frame"]
+        for x, y in goal.plan:
+            pose = PoseStamped()
+            pose.header = msg.header
+            pose.pose.position.x, pose.pose.position.y = float(x), float(y)
+            pose.pose.orientation.w = 1.0
+            msg.poses.append(pose)
+        self.plan_pub.publish(msg)
+
+    def _maybe_publish_costmap(self, now: rospy.Time) -> None:
+        rate = self.p["costmap_publish_frequency"]
+        geometry = self.costmap.geometry
+        if rate <= 0 or geometry is None or (now - self._last_costmap_pub).to_sec() < 1.0 / rate:
+            return
+        if self.costmap_pub.get_num_connections() == 0:
+            return
+        self._last_costmap_pub = now
+        msg = OccupancyGrid()
+        msg.header.stamp = now
+        msg.header.frame_id = self.p["global_frame"]
+        msg.info.resolution = geometry.resolution
+        msg.info.width, msg.info.height = geometry.width, geometry.height
+        msg.info.origin.position.x, msg.info.origin.position.y = geometry.origin_x, geometry.origin_y
+        msg.info.origin.orientation.w = 1.0
+        msg.data = self.costmap.as_occupancy().ravel().tolist()
+        self.costmap_pub.publish(msg)
+
+
+def main() -> None:
+    rospy.init_node("navigator")
+    try:
+        values = read_params(NAV_PARAMS, rospy.get_param, source=rospy.get_name())
+    except ParamError as err:
+        rospy.logfatal(f"navigator: {err}")
+        sys.exit(1)
+    NavigatorNode(values)
+    rospy.loginfo(f"navigator: serving move_base; planning on {values['map_topic']}, keepout from "
+                  f"{values['keepout_topic']}, frames {values['global_frame']} -> {values['robot_base_frame']}")
+    rospy.spin()
