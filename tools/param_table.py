@@ -15,16 +15,17 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from minitask5.params import markdown_table  # noqa: E402
+from minitask5.navigation.fake_server import FAKE_PARAMS  # noqa: E402
 from minitask5.navigation.settings import NAV_PARAMS  # noqa: E402
 from minitask5.sim.settings import SIM_PARAMS  # noqa: E402
 
-NODES = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS}
-BLOCK = re.compile(r"(<!-- params:(\w+) [^>]*-->\n)(.*?)(\n<!-- /params:\2 -->)", re.S)
+NODES = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS, "fake_move_base": FAKE_PARAMS}
+BLOCK = re.compile(r"(<!-- params:(\w+) [^>]*-->\n)(.*?)\n?(<!-- /params:\2 -->)", re.S)
 
 
 def readme_with_tables(text: str) -> str:
     """README text with every marked parameter table regenerated."""
-    return BLOCK.sub(lambda m: m.group(1) + markdown_table(NODES[m.group(2)]) + m.group(4), text)
+    return BLOCK.sub(lambda m: m.group(1) + markdown_table(NODES[m.group(2)]) + "\n" + m.group(4), text)
 
 
 def yaml_defaults(node: str) -> str:

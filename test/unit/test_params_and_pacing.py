@@ -11,18 +11,26 @@ from minitask5.sim.settings import SIM_PARAMS, sim_config
 REPO = Path(__file__).resolve().parents[2]
 
 
-def test_config_sim_yaml_holds_every_default():
-    assert check_yaml_defaults(SIM_PARAMS, REPO / "config" / "sim.yaml") == []
-
-
-def test_readme_tables_are_the_generated_ones():
+def param_tables():
     sys.path.insert(0, str(REPO / "tools"))
     import param_table
 
+    return param_table
+
+
+@pytest.mark.parametrize("node", ["sim", "navigator", "fake_move_base"])
+def test_config_yaml_holds_every_default(node):
+    specs = param_tables().NODES[node]
+    assert check_yaml_defaults(specs, REPO / "config" / f"{node}.yaml") == []
+
+
+def test_readme_tables_are_the_generated_ones():
+    tables = param_tables()
     readme = (REPO / "README.md").read_text()
-    assert "<!-- params:sim " in readme
-    assert param_table.readme_with_tables(readme) == readme, "run tools/param_table.py readme"
-    assert all(f"`~{s.name}`" in readme for s in SIM_PARAMS)
+    for node, specs in tables.NODES.items():
+        assert f"<!-- params:{node} " in readme, f"README has no parameter table for {node}"
+        assert all(f"`~{s.name}`" in readme for s in specs)
+    assert tables.readme_with_tables(readme) == readme, "run tools/param_table.py readme"
 
 
 def test_validation_names_the_parameter():
@@ -83,3 +91,15 @@ def test_expected_nodes_hold_sim_time_from_the_start_until_startup_timeout():
     assert pacer.blocking(0.26, wall_now=31.0) == []  # never came: the simulation goes on
     pacer.beat("/explorer/heartbeat", 0.2, wall_time=31.0)
     assert pacer.blocking(0.5, wall_now=32.0) == ["/explorer/heartbeat"]
+
+
+def test_fake_move_base_schedule_cycles_through_its_script():
+    from minitask5.navigation.fake_server import FakeSchedule
+
+    schedule = FakeSchedule.from_params(["succeeded", "aborted", "hang"], delay=2.0)
+    assert [schedule.outcome(i) for i in range(4)] == ["succeeded", "aborted", "hang", "succeeded"]
+    assert schedule.result_due(0, received=10.0, now=11.0) is None
+    assert schedule.result_due(0, received=10.0, now=12.0) == "succeeded"
+    assert schedule.result_due(2, received=10.0, now=1000.0) is None
+    with pytest.raises(ValueError, match="~script: unknown outcome 'crash'"):
+        FakeSchedule.from_params(["crash"], 1.0)
