@@ -13,7 +13,9 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
 ROOM_GOALS = [(-1.5, 0.5), (-1.4, -2.5), (2.0, -2.0), (5.3, -2.5), (5.3, 3.0), (1.2, 2.2)]
@@ -84,6 +86,21 @@ class NavigatorInSim(unittest.TestCase):
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10.0)))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
         self.assertEqual(sim_stats()["collisions"], 0)
+
+    def test_4_move_base_simple_goal_drives_there(self):
+        pub = rospy.Publisher("move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
+        target = PoseStamped()
+        target.header.frame_id = "map"
+        target.pose.position.x, target.pose.position.y = -1.5, 2.5
+        target.pose.orientation.w = 1.0
+        pub.publish(target)
+        deadline = rospy.Time.now() + rospy.Duration(90.0)
+        distance = math.inf
+        while rospy.Time.now() < deadline and distance > 0.25:
+            truth = rospy.wait_for_message("sim/ground_truth", Odometry, timeout=10.0)
+            distance = math.hypot(truth.pose.pose.position.x + 1.5, truth.pose.pose.position.y - 2.5)
+            rospy.sleep(0.5)
+        self.assertLessEqual(distance, 0.25)
 
 
 if __name__ == "__main__":

@@ -36,13 +36,29 @@ def bench_sim(world_name: str, seconds: float) -> None:
           f"same ranges: {'yes' if laser['agree'] else 'NO'}")
 
 
+def bench_nav() -> None:
+    from minitask5.bench.nav_bench import cases, plan_timing
+
+    print(f"# planner benchmark: 0.05 m cells, 8-connected Dijkstra (scipy); {_pin_to_one_core()}")
+    print("| case | cells | path | first plan (builds the graph) | plan, median of 5 | "
+          "baseline: pure-Python A* | speed-up | cost vs baseline |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, costmap, start, goal in cases():
+        r = plan_timing(costmap, start, goal)
+        print(f"| {name} | {r['cells']} | {r['length_m']:.1f} m | {r['first_ms']:.0f} ms | {r['median_ms']:.0f} ms "
+              f"| {r['baseline_ms']:.0f} ms | {r['baseline_ms'] / r['median_ms']:.0f}x | {r['cost_ratio']:.3f} |")
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="benchmark", description="Print benchmark figures.")
     sub = parser.add_subparsers(dest="what", required=True)
     sim = sub.add_parser("sim", help="simulator real-time factor at 640x480 and 320x240")
     sim.add_argument("--world", default="comp4034_training")
     sim.add_argument("--seconds", type=float, default=20.0, help="sim seconds per case (default 20)")
+    sub.add_parser("nav", help="planning time for long paths against a pure-Python A* baseline")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
+    elif args.what == "nav":
+        bench_nav()
     return 0

@@ -59,6 +59,7 @@ class NavigatorNode:
         self._keepout: Optional[OccupancyGrid] = None
         self._scan: Optional[LaserScan] = None
         self._pending_goal: Optional[PoseStamped] = None
+        self._pending_simple: Optional[PoseStamped] = None
         self._preempt = False
         self._active = False
         self._was_moving = False
@@ -97,10 +98,8 @@ class NavigatorNode:
             self._preempt = True
 
     def _on_simple_goal(self, msg: PoseStamped) -> None:
-        client = getattr(self, "_self_client", None)
-        if client is None:
-            client = self._self_client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
-        client.send_goal(MoveBaseGoal(target_pose=msg))
+        with self._lock:
+            self._pending_simple = msg
 
     # ----------------------------------------------------------------- the control cycle
 
@@ -111,12 +110,17 @@ class NavigatorNode:
             keepout_msg, self._keepout = self._keepout, None
             scan = self._scan
             pending, self._pending_goal = self._pending_goal, None
+            simple, self._pending_simple = self._pending_simple, None
             preempt, self._preempt = self._preempt, False
         if map_msg is not None:
             self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
         if keepout_msg is not None:
             self.costmap.set_keepout(grid_data(keepout_msg), geometry_of(keepout_msg))
         pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        if simple is not None:
+            if self.server.is_active():
+                self.server.set_preempted(MoveBaseResult(), "replaced by a goal on move_base_simple/goal")
+            self._start_goal(simple, now)
         if pending is not None:
             self._start_goal(pending, now)
         if preempt and self._active:
