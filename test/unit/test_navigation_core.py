@@ -6,7 +6,7 @@ import pytest
 
 from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.gridgraph import cost_wave, path_to
-from minitask5.maps import rasterize_world
+from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.controller import follow
 from minitask5.navigation.costmap import INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
@@ -113,20 +113,18 @@ def test_planner_goes_around_a_wall_on_the_shortest_side():
 
 
 def test_planner_honours_inflation_and_keepout():
-    _, grid, geometry = room(tiles=[(0.0, 0.0)])
+    world, grid, geometry = room(tiles=[(0.0, 0.0)])
     costmap = costmap_of(grid, geometry)
-    keepout = (rasterize_world(parse_world({"name": "k", "robot": {"pose": [-1.5, 0, 0]},
-                                            "walls": [{"center": [0, 0], "size": [0.5, 0.5]}]}),
-                               RES).data == 100).astype(np.int8) * 100
-    k_grid = rasterize_world(parse_world({"name": "k", "robot": {"pose": [-1.5, 0, 0]},
-                                          "walls": [{"center": [0, 0], "size": [0.5, 0.5]}]}), RES)
-    costmap.set_keepout(keepout, GridGeometry(RES, k_grid.origin[0], k_grid.origin[1], k_grid.width, k_grid.height))
+    tiles = rasterize_tiles(world, RES)
+    costmap.set_keepout(tiles.data, GridGeometry(RES, tiles.origin[0], tiles.origin[1], tiles.width, tiles.height))
     plan = plan_path(costmap.costs(), geometry, (-1.5, 0.0), (1.5, 0.0))
     assert plan.path is not None
     clearance = np.min(np.maximum(np.abs(plan.path[:, 0]), np.abs(plan.path[:, 1])))
     assert clearance >= 0.25 + 0.27 - RES  # the centre stays a swept radius off the tile's edge
     walls = np.min(2.0 - 0.05 - np.abs(plan.path[1:-1]))
     assert walls >= 0.18
+    plain = plan_path(costmap_of(grid, geometry).costs(), geometry, (-1.5, 0.0), (1.5, 0.0))
+    assert np.max(np.abs(plain.path[:, 1])) < 0.05  # without the tile: straight through
 
 
 def test_planner_reports_no_path_to_an_enclosed_goal_and_inside_a_wall():
