@@ -1,0 +1,123 @@
+"""Colour blobs: HSV thresholds per class, morphological clean-up, connected components.
+
+OpenCV's HSV scale: hue 0..180 (red wraps around 0), saturation and value 0..255. A class
+may have several hue bands (red: both ends of the circle). Every blob carries its area,
+centroid, bounding box and bottom edge in pixels. Blobs smaller than ``min_area_fraction``
+of the image, or too flat or too hollow to be a standing object (floor markings), are
+dropped; several objects in view are several blobs.
+
+Known false-positive sources the defaults reject: brick and wood walls (orange-red hue and
+lower saturation), yellow objects, red markings on the floor (flat, hollow, or wide and cut
+by the bottom edge) and speckle noise. The blue postbox is blue: telling it from a tile is the tile projector's job.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Sequence, Tuple
+
+import cv2
+import numpy as np
+
+HueBand = Tuple[int, int]
+
+
+@dataclass(frozen=True)
+class ColorClass:
+    """Thresholds of one colour class: hue bands (0..180), minimum saturation and value (0..255)."""
+
+    hue_bands: Tuple[HueBand, ...]
+    min_saturation: int
+    min_value: int
+
+
+DEFAULT_CLASSES: Dict[str, ColorClass] = {
+    "red": ColorClass(((0, 5), (172, 180)), min_saturation=180, min_value=40),
+    "green": ColorClass(((45, 80),), min_saturation=120, min_value=40),
+    "blue": ColorClass(((105, 130),), min_saturation=150, min_value=40),
+}
+
+
+@dataclass(frozen=True)
+class BlobConfig:
+    """Clean-up and acceptance of blobs; areas as fractions of the image, shapes as ratios."""
+
+    classes: Dict[str, ColorClass] = field(default_factory=lambda: dict(DEFAULT_CLASSES))
+    min_area_fraction: float = 0.0008  # of the image: about 250 px at 640x480
+    kernel_fraction: float = 0.006  # morphology kernel side as a fraction of the image width (odd, >= 3 px)
+    min_fill: float = 0.5  # area / bounding-box area: hollow strokes (floor markings) fall below
+    min_aspect: float = 0.3  # height / width: flat shapes (floor markings) fall below
+    standing_classes: Tuple[str, ...] = ("red", "green")  # classes held to the fill and aspect rules
+
+
+@dataclass(frozen=True)
+class Blob:
+    """One connected region of a class: pixel area, centroid (u, v), box (x, y, w, h), bottom row."""
+
+    cls: str
+    area: int
+    centroid: Tuple[float, float]
+    bbox: Tuple[int, int, int, int]
+
+    @property
+    def bottom(self) -> int:
+        """Image row (px) of the blob's lowest pixel: where a standing object meets the floor."""
+        return self.bbox[1] + self.bbox[3] - 1
+
+    @property
+    def left(self) -> int:
+        return self.bbox[0]
+
+    @property
+    def right(self) -> int:
+        return self.bbox[0] + self.bbox[2] - 1
+
+
+def class_mask(hsv: np.ndarray, color: ColorClass) -> np.ndarray:
+    """uint8 mask (255 = in class) of an HSV image."""
+    mask = np.zeros(hsv.shape[:2], dtype=np.uint8)
+    for low, high in color.hue_bands:
+        band = cv2.inRange(hsv, (low, color.min_saturation, color.min_value), (high, 255, 255))
+        mask = cv2.bitwise_or(mask, band)
+    return mask
+
+
+def _kernel(width: int, config: BlobConfig) -> np.ndarray:
+    side = max(3, int(round(width * config.kernel_fraction)) | 1)
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (side, side))
+
+
+def _could_stand(x: int, y: int, w: int, h: int, area: int, image_height: int, config: BlobConfig) -> bool:
+    """Whether a blob's shape fits a standing object rather than a marking on the floor."""
+    if area / float(w * h) < config.min_fill or h / float(w) < config.min_aspect:
+        return False
+    cut_by_bottom = y + h >= image_height
+    return not (cut_by_bottom and h < w)  # a floor marking running out of the view at the bottom
+
+
+def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
+                 classes: Sequence[str] = ()) -> List[Blob]:
+    """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first."""
+    if image.ndim != 3 or image.shape[2] != 3:
+        raise ValueError(f"expected an image of shape (H, W, 3), got {image.shape}")
+    code = cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV
+    hsv = cv2.cvtColor(image, code)
+    height, width = image.shape[:2]
+    min_area = config.min_area_fraction * height * width
+    kernel = _kernel(width, config)
+    blobs: List[Blob] = []
+    for name, color in config.classes.items():
+        if classes and name not in classes:
+            continue
+        mask = class_mask(hsv, color)
+        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
+        mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
+        count, _, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        for i in range(1, count):
+            x, y, w, h, area = (int(v) for v in stats[i])
+            if area < min_area:
+                continue
+            if name in config.standing_classes and not _could_stand(x, y, w, h, area, height, config):
+                continue
+            blobs.append(Blob(name, area, (float(centroids[i][0]), float(centroids[i][1])), (x, y, w, h)))
+    blobs.sort(key=lambda b: -b.area)
+    return blobs
