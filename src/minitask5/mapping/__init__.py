@@ -1,0 +1,1 @@
+"""Mapping core (no rospy): the log-odds occupancy grid, frontiers, and the camera-coverage layer."""

@@ -1,0 +1,73 @@
+"""Camera coverage: which cells the camera has actually seen (in its view, in range, not occluded).
+
+Rays fan out across the horizontal field of view from the camera's position; along each
+ray, cells are seen up to ``max_range`` or until the first occupied cell of the grid (that
+cell is seen too: its face was in view). Unknown cells do not block the view but are not
+marked either: the camera cannot vouch for what the grid has not mapped. Searched space
+means seen by the camera, not only mapped by the laser.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from minitask5.gridgeom import GridGeometry
+
+
+@dataclass(frozen=True)
+class CoverageConfig:
+    max_range: float = 2.5  # m within which the camera is trusted to spot an object
+    hfov: float = 1.085  # rad
+    rays: int = 64
+
+
+def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,
+               config: CoverageConfig = CoverageConfig()) -> np.ndarray:
+    """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks."""
+    x, y, yaw = camera
+    angles = yaw + np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
+    step = geometry.resolution * 0.5
+    t = np.arange(step, config.max_range + 1e-9, step)
+    px = x + np.cos(angles)[:, None] * t[None, :]
+    py = y + np.sin(angles)[:, None] * t[None, :]
+    cols = np.floor((px - geometry.origin_x) / geometry.resolution).astype(np.int64)
+    rows = np.floor((py - geometry.origin_y) / geometry.resolution).astype(np.int64)
+    inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
+    r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
+    blocked = occupied[r, c] & inside
+    # everything after the first occupied sample of a ray is hidden
+    hidden = np.cumsum(blocked, axis=1) - blocked > 0
+    visible = inside & ~hidden & known[r, c]
+    return np.unique(r[visible] * geometry.width + c[visible])
+
+
+class CoverageLayer:
+    """A boolean layer of seen cells on a grid that may grow (re-laid by :meth:`regrid`)."""
+
+    def __init__(self, geometry: GridGeometry, config: CoverageConfig = CoverageConfig()):
+        self.geometry = geometry
+        self.config = config
+        self.seen = np.zeros(geometry.shape, dtype=bool)
+
+    def regrid(self, geometry: GridGeometry) -> None:
+        """Move onto a grown grid of the same resolution."""
+        if geometry.same_as(self.geometry):
+            return
+        grown = np.zeros(geometry.shape, dtype=bool)
+        col0 = int(round((self.geometry.origin_x - geometry.origin_x) / geometry.resolution))
+        row0 = int(round((self.geometry.origin_y - geometry.origin_y) / geometry.resolution))
+        grown[row0:row0 + self.geometry.height, col0:col0 + self.geometry.width] = self.seen
+        self.seen, self.geometry = grown, geometry
+
+    def update(self, occupied: np.ndarray, known: np.ndarray, camera: tuple) -> int:
+        """Mark what the camera at ``camera`` (x, y, yaw) sees; returns how many cells were new."""
+        index = seen_cells(occupied, known, self.geometry, camera, self.config)
+        new = int(np.count_nonzero(~self.seen.flat[index]))
+        self.seen.flat[index] = True
+        return new
+
+    def fraction_of(self, region: np.ndarray) -> float:
+        """Share (0..1) of the cells of ``region`` (bool mask) that have been seen."""
+        total = int(np.count_nonzero(region))
+        return float(np.count_nonzero(self.seen & region)) / total if total else 1.0

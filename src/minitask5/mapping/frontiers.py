@@ -1,0 +1,132 @@
+"""Frontiers: free cells next to unknown space, grouped into clusters, filtered and scored.
+
+A frontier cell is free and has an unknown 4-neighbour. 8-connected frontier cells form a
+cluster with a size (m, cells x resolution), a centroid (m), and a goal cell: the cluster's
+cell that is cheapest to reach from the robot (from a path-cost wave), or the one nearest
+the centroid when no wave is given. Clusters smaller than ``min_size`` are dropped, and so
+is any whose goal lies within ``tolerance`` of a blacklisted point.
+
+Scoring (lower is better):
+- ``nearest``: straight-line distance from the robot to the centroid (the original design).
+- ``explore_lite``: potential_scale x straight-line distance - gain_scale x size (explore_lite's
+  formula, which also uses the frontier's nearest point to the robot).
+- ``path_gain`` (default): path cost to the goal cell on the grid - gain_weight x the unknown
+  area (m^2) within ``gain_radius`` of the goal, that a visit there could reveal.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
+
+import cv2
+import numpy as np
+
+from minitask5.gridgeom import GridGeometry
+
+Point = Tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Frontier:
+    """A cluster of frontier cells: size (m), centroid and goal (m, map), goal cell, score."""
+
+    size: float
+    centroid: Point
+    goal: Point
+    goal_cell: Tuple[int, int]
+    cells: int
+    path_cost: float = np.inf
+    gain: float = 0.0
+    score: float = np.inf
+
+
+@dataclass(frozen=True)
+class FrontierConfig:
+    min_size: float = 0.3  # m
+    blacklist_tolerance: float = 0.4  # m
+    scoring: str = "path_gain"
+    potential_scale: float = 3.0  # explore_lite
+    gain_scale: float = 1.0  # explore_lite
+    gain_weight: float = 0.5  # path_gain: metres of path a square metre of unknown is worth
+    gain_radius: float = 1.5  # m
+
+
+SCORINGS = ("nearest", "explore_lite", "path_gain")
+
+
+def frontier_mask(free: np.ndarray, unknown: np.ndarray) -> np.ndarray:
+    """Free cells with at least one unknown 4-neighbour."""
+    near_unknown = np.zeros_like(unknown)
+    near_unknown[1:, :] |= unknown[:-1, :]
+    near_unknown[:-1, :] |= unknown[1:, :]
+    near_unknown[:, 1:] |= unknown[:, :-1]
+    near_unknown[:, :-1] |= unknown[:, 1:]
+    return free & near_unknown
+
+
+def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, robot: Point,
+                   config: FrontierConfig = FrontierConfig(), path_costs: Optional[np.ndarray] = None,
+                   blacklist: Sequence[Point] = ()) -> List[Frontier]:
+    """Scored frontier clusters, best first. ``path_costs`` (H, W): cost from the robot (inf = unreachable)."""
+    if config.scoring not in SCORINGS:
+        raise ValueError(f"frontier scoring must be one of {', '.join(SCORINGS)}, got {config.scoring!r}")
+    mask = frontier_mask(free, unknown).astype(np.uint8)
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if count <= 1:
+        return []
+    min_cells = config.min_size / geometry.resolution
+    res = geometry.resolution
+    rows, cols = np.nonzero(mask)
+    cluster_of = labels[rows, cols]
+    order = np.argsort(cluster_of, kind="stable")
+    rows, cols, cluster_of = rows[order], cols[order], cluster_of[order]
+    bounds = np.searchsorted(cluster_of, np.arange(1, count + 1))
+    gain_map = _unknown_area_map(unknown, geometry, config.gain_radius) if config.scoring == "path_gain" else None
+    frontiers = []
+    for label in range(1, count):
+        cells = stats[label, cv2.CC_STAT_AREA]
+        if cells < min_cells:
+            continue
+        r, c = rows[bounds[label - 1]:bounds[label]], cols[bounds[label - 1]:bounds[label]]
+        centroid = (geometry.origin_x + (centroids[label][0] + 0.5) * res,
+                    geometry.origin_y + (centroids[label][1] + 0.5) * res)
+        if path_costs is not None:
+            reach = path_costs[r, c]
+            pick = int(np.argmin(reach))
+            path_cost = float(reach[pick])
+            if not np.isfinite(path_cost):
+                continue
+        else:
+            pick = int(np.argmin((c - centroids[label][0]) ** 2 + (r - centroids[label][1]) ** 2))
+            path_cost = np.inf
+        goal = geometry.center_of(int(r[pick]), int(c[pick]))
+        if any(np.hypot(goal[0] - bx, goal[1] - by) <= config.blacklist_tolerance for bx, by in blacklist):
+            continue
+        size = cells * res
+        gain = float(gain_map[r[pick], c[pick]]) if gain_map is not None else 0.0
+        frontier = Frontier(size, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
+        frontiers.append(_scored(frontier, r, c, geometry, robot, config))
+    frontiers.sort(key=lambda f: f.score)
+    return frontiers
+
+
+def _scored(f: Frontier, rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, robot: Point,
+            config: FrontierConfig) -> Frontier:
+    if config.scoring == "nearest":
+        score = float(np.hypot(f.centroid[0] - robot[0], f.centroid[1] - robot[1]))
+    elif config.scoring == "explore_lite":
+        points = geometry.centers_of(rows, cols)
+        distance = float(np.min(np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1])))
+        score = config.potential_scale * distance - config.gain_scale * f.size
+    else:
+        cost = f.path_cost if np.isfinite(f.path_cost) else float(np.hypot(f.goal[0] - robot[0], f.goal[1] - robot[1]))
+        score = cost - config.gain_weight * f.gain
+    return Frontier(f.size, f.centroid, f.goal, f.goal_cell, f.cells, f.path_cost, f.gain, score)
+
+
+def _unknown_area_map(unknown: np.ndarray, geometry: GridGeometry, radius: float) -> np.ndarray:
+    """Unknown area (m^2) within a square of half-side ``radius`` around every cell (box filter)."""
+    side = 2 * int(round(radius / geometry.resolution)) + 1
+    counts = cv2.boxFilter(unknown.astype(np.float32), -1, (side, side), normalize=False,
+                           borderType=cv2.BORDER_CONSTANT)
+    return counts * geometry.resolution ** 2

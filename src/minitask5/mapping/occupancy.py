@@ -1,0 +1,175 @@
+"""A log-odds occupancy grid updated from every beam of every scan, with vectorised ray tracing.
+
+Each scan lowers the log-odds of every cell a beam crosses (free) and raises it at the cell
+each beam ends in (occupied); a beam with no return clears up to ``max_free_range``. Each
+cell changes at most once per scan, and a hit beats a crossing. The grid grows (by whole
+``grow_step`` metres) to hold whatever a scan reaches, unless its extent is fixed. Exports
+nav_msgs/OccupancyGrid values: -1 never observed, else the occupancy probability 0..100.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import numpy as np
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.maps import GridMap
+from minitask5.scan import ScanPoints
+
+Extent = Tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    """Cell size (m), extent (m), and the log-odds model."""
+
+    resolution: float = 0.05
+    initial_extent: Extent = (-5.0, -5.0, 5.0, 5.0)  # xmin, ymin, xmax, ymax in map
+    fixed_extent: bool = False  # True: never grow; beams leaving the grid are cut at its edge
+    grow_step: float = 2.0  # m added on a side that must grow
+    log_odds_hit: float = 0.85
+    log_odds_miss: float = -0.4
+    log_odds_min: float = -4.0
+    log_odds_max: float = 4.0
+    max_free_range: float = 3.5  # m cleared along a beam with no return
+    occupied_probability: float = 0.65
+    free_probability: float = 0.35
+
+
+def _geometry_for(extent: Extent, resolution: float) -> GridGeometry:
+    xmin, ymin, xmax, ymax = extent
+    width = int(math.ceil((xmax - xmin) / resolution - 1e-9))
+    height = int(math.ceil((ymax - ymin) / resolution - 1e-9))
+    return GridGeometry(resolution, xmin, ymin, width, height)
+
+
+class OccupancyGrid:
+    """Log-odds occupancy on a growing grid in ``map``."""
+
+    def __init__(self, config: GridConfig = GridConfig()):
+        self.config = config
+        self.geometry = _geometry_for(config.initial_extent, config.resolution)
+        self.log_odds = np.zeros(self.geometry.shape, dtype=np.float32)
+        self.observed = np.zeros(self.geometry.shape, dtype=bool)
+        self._stamp = np.zeros(self.geometry.shape, dtype=np.int32)
+        self._scans = 0
+        self.version = 0  # bumps on every change, for consumers that cache
+
+    # ----------------------------------------------------------------- growth
+
+    def ensure_contains(self, points: np.ndarray) -> bool:
+        """Grow the grid (unless fixed) so that ``points`` (N, 2) m lie inside; True if it grew."""
+        if self.config.fixed_extent or points.size == 0:
+            return False
+        g = self.geometry
+        xmin, ymin = g.origin_x, g.origin_y
+        xmax, ymax = xmin + g.width * g.resolution, ymin + g.height * g.resolution
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        step = self.config.grow_step
+        new = (xmin - step * math.ceil(max(0.0, xmin - lo[0]) / step),
+               ymin - step * math.ceil(max(0.0, ymin - lo[1]) / step),
+               xmax + step * math.ceil(max(0.0, hi[0] - xmax + 1e-9) / step),
+               ymax + step * math.ceil(max(0.0, hi[1] - ymax + 1e-9) / step))
+        if new == (xmin, ymin, xmax, ymax):
+            return False
+        geometry = GridGeometry(g.resolution, new[0], new[1], int(round((new[2] - new[0]) / g.resolution)),
+                                int(round((new[3] - new[1]) / g.resolution)))
+        col0 = int(round((xmin - new[0]) / g.resolution))
+        row0 = int(round((ymin - new[1]) / g.resolution))
+        for name, dtype in (("log_odds", np.float32), ("observed", bool), ("_stamp", np.int32)):
+            grown = np.zeros(geometry.shape, dtype=dtype)
+            grown[row0:row0 + g.height, col0:col0 + g.width] = getattr(self, name)
+            setattr(self, name, grown)
+        self.geometry = geometry
+        return True
+
+    # ----------------------------------------------------------------- updates
+
+    def update(self, laser_pose: Tuple[float, float, float], scan: ScanPoints, max_free_range: Optional[float] = None
+               ) -> None:
+        """Integrate one classified scan taken from ``laser_pose`` (x, y, yaw in map)."""
+        x, y, yaw = laser_pose
+        origin = np.array([x, y])
+        c, s = math.cos(yaw), math.sin(yaw)
+        hits = origin + scan.hits @ np.array([[c, s], [-s, c]])
+        reach = self.config.max_free_range if max_free_range is None else max_free_range
+        angles = scan.no_return_angles + yaw
+        open_ends = origin + reach * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        ends = np.concatenate([hits, open_ends])
+        self.ensure_contains(np.concatenate([ends, origin[None, :]]))
+        self._scans += 1
+        hit_index = self._flat_cells(hits)
+        self._stamp.flat[hit_index] = self._scans
+        free_index = self._crossed_cells(origin, ends)
+        free_index = free_index[self._stamp.flat[free_index] != self._scans]
+        cfg = self.config
+        self.log_odds.flat[free_index] += cfg.log_odds_miss  # duplicates add once: one update per cell
+        self.log_odds.flat[hit_index] += cfg.log_odds_hit
+        touched = np.concatenate([free_index, hit_index])
+        self.log_odds.flat[touched] = np.clip(self.log_odds.flat[touched], cfg.log_odds_min, cfg.log_odds_max)
+        self.observed.flat[touched] = True
+        self.version += 1
+
+    def _flat_cells(self, points: np.ndarray) -> np.ndarray:
+        rows, cols = self.geometry.cells_of(points)
+        keep = self.geometry.inside(rows, cols)
+        return rows[keep] * self.geometry.width + cols[keep]
+
+    def _crossed_cells(self, origin: np.ndarray, ends: np.ndarray) -> np.ndarray:
+        """Flat indices of cells crossed by the beams (duplicates kept), sampled every half cell."""
+        if ends.shape[0] == 0:
+            return np.zeros(0, dtype=np.int64)
+        g = self.geometry
+        delta = ends - origin
+        lengths = np.hypot(delta[:, 0], delta[:, 1])
+        step = g.resolution * 0.5
+        samples = int(lengths.max() / step) + 1
+        t = np.arange(samples, dtype=np.float32) * np.float32(step)
+        fraction = t[None, :] / np.maximum(lengths, 1e-9)[:, None].astype(np.float32)
+        inside = fraction < 1.0
+        ox = (origin[0] - g.origin_x) / g.resolution
+        oy = (origin[1] - g.origin_y) / g.resolution
+        cols = (ox + fraction * np.float32(delta[:, 0:1] / g.resolution))[inside].astype(np.int64)
+        rows = (oy + fraction * np.float32(delta[:, 1:2] / g.resolution))[inside].astype(np.int64)
+        keep = (rows >= 0) & (rows < g.height) & (cols >= 0) & (cols < g.width)
+        return rows[keep] * g.width + cols[keep]
+
+    def seed(self, prebuilt: GridMap) -> None:
+        """Start from a prebuilt map (nav_msgs values): occupied and free cells are taken as certain."""
+        rows, cols = np.nonzero(prebuilt.data >= 0)
+        centres = np.stack([prebuilt.origin[0] + (cols + 0.5) * prebuilt.resolution,
+                            prebuilt.origin[1] + (rows + 0.5) * prebuilt.resolution], axis=1)
+        self.ensure_contains(centres)
+        index = self._flat_cells(centres)
+        keep = self.geometry.inside(*self.geometry.cells_of(centres))
+        values = prebuilt.data[rows, cols][keep]
+        cfg = self.config
+        self.log_odds.flat[index] = np.where(values >= 50, cfg.log_odds_max, cfg.log_odds_min)
+        self.observed.flat[index] = True
+        self.version += 1
+
+    # ----------------------------------------------------------------- views
+
+    def probabilities(self) -> np.ndarray:
+        return 1.0 / (1.0 + np.exp(-self.log_odds))
+
+    def to_int8(self) -> np.ndarray:
+        """nav_msgs/OccupancyGrid data: -1 never observed, else round(100 x occupancy probability)."""
+        data = np.round(100.0 * self.probabilities()).astype(np.int8)
+        data[~self.observed] = -1
+        return data
+
+    def occupied(self) -> np.ndarray:
+        return self.observed & (self.log_odds > _logit(self.config.occupied_probability))
+
+    def free(self) -> np.ndarray:
+        return self.observed & (self.log_odds < _logit(self.config.free_probability))
+
+    def unknown(self) -> np.ndarray:
+        return ~self.observed
+
+
+def _logit(p: float) -> float:
+    return math.log(p / (1.0 - p))

@@ -1,0 +1,74 @@
+"""The object memory: repeated sightings associated by class and distance, refined, numbered.
+
+A sighting within ``association_radius`` of a remembered object of the same class refines
+its position (a running mean, nearer sightings weighing more); otherwise it starts a new
+candidate. A candidate becomes a found object after ``min_sightings``, numbered per class in
+the order found (green 1, green 2, red 1 ...). Positions in map (m), times in s.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional
+
+from minitask5.perception.localise import Sighting
+
+
+@dataclass
+class TrackedObject:
+    cls: str
+    x: float
+    y: float
+    sightings: int
+    weight: float
+    first_seen: float
+    number: Optional[int] = None  # set once confirmed
+    found_at: Optional[float] = None
+
+    @property
+    def label(self) -> str:
+        return f"{self.cls} object {self.number}" if self.number is not None else f"{self.cls} candidate"
+
+
+@dataclass(frozen=True)
+class MemoryConfig:
+    association_radius: float = 0.6  # m
+    min_sightings: int = 3
+
+
+@dataclass
+class ObjectMemory:
+    config: MemoryConfig = field(default_factory=MemoryConfig)
+    objects: List[TrackedObject] = field(default_factory=list)
+    on_found: Callable[[TrackedObject], None] = lambda obj: None
+
+    def add(self, sighting: Sighting, now: float) -> TrackedObject:
+        """Associate ``sighting`` with the memory; returns the object it now belongs to."""
+        weight = 1.0 / max(sighting.range, 0.3) ** 2
+        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius)
+        if match is None:
+            match = TrackedObject(sighting.cls, sighting.x, sighting.y, 1, weight, now)
+            self.objects.append(match)
+        else:
+            total = match.weight + weight
+            match.x = (match.x * match.weight + sighting.x * weight) / total
+            match.y = (match.y * match.weight + sighting.y * weight) / total
+            match.weight, match.sightings = total, match.sightings + 1
+        if match.number is None and match.sightings >= self.config.min_sightings:
+            match.number = 1 + sum(1 for o in self.objects if o.cls == match.cls and o.number is not None)
+            match.found_at = now
+            self.on_found(match)
+        return match
+
+    def nearest(self, cls: str, x: float, y: float, radius: float) -> Optional[TrackedObject]:
+        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any."""
+        best, best_d = None, radius
+        for obj in self.objects:
+            d = math.hypot(obj.x - x, obj.y - y)
+            if obj.cls == cls and d <= best_d:
+                best, best_d = obj, d
+        return best
+
+    def found(self) -> List[TrackedObject]:
+        """Confirmed objects in the order found."""
+        return sorted((o for o in self.objects if o.number is not None), key=lambda o: o.found_at or 0.0)

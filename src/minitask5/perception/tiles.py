@@ -1,0 +1,100 @@
+"""Blue floor tiles: blue pixels below the horizon projected onto the floor, into a keepout layer.
+
+A blue pixel is floor only if it lies below the horizon, within ``max_range`` on the floor,
+and nearer than what the laser sees along its bearing (a blue thing that stands up, such as
+the postbox, is hit by the laser at or before the floor point the pixel would project to).
+Every accepted pixel marks the cell under its floor point, so the layer holds the tile's
+extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.perception.camera_model import CameraPose, Intrinsics, floor_points
+
+
+@dataclass(frozen=True)
+class TileConfig:
+    max_range: float = 2.0  # m: farther floor points are too foreshortened to place
+    horizon_margin: int = 3  # px below the horizon before a pixel can be floor
+    laser_margin: float = 0.15  # m: a floor point must be this much nearer than the laser's hit
+    pixel_step: int = 2  # use every n-th pixel in each direction
+    min_hits: int = 2
+
+
+def tile_points(blue_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose, laser_range_at,
+                config: TileConfig = TileConfig()) -> np.ndarray:
+    """Map points (N, 2) of blue floor pixels. ``laser_range_at(bearings) -> ranges`` (m, inf if none)."""
+    step = config.pixel_step
+    rows, cols = np.nonzero(blue_mask[::step, ::step])
+    v = rows * step + 0.5
+    u = cols * step + 0.5
+    below = v > intrinsics.cy + config.horizon_margin
+    u, v = u[below], v[below]
+    if u.size == 0:
+        return np.zeros((0, 2))
+    points = floor_points(intrinsics, pose, u, v)
+    dx, dy = points[:, 0] - pose.x, points[:, 1] - pose.y
+    distance = np.hypot(dx, dy)
+    bearings = np.arctan2(dy, dx) - pose.yaw
+    laser = np.asarray(laser_range_at(np.arctan2(np.sin(bearings), np.cos(bearings))), dtype=float)
+    keep = (distance <= config.max_range) & (distance < laser - config.laser_margin)
+    return points[keep]
+
+
+class KeepoutLayer:
+    """Tile evidence per cell on a grid that may grow; cells with enough marks are keepout."""
+
+    def __init__(self, geometry: GridGeometry, config: TileConfig = TileConfig()):
+        self.geometry = geometry
+        self.config = config
+        self.hits = np.zeros(geometry.shape, dtype=np.uint16)
+        self.version = 0
+
+    def regrid(self, geometry: GridGeometry) -> None:
+        if geometry.same_as(self.geometry):
+            return
+        grown = np.zeros(geometry.shape, dtype=np.uint16)
+        col0 = int(round((self.geometry.origin_x - geometry.origin_x) / geometry.resolution))
+        row0 = int(round((self.geometry.origin_y - geometry.origin_y) / geometry.resolution))
+        grown[row0:row0 + self.geometry.height, col0:col0 + self.geometry.width] = self.hits
+        self.hits, self.geometry = grown, geometry
+        self.version += 1
+
+    def add(self, points: np.ndarray) -> int:
+        """Mark the cells under ``points``; returns how many cells became keepout."""
+        rows, cols = self.geometry.cells_of(points)
+        keep = self.geometry.inside(rows, cols)
+        flat = np.unique(rows[keep] * self.geometry.width + cols[keep])
+        before = int(np.count_nonzero(self.mask()))
+        self.hits.flat[flat] = np.minimum(self.hits.flat[flat].astype(np.int64) + 1, 65535)
+        added = int(np.count_nonzero(self.mask())) - before
+        if added:
+            self.version += 1
+        return added
+
+    def mask(self) -> np.ndarray:
+        return self.hits >= self.config.min_hits
+
+    def to_int8(self) -> np.ndarray:
+        """OccupancyGrid data for a costmap's static layer: 100 on tiles, 0 elsewhere."""
+        return np.where(self.mask(), 100, 0).astype(np.int8)
+
+
+def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int = 360):
+    """A function from bearings (rad, relative to the camera) to the nearest laser hit (m) in that direction."""
+    table = np.full(bins, np.inf)
+    if laser_points_map.size:
+        dx, dy = laser_points_map[:, 0] - pose.x, laser_points_map[:, 1] - pose.y
+        bearing = np.arctan2(dy, dx) - pose.yaw
+        index = ((np.arctan2(np.sin(bearing), np.cos(bearing)) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
+        np.minimum.at(table, index, np.hypot(dx, dy))
+
+    def lookup(bearings: np.ndarray) -> np.ndarray:
+        index = ((np.asarray(bearings) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
+        return table[index]
+
+    return lookup

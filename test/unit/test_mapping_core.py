@@ -1,0 +1,162 @@
+"""Occupancy grid, frontiers and camera coverage."""
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
+from minitask5.mapping.frontiers import FrontierConfig, find_frontiers, frontier_mask
+from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+from minitask5.maps import rasterize_world
+from minitask5.scan import classify_scan
+from minitask5.sim.laser import Laser, LaserConfig
+from minitask5.sim.scene import build_scene
+from minitask5.world import parse_world
+
+SQUARE = parse_world({"name": "square", "robot": {"pose": [0, 0, 0]}, "walls": [
+    {"center": [0, 1.55], "size": [3.2, 0.1]}, {"center": [0, -1.55], "size": [3.2, 0.1]},
+    {"center": [1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2},
+    {"center": [-1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2}]})  # inner faces at +-1.5 m
+
+
+def square_scan(x=0.0, y=0.0, noise=0.0, beams=360):
+    laser = Laser(build_scene(SQUARE), LaserConfig(beams=beams, noise_std=noise))
+    ranges = laser.scan(x, y, 0.0, np.random.default_rng(0))
+    return ranges, laser.config
+
+
+def classify(ranges, cfg):
+    return classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+
+
+def test_scan_in_a_square_room_puts_walls_where_they_are():
+    grid = OccupancyGrid(GridConfig(resolution=0.05, initial_extent=(-2, -2, 2, 2)))
+    ranges, cfg = square_scan()
+    for _ in range(3):
+        grid.update((0.0, 0.0, 0.0), classify(ranges, cfg))
+    occupied = grid.occupied()
+    g = grid.geometry
+    for x, y in ((1.5, 0.0), (-1.5, 0.7), (0.3, 1.5), (-0.9, -1.5)):
+        r, c = g.cell_of(x + 0.01 * np.sign(x) if abs(x) == 1.5 else x, y + 0.01 * np.sign(y) if abs(y) == 1.5 else y)
+        assert occupied[r - 1:r + 2, c - 1:c + 2].any(), (x, y)
+    assert grid.free()[g.cell_of(0.5, 0.5)] and grid.free()[g.cell_of(-1.2, -1.2)]
+    assert not grid.occupied()[g.cell_of(0.0, 0.0)]
+    assert grid.unknown()[g.cell_of(1.8, 1.8)]  # behind the corner walls
+    rows, cols = np.nonzero(occupied)
+    points = g.centers_of(rows, cols)
+    assert np.all(np.abs(np.max(np.abs(points), axis=1) - 1.5) < 0.1)  # every occupied cell is on a wall
+
+
+def test_beam_readings_follow_the_laserscan_spec():
+    grid = OccupancyGrid(GridConfig(initial_extent=(-4, -4, 4, 4), fixed_extent=True, max_free_range=3.0))
+    ranges = np.full(4, np.nan, dtype=float)
+    ranges[0] = 1.0  # hit at (1, 0)
+    ranges[1] = np.inf  # no return: free to 3 m along +y
+    ranges[2] = 0.0  # below range_min: ignored
+    ranges[3] = 7.0  # beyond range_max: ignored
+    scan = classify_scan(ranges, 0.0, math.pi / 2, 0.12, 3.5)
+    assert scan.hits.shape == (1, 2) and scan.no_return_angles.tolist() == [math.pi / 2]
+    for _ in range(3):  # one miss is not yet confidence (p 0.40); three are (p 0.23)
+        grid.update((0.0, 0.0, 0.0), scan)
+    g = grid.geometry
+    assert grid.occupied()[g.cell_of(1.01, 0.0)]
+    assert grid.free()[g.cell_of(0.0, 2.9)] and grid.unknown()[g.cell_of(0.0, 3.2)]
+    assert grid.unknown()[g.cell_of(-1.0, 0.0)] and grid.unknown()[g.cell_of(0.0, -1.0)]
+    data = grid.to_int8()
+    assert data[g.cell_of(1.01, 0.0)] > 65 and 0 <= data[g.cell_of(0.0, 1.0)] < 35
+    assert data[g.cell_of(-1.0, 0.0)] == -1 and data.dtype == np.int8
+
+
+def test_grid_grows_to_hold_what_the_scan_reaches_and_keeps_its_contents():
+    grid = OccupancyGrid(GridConfig(initial_extent=(-1, -1, 1, 1), grow_step=1.0))
+    ranges, cfg = square_scan()
+    grid.update((0.0, 0.0, 0.0), classify(ranges, cfg))
+    first = grid.geometry
+    assert first.origin_x <= -1.6 and first.origin_x + first.width * first.resolution >= 1.6
+    assert first.width == pytest.approx(4.0 / 0.05)  # grown by whole steps
+    grid.update((0.0, 0.0, 0.0), classify(ranges, cfg))
+    assert grid.geometry.same_as(first)
+    assert grid.occupied()[first.cell_of(1.51, 0.0)]
+
+
+def test_seeding_from_a_prebuilt_map():
+    prebuilt = rasterize_world(SQUARE, 0.05)
+    grid = OccupancyGrid(GridConfig(initial_extent=(-1, -1, 1, 1)))
+    grid.seed(prebuilt)
+    g = grid.geometry
+    assert grid.occupied()[g.cell_of(1.52, 0.0)] and grid.free()[g.cell_of(0.0, 0.0)]
+    assert grid.unknown()[g.cell_of(1.9, 1.9)] or not g.inside(*map(np.array, g.cell_of(1.9, 1.9)))
+
+
+def half_explored_room():
+    geometry = GridGeometry(0.1, 0.0, 0.0, 40, 20)  # 4 m x 2 m
+    free = np.zeros((20, 40), bool)
+    unknown = np.ones((20, 40), bool)
+    free[1:19, 1:20] = True  # the west half is mapped
+    unknown[:, 0:20] = False
+    unknown[0, :] = unknown[19, :] = False  # walls north and south are known
+    return geometry, free, unknown
+
+
+def test_frontiers_of_a_half_explored_room():
+    geometry, free, unknown = half_explored_room()
+    mask = frontier_mask(free, unknown)
+    assert np.array_equal(np.nonzero(mask.any(axis=0))[0], [19])  # the column next to the unknown half
+    frontiers = find_frontiers(free, unknown, geometry, robot=(0.5, 1.0))
+    assert len(frontiers) == 1
+    f = frontiers[0]
+    assert f.cells == 18 and f.size == pytest.approx(1.8)
+    assert f.centroid == pytest.approx((1.95, 1.0), abs=0.06)
+    assert f.goal == pytest.approx((1.95, 1.0), abs=0.1)
+    assert f.gain > 0
+
+
+def test_frontier_min_size_blacklist_and_reachability():
+    geometry, free, unknown = half_explored_room()
+    assert find_frontiers(free, unknown, geometry, (0.5, 1.0), FrontierConfig(min_size=2.0)) == []
+    assert find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=[(1.9, 1.05)]) == []
+    assert len(find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=[(0.5, 0.5)])) == 1
+    blocked = np.full(free.shape, np.inf)
+    assert find_frontiers(free, unknown, geometry, (0.5, 1.0), path_costs=blocked) == []
+    with pytest.raises(ValueError, match="scoring must be one of"):
+        find_frontiers(free, unknown, geometry, (0.5, 1.0), FrontierConfig(scoring="random"))
+
+
+def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
+    geometry = GridGeometry(0.1, 0.0, 0.0, 100, 30)
+    free = np.zeros((30, 100), bool)
+    unknown = np.zeros((30, 100), bool)
+    free[:, 0:95] = True
+    unknown[:, 95:] = True  # a 3 m frontier 9.4 m east
+    free[28:30, 10:12], unknown[28:30, 10:12] = False, True  # a small notch right next to the robot
+    robot = (1.0, 2.5)
+    config = dict(min_size=0.2)
+    nearest = find_frontiers(free, unknown, geometry, robot, FrontierConfig(scoring="nearest", **config))
+    assert len(nearest) == 2 and nearest[0].centroid[0] < 2.0
+    lite = find_frontiers(free, unknown, geometry, robot,
+                          FrontierConfig(scoring="explore_lite", potential_scale=0.1, gain_scale=1.0, **config))
+    assert lite[0].centroid[0] > 9.0  # size wins when distance weighs little
+    lite_default = find_frontiers(free, unknown, geometry, robot, FrontierConfig(scoring="explore_lite", **config))
+    assert lite_default[0].centroid[0] < 2.0  # explore_lite's shipped weights (3, 1): distance wins
+    from minitask5.gridgraph import cost_wave
+
+    costs, _ = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
+    ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
+    assert ours[0].centroid[0] < 2.0 and ours[0].path_cost < 1.0 and ours[1].path_cost > 8.0
+
+
+def test_camera_coverage_stops_at_walls_and_respects_range_and_view():
+    geometry = GridGeometry(0.05, -2.0, -2.0, 80, 80)
+    occupied = np.zeros(geometry.shape, bool)
+    occupied[:, geometry.cell_of(1.0, 0.0)[1]] = True  # a wall at x = 1 m
+    known = np.ones(geometry.shape, bool)
+    layer = CoverageLayer(geometry, CoverageConfig(max_range=1.8))
+    assert layer.update(occupied, known, (0.0, 0.0, 0.0)) > 0
+    seen = layer.seen
+    assert seen[geometry.cell_of(0.5, 0.0)] and seen[geometry.cell_of(1.0, 0.0)]  # the wall's face is seen
+    assert not seen[geometry.cell_of(1.3, 0.0)]  # behind the wall
+    assert not seen[geometry.cell_of(-0.5, 0.0)]  # behind the camera
+    assert not seen[geometry.cell_of(0.3, 0.9)]  # outside the 62-degree view
+    assert layer.update(occupied, known, (0.0, 0.0, 0.0)) == 0  # nothing new the second time
+    assert 0.0 < layer.fraction_of(known & ~occupied) < 0.3
