@@ -1,0 +1,119 @@
+"""Object localisation, object memory and tile projection, on simulated camera + laser data."""
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.perception.blobs import DEFAULT_CLASSES, class_mask, detect_blobs
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.localise import Sighting, localise
+from minitask5.perception.objects import MemoryConfig, ObjectMemory
+from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
+from minitask5.robot import WAFFLE
+from minitask5.scan import classify_scan, transform_points
+from minitask5.sim.simulator import SimConfig, Simulator
+from minitask5.world import open_world, parse_world
+
+
+def view(world, x, y, yaw, seed=0):
+    """Camera image, intrinsics, camera pose and laser hits (map) of a waffle at (x, y, yaw)."""
+    sim = Simulator(world, SimConfig(seed=seed))
+    sim.body.x, sim.body.y, sim.body.yaw = x, y, yaw
+    image = sim.image()
+    cfg = sim.config.laser
+    scan = classify_scan(sim.scan(), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+    hits = transform_points(scan.hits, *sim.sensor_pose(WAFFLE.scan_xyz))
+    cx, cy, cyaw = sim.sensor_pose(WAFFLE.camera_xyz)
+    intrinsics = Intrinsics.from_fov(sim.config.camera.width, sim.config.camera.height, sim.config.camera.hfov)
+    return image, intrinsics, CameraPose(cx, cy, cyaw, WAFFLE.camera_height), hits
+
+
+HYDRANT = {"id": "h", "kind": "red", "shape": "cylinder", "center": [2.0, 0.4], "radius": 0.15, "height": 0.7}
+BOX = {"id": "g", "kind": "green", "shape": "box", "center": [2.5, -0.8], "size": [0.5, 0.5], "height": 1.0}
+
+
+def open_world_with(objects=(), obstacles=(), tiles=()):
+    return parse_world({"name": "t", "robot": {"pose": [0, 0, 0]}, "objects": list(objects),
+                        "obstacles": list(obstacles), "tiles": list(tiles)})
+
+
+@pytest.mark.parametrize("pose", [(0.0, 0.0, 0.0), (0.5, -0.5, 0.4), (-0.5, 0.8, -0.3)])
+def test_objects_at_known_poses_are_localised_within_a_tenth_of_a_metre(pose):
+    world = open_world_with([HYDRANT, BOX])
+    image, intrinsics, camera, hits = view(world, *pose)
+    blobs = detect_blobs(image)
+    found = {b.cls: localise(b, intrinsics, camera, hits) for b in blobs}
+    assert set(found) == {"red", "green"}
+    for obj in world.objects:
+        sighting = found[obj.kind]
+        assert sighting.method == "laser"
+        assert math.hypot(sighting.x - obj.center[0], sighting.y - obj.center[1]) < 0.1 + (0.1 if obj.shape == "box" else 0)
+
+
+def test_without_laser_hits_the_floor_contact_gives_the_range():
+    world = open_world_with([HYDRANT])
+    image, intrinsics, camera, _ = view(world, 0.0, 0.0, 0.0)
+    blob = detect_blobs(image)[0]
+    sighting = localise(blob, intrinsics, camera, np.zeros((0, 2)))
+    assert sighting.method == "floor"
+    assert math.hypot(sighting.x - 2.0, sighting.y - 0.4) < 0.2
+
+
+def test_memory_associates_refines_and_numbers_per_class():
+    found = []
+    memory = ObjectMemory(MemoryConfig(association_radius=0.5, min_sightings=2), on_found=found.append)
+    memory.add(Sighting("green", 1.0, 1.0, 2.0, 0.0, "laser"), now=1.0)
+    assert found == []
+    memory.add(Sighting("green", 1.1, 1.0, 1.0, 0.0, "laser"), now=2.0)  # nearer: weighs 4x
+    assert len(found) == 1 and found[0].label == "green object 1"
+    assert found[0].x == pytest.approx((1.0 * 0.25 + 1.1 * 1.0) / 1.25)
+    memory.add(Sighting("red", 1.0, 1.0, 1.0, 0.0, "laser"), now=3.0)  # same place, other class
+    memory.add(Sighting("green", 3.0, 1.0, 1.0, 0.0, "laser"), now=4.0)
+    memory.add(Sighting("green", 3.0, 1.1, 1.0, 0.0, "laser"), now=5.0)
+    assert [o.label for o in memory.found()] == ["green object 1", "green object 2"]
+    assert memory.nearest("red", 1.2, 1.0, 0.5) is not None and memory.nearest("red", 2.0, 1.0, 0.5) is None
+
+
+def blue_mask(image):
+    return class_mask(__import__("cv2").cvtColor(image, __import__("cv2").COLOR_RGB2HSV), DEFAULT_CLASSES["blue"]) > 0
+
+
+def test_a_tile_projects_onto_its_true_cells_within_one_cell():
+    tile = {"center": [1.2, 0.1], "size": [0.5, 0.5]}
+    world = open_world_with(tiles=[tile])
+    image, intrinsics, camera, hits = view(world, 0.0, 0.0, 0.0)
+    points = tile_points(blue_mask(image), intrinsics, camera, ranges_by_bearing(hits, camera), TileConfig(pixel_step=1))
+    assert len(points) > 100
+    assert np.all(np.abs(points[:, 0] - 1.2) <= 0.25 + 0.05) and np.all(np.abs(points[:, 1] - 0.1) <= 0.25 + 0.05)
+    geometry = GridGeometry(0.05, -1.0, -2.0, 80, 80)
+    layer = KeepoutLayer(geometry, TileConfig(min_hits=1))
+    layer.add(points)
+    rows, cols = np.nonzero(layer.mask())
+    centres = geometry.centers_of(rows, cols)
+    # the marked cells cover the visible tile: its near edge and sides are within a cell of the truth
+    assert centres[:, 0].min() == pytest.approx(0.95, abs=0.05)
+    assert centres[:, 1].min() == pytest.approx(-0.15, abs=0.05) and centres[:, 1].max() == pytest.approx(0.35, abs=0.05)
+    assert layer.to_int8().max() == 100
+
+
+def test_the_blue_postbox_standing_up_is_not_a_tile():
+    postbox = {"id": "postbox", "shape": "box", "center": [1.5, 0.0], "size": [0.45, 0.45], "height": 1.2,
+               "color": [0.1, 0.2, 0.6]}
+    world = open_world_with(obstacles=[postbox])
+    image, intrinsics, camera, hits = view(world, 0.0, 0.0, 0.0)
+    mask = blue_mask(image)
+    assert mask.sum() > 1000  # the postbox is blue in the image
+    points = tile_points(mask, intrinsics, camera, ranges_by_bearing(hits, camera))
+    assert len(points) == 0
+
+
+def test_training_world_tiles_and_postbox_from_a_real_view():
+    world = open_world("comp4034_training")
+    image, intrinsics, camera, hits = view(world, 0.9, 1.35, -1.45)
+    points = tile_points(blue_mask(image), intrinsics, camera, ranges_by_bearing(hits, camera))
+    assert len(points) > 20
+    inside_a_tile = np.zeros(len(points), bool)
+    for t in world.tiles:
+        inside_a_tile |= (np.abs(points[:, 0] - t.center[0]) <= 0.3) & (np.abs(points[:, 1] - t.center[1]) <= 0.3)
+    assert inside_a_tile.all()
