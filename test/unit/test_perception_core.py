@@ -48,7 +48,8 @@ def test_objects_at_known_poses_are_localised_within_a_tenth_of_a_metre(pose):
     for obj in world.objects:
         sighting = found[obj.kind]
         assert sighting.method == "laser"
-        assert math.hypot(sighting.x - obj.center[0], sighting.y - obj.center[1]) < 0.1 + (0.1 if obj.shape == "box" else 0)
+        error = math.hypot(sighting.x - obj.center[0], sighting.y - obj.center[1])
+        assert error < (0.1 if obj.shape == "cylinder" else 0.2), (obj.id, error)  # a box's face is 0.25 m deep
 
 
 def test_without_laser_hits_the_floor_contact_gives_the_range():
@@ -83,7 +84,8 @@ def test_a_tile_projects_onto_its_true_cells_within_one_cell():
     tile = {"center": [1.2, 0.1], "size": [0.5, 0.5]}
     world = open_world_with(tiles=[tile])
     image, intrinsics, camera, hits = view(world, 0.0, 0.0, 0.0)
-    points = tile_points(blue_mask(image), intrinsics, camera, ranges_by_bearing(hits, camera), TileConfig(pixel_step=1))
+    points = tile_points(blue_mask(image), intrinsics, camera, ranges_by_bearing(hits, camera),
+                         TileConfig(pixel_step=1))
     assert len(points) > 100
     assert np.all(np.abs(points[:, 0] - 1.2) <= 0.25 + 0.05) and np.all(np.abs(points[:, 1] - 0.1) <= 0.25 + 0.05)
     geometry = GridGeometry(0.05, -1.0, -2.0, 80, 80)
@@ -93,7 +95,8 @@ def test_a_tile_projects_onto_its_true_cells_within_one_cell():
     centres = geometry.centers_of(rows, cols)
     # the marked cells cover the visible tile: its near edge and sides are within a cell of the truth
     assert centres[:, 0].min() == pytest.approx(0.95, abs=0.05)
-    assert centres[:, 1].min() == pytest.approx(-0.15, abs=0.05) and centres[:, 1].max() == pytest.approx(0.35, abs=0.05)
+    assert centres[:, 1].min() == pytest.approx(-0.15, abs=0.05)
+    assert centres[:, 1].max() == pytest.approx(0.35, abs=0.05)
     assert layer.to_int8().max() == 100
 
 
