@@ -10,6 +10,9 @@ from minitask5.world import open_world
 
 
 def _pin_to_one_core() -> str:
+    import cv2
+
+    cv2.setNumThreads(1)  # OpenCV's thread pool on one pinned core only thrashes
     try:
         core = min(os.sched_getaffinity(0))
         os.sched_setaffinity(0, {core})
@@ -49,6 +52,22 @@ def bench_nav() -> None:
               f"| {r['baseline_ms']:.0f} ms | {r['baseline_ms'] / r['median_ms']:.0f}x | {r['cost_ratio']:.3f} |")
 
 
+def bench_core() -> None:
+    from minitask5.bench.core_bench import blob_detection, frontier_extraction, grid_update
+
+    print(f"# core benchmark; {_pin_to_one_core()}")
+    g = grid_update()
+    print(f"grid update, one {g['beams']}-beam scan at 0.05 m: {g['ours_ms']:.2f} ms median; the coursework's per-beam "
+          f"get_line update (baseline): {g['baseline_ms']:.1f} ms; {g['baseline_ms'] / g['ours_ms']:.0f}x faster")
+    f = frontier_extraction()
+    print(f"frontier extraction: 400x400 {f['ours_400_ms']:.1f} ms, 2000x2000 {f['ours_2000_ms']:.0f} ms; "
+          f"pure-Python neighbour scan of 400x400 (baseline, cells only): {f['baseline_400_ms']:.0f} ms; "
+          f"{f['baseline_400_ms'] / f['ours_400_ms']:.0f}x faster")
+    b = blob_detection()
+    print(f"blob detection, 640x480, {b['blobs']} blobs: {b['ours_ms']:.2f} ms median; one centroid per mask "
+          f"(coursework, baseline): {b['baseline_ms']:.2f} ms; ratio {b['ours_ms'] / b['baseline_ms']:.1f}")
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="benchmark", description="Print benchmark figures.")
     sub = parser.add_subparsers(dest="what", required=True)
@@ -56,9 +75,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     sim.add_argument("--world", default="comp4034_training")
     sim.add_argument("--seconds", type=float, default=20.0, help="sim seconds per case (default 20)")
     sub.add_parser("nav", help="planning time for long paths against a pure-Python A* baseline")
+    sub.add_parser("core", help="grid update, frontier extraction and blob detection against baselines")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
     elif args.what == "nav":
         bench_nav()
+    elif args.what == "core":
+        bench_core()
     return 0

@@ -100,16 +100,16 @@ class OccupancyGrid:
         ends = np.concatenate([hits, open_ends])
         self.ensure_contains(np.concatenate([ends, origin[None, :]]))
         self._scans += 1
+        log_odds, observed, stamp = self.log_odds.reshape(-1), self.observed.reshape(-1), self._stamp.reshape(-1)
         hit_index = self._flat_cells(hits)
-        self._stamp.flat[hit_index] = self._scans
+        stamp[hit_index] = self._scans
         free_index = self._crossed_cells(origin, ends)
-        free_index = free_index[self._stamp.flat[free_index] != self._scans]
+        free_index = free_index[stamp[free_index] != self._scans]
         cfg = self.config
-        self.log_odds.flat[free_index] += cfg.log_odds_miss  # duplicates add once: one update per cell
-        self.log_odds.flat[hit_index] += cfg.log_odds_hit
-        touched = np.concatenate([free_index, hit_index])
-        self.log_odds.flat[touched] = np.clip(self.log_odds.flat[touched], cfg.log_odds_min, cfg.log_odds_max)
-        self.observed.flat[touched] = True
+        log_odds[free_index] = np.maximum(log_odds[free_index] + cfg.log_odds_miss, cfg.log_odds_min)
+        log_odds[hit_index] = np.minimum(log_odds[hit_index] + cfg.log_odds_hit, cfg.log_odds_max)
+        observed[free_index] = True  # duplicates write the same value: one update per cell
+        observed[hit_index] = True
         self.version += 1
 
     def _flat_cells(self, points: np.ndarray) -> np.ndarray:
@@ -118,23 +118,31 @@ class OccupancyGrid:
         return rows[keep] * self.geometry.width + cols[keep]
 
     def _crossed_cells(self, origin: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Flat indices of cells crossed by the beams (duplicates kept), sampled every half cell."""
+        """Flat indices of the cells each beam crosses before its end cell (duplicates kept).
+
+        All beams at once, Bresenham-style: one sample per cell along each beam's major axis,
+        so a beam of n cells costs n samples (no padding to the longest beam).
+        """
         if ends.shape[0] == 0:
             return np.zeros(0, dtype=np.int64)
         g = self.geometry
-        delta = ends - origin
-        lengths = np.hypot(delta[:, 0], delta[:, 1])
-        step = g.resolution * 0.5
-        samples = int(lengths.max() / step) + 1
-        t = np.arange(samples, dtype=np.float32) * np.float32(step)
-        fraction = t[None, :] / np.maximum(lengths, 1e-9)[:, None].astype(np.float32)
-        inside = fraction < 1.0
-        ox = (origin[0] - g.origin_x) / g.resolution
-        oy = (origin[1] - g.origin_y) / g.resolution
-        cols = (ox + fraction * np.float32(delta[:, 0:1] / g.resolution))[inside].astype(np.int64)
-        rows = (oy + fraction * np.float32(delta[:, 1:2] / g.resolution))[inside].astype(np.int64)
-        keep = (rows >= 0) & (rows < g.height) & (cols >= 0) & (cols < g.width)
-        return rows[keep] * g.width + cols[keep]
+        start = np.array([(origin[0] - g.origin_x) / g.resolution, (origin[1] - g.origin_y) / g.resolution],
+                         dtype=np.float32)
+        delta = ((ends - origin) / g.resolution).astype(np.float32)  # in cells
+        counts = np.ceil(np.abs(delta).max(axis=1)).astype(np.int32)  # samples per beam, end cell excluded
+        total = int(counts.sum())
+        if total == 0:
+            return np.zeros(0, dtype=np.int64)
+        step = delta / np.maximum(counts, 1)[:, None].astype(np.float32)
+        beam = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
+        k = np.arange(total, dtype=np.int32) - np.repeat(np.cumsum(counts) - counts, counts)
+        k = k.astype(np.float32)
+        cols = (start[0] + k * step[beam, 0]).astype(np.int32)
+        rows = (start[1] + k * step[beam, 1]).astype(np.int32)
+        if self.config.fixed_extent:  # a grown grid holds every beam; a fixed one may not
+            keep = (rows >= 0) & (rows < g.height) & (cols >= 0) & (cols < g.width)
+            rows, cols = rows[keep], cols[keep]
+        return rows.astype(np.int64) * g.width + cols
 
     def seed(self, prebuilt: GridMap) -> None:
         """Start from a prebuilt map (nav_msgs values): occupied and free cells are taken as certain."""

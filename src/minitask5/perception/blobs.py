@@ -109,9 +109,18 @@ def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding:
         if classes and name not in classes:
             continue
         mask = class_mask(hsv, color)
+        if cv2.countNonZero(mask) < min_area:
+            continue  # nothing of this class big enough: skip the clean-up and labelling
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
         mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
-        count, _, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        x0, y0, roi_w, roi_h = cv2.boundingRect(mask)  # label only the region that holds the class
+        if roi_w == 0:
+            continue
+        count, _, stats, centroids = cv2.connectedComponentsWithStats(mask[y0:y0 + roi_h, x0:x0 + roi_w],
+                                                                      connectivity=8)
+        stats[:, 0] += x0
+        stats[:, 1] += y0
+        centroids += (x0, y0)
         for i in range(1, count):
             x, y, w, h, area = (int(v) for v in stats[i])
             if area < min_area:
