@@ -12,13 +12,10 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import rosbag
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from minitask5.mapping.occupancy import GridConfig, OccupancyGrid  # noqa: E402
-from minitask5.mapping.trajectory import PoseTrack  # noqa: E402
-from minitask5.scan import classify_scan  # noqa: E402
+from minitask5.ros.bags import grid_from_scans, read_scans_and_poses  # noqa: E402
 
 
 def main() -> int:
@@ -29,23 +26,8 @@ def main() -> int:
     parser.add_argument("--scan", default="/scan")
     parser.add_argument("--pose", default="/pose")
     args = parser.parse_args()
-    scans, times, poses = [], [], []
-    with rosbag.Bag(args.bag) as bag:
-        for topic, msg, _ in bag.read_messages(topics=[args.scan, args.pose]):
-            if topic == args.scan:
-                scans.append(msg)
-            else:
-                q = msg.pose.pose.orientation
-                times.append(msg.header.stamp.to_sec())
-                poses.append((msg.pose.pose.position.x, msg.pose.pose.position.y,
-                              np.arctan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))))
-    track = PoseTrack.from_samples(times, poses)
-    grid = OccupancyGrid(GridConfig(initial_extent=(-2, -2, 2, 2), max_free_range=5.0))
-    for scan in scans:
-        pose = track.at(scan.header.stamp.to_sec() + args.offset)
-        if pose is not None:
-            grid.update(pose, classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                            scan.range_max))
+    scans, track = read_scans_and_poses(args.bag, args.scan, args.pose)
+    grid, _ = grid_from_scans(scans, track, args.offset)
     data = grid.to_int8().astype(int)
     image = np.where(data < 0, 160, 255 - data * 255 // 100).astype(np.uint8)
     image = cv2.cvtColor(np.flipud(image), cv2.COLOR_GRAY2BGR)

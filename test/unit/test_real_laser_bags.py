@@ -9,40 +9,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
-from minitask5.mapping.trajectory import PoseTrack
+from minitask5.ros import bags  # rosbag is a test dependency: no skipping
 
 BAGS = Path(__file__).resolve().parents[1] / "data" / "bags"
-rosbag = pytest.importorskip("rosbag")
 
 
 def read_bag(name):
-    scans, times, poses = [], [], []
-    with rosbag.Bag(str(BAGS / name)) as bag:
-        for topic, msg, _ in bag.read_messages(topics=["/scan", "/pose"]):
-            if topic == "/scan":
-                scans.append(msg)
-            else:
-                q = msg.pose.pose.orientation
-                times.append(msg.header.stamp.to_sec())
-                poses.append((msg.pose.pose.position.x, msg.pose.pose.position.y,
-                              np.arctan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))))
-    return scans, PoseTrack.from_samples(times, poses)
+    return bags.read_scans_and_poses(str(BAGS / name))
 
 
 def build_grid(scans, track, offset, every=1):
-    from minitask5.scan import classify_scan
-
-    grid = OccupancyGrid(GridConfig(resolution=0.05, initial_extent=(-2, -2, 2, 2), max_free_range=5.0))
-    used = 0
-    for scan in scans[::every]:
-        pose = track.at(scan.header.stamp.to_sec() + offset)
-        if pose is None:
-            continue
-        grid.update(pose, classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                        scan.range_max))
-        used += 1
-    return grid, used
+    return bags.grid_from_scans(scans, track, offset, every)
 
 
 @pytest.mark.parametrize("name, scans_expected", [("pioneer_hokuyo_corridor.bag", 664),
