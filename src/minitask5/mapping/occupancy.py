@@ -2,7 +2,8 @@
 
 Each scan lowers the log-odds of every cell a beam crosses (free) and raises it at the cell
 each beam ends in (occupied); a beam with no return clears up to ``max_free_range``. Each
-cell changes at most once per scan, and a hit beats a crossing. The grid grows (by whole
+cell changes at most once per scan, and a hit beats a crossing. The beams are traced as
+4-connected lines (no diagonal gaps between neighbouring beams), all in one OpenCV call. The grid grows (by whole
 ``grow_step`` metres) to hold whatever a scan reaches, unless its extent is fixed. Exports
 nav_msgs/OccupancyGrid values: -1 never observed, else the occupancy probability 0..100.
 """
@@ -12,6 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
+import cv2
 import numpy as np
 
 from minitask5.gridgeom import GridGeometry
@@ -108,7 +110,7 @@ class OccupancyGrid:
         cfg = self.config
         log_odds[free_index] = np.maximum(log_odds[free_index] + cfg.log_odds_miss, cfg.log_odds_min)
         log_odds[hit_index] = np.minimum(log_odds[hit_index] + cfg.log_odds_hit, cfg.log_odds_max)
-        observed[free_index] = True  # duplicates write the same value: one update per cell
+        observed[free_index] = True
         observed[hit_index] = True
         self.version += 1
 
@@ -118,31 +120,27 @@ class OccupancyGrid:
         return rows[keep] * self.geometry.width + cols[keep]
 
     def _crossed_cells(self, origin: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Flat indices of the cells each beam crosses before its end cell (duplicates kept).
+        """Flat indices of the cells the beams cross, end cells included (the caller lets hits win).
 
-        All beams at once, Bresenham-style: one sample per cell along each beam's major axis,
-        so a beam of n cells costs n samples (no padding to the longest beam).
+        All beams are drawn at once as 4-connected lines (OpenCV, sub-cell precise
+        endpoints) into a scratch window around them; each cell appears once.
         """
         if ends.shape[0] == 0:
             return np.zeros(0, dtype=np.int64)
         g = self.geometry
-        start = np.array([(origin[0] - g.origin_x) / g.resolution, (origin[1] - g.origin_y) / g.resolution],
-                         dtype=np.float32)
-        delta = ((ends - origin) / g.resolution).astype(np.float32)  # in cells
-        counts = np.ceil(np.abs(delta).max(axis=1)).astype(np.int32)  # samples per beam, end cell excluded
-        total = int(counts.sum())
-        if total == 0:
+        cells = (np.concatenate([ends, origin[None, :]]) - (g.origin_x, g.origin_y)) / g.resolution
+        low = np.clip(np.floor(cells.min(axis=0)).astype(int) - 1, 0, (g.width - 1, g.height - 1))
+        high = np.clip(np.floor(cells.max(axis=0)).astype(int) + 2, 1, (g.width, g.height))
+        window = np.zeros((high[1] - low[1], high[0] - low[0]), dtype=np.uint8)
+        # OpenCV puts pixel centres on integers; 4 fractional bits keep the endpoints sub-cell exact
+        fixed = np.round((cells - low - 0.5) * 16.0).astype(np.int32)
+        lines = np.stack([np.broadcast_to(fixed[-1], (len(ends), 2)), fixed[:-1]], axis=1)
+        cv2.polylines(window, lines, False, 1, 1, cv2.LINE_4, 4)
+        drawn = cv2.findNonZero(window)  # (N, 1, 2) as x, y; much faster than np.nonzero
+        if drawn is None:
             return np.zeros(0, dtype=np.int64)
-        step = delta / np.maximum(counts, 1)[:, None].astype(np.float32)
-        beam = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
-        k = np.arange(total, dtype=np.int32) - np.repeat(np.cumsum(counts) - counts, counts)
-        k = k.astype(np.float32)
-        cols = (start[0] + k * step[beam, 0]).astype(np.int32)
-        rows = (start[1] + k * step[beam, 1]).astype(np.int32)
-        if self.config.fixed_extent:  # a grown grid holds every beam; a fixed one may not
-            keep = (rows >= 0) & (rows < g.height) & (cols >= 0) & (cols < g.width)
-            rows, cols = rows[keep], cols[keep]
-        return rows.astype(np.int64) * g.width + cols
+        drawn = drawn.reshape(-1, 2).astype(np.int64)
+        return (drawn[:, 1] + low[1]) * g.width + (drawn[:, 0] + low[0])
 
     def seed(self, prebuilt: GridMap) -> None:
         """Start from a prebuilt map (nav_msgs values): occupied and free cells are taken as certain."""
