@@ -15,11 +15,12 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from minitask5.params import markdown_table  # noqa: E402
+from minitask5.explorer.settings import EXPLORER_PARAMS  # noqa: E402
 from minitask5.navigation.fake_server import FAKE_PARAMS  # noqa: E402
 from minitask5.navigation.settings import NAV_PARAMS  # noqa: E402
 from minitask5.sim.settings import SIM_PARAMS  # noqa: E402
 
-NODES = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS, "fake_move_base": FAKE_PARAMS}
+NODES = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS, "fake_move_base": FAKE_PARAMS, "explorer": EXPLORER_PARAMS}
 BLOCK = re.compile(r"(<!-- params:(\w+) [^>]*-->\n)(.*?)\n?(<!-- /params:\2 -->)", re.S)
 
 

@@ -1,0 +1,20 @@
+<launch>
+  <!-- The explorer alone: for a TurtleBot3 (or Gazebo) with a move_base action server (the ROS
+       navigation stack, or this package's navigator). Topics follow TurtleBot3 and can be changed. -->
+  <arg name="params" default="$(find minitask5)/config/explorer.yaml" doc="explorer parameter file"/>
+  <arg name="scan_topic" default="scan"/>
+  <arg name="camera_topic" default="camera/rgb/image_raw" doc="camera/color/image_raw on a real TurtleBot3"/>
+  <arg name="camera_info_topic" default="camera/rgb/camera_info"/>
+  <arg name="cmd_vel_topic" default="cmd_vel"/>
+  <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends (0: none)"/>
+  <arg name="report_path" default="" doc="report JSON ('' = $ROS_HOME/minitask5/report.json)"/>
+  <node pkg="minitask5" type="explorer" name="explorer" output="screen" required="true">
+    <rosparam file="$(arg params)" command="load"/>
+    <param name="camera_topic" value="$(arg camera_topic)"/>
+    <param name="camera_info_topic" value="$(arg camera_info_topic)"/>
+    <param name="time_limit" value="$(arg time_limit)"/>
+    <param name="report_path" value="$(arg report_path)"/>
+    <remap from="scan" to="$(arg scan_topic)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+  </node>
+</launch>

@@ -1,0 +1,27 @@
+<launch>
+  <!-- The whole mission in the embedded simulator: sim + navigator (planning on the explorer's own
+       grid and keepout layer) + explorer, sim time as fast as both nodes keep up (speed 0). -->
+  <arg name="world" default="comp4034_training"/>
+  <arg name="speed" default="0" doc="real-time factor; 0 = as fast as the nodes keep up"/>
+  <arg name="seed" default="0"/>
+  <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends"/>
+  <arg name="report_path" default=""/>
+  <arg name="stats_path" default=""/>
+  <arg name="rviz" default="false"/>
+  <include file="$(find minitask5)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="stats_path" value="$(arg stats_path)"/>
+    <arg name="sync_topics" value="[/explorer/heartbeat, /navigator/heartbeat]"/>
+  </include>
+  <include file="$(find minitask5)/launch/navigator.launch">
+    <arg name="map_topic" value="/explorer/map"/>
+    <arg name="keepout_topic" value="/explorer/keepout"/>
+  </include>
+  <include file="$(find minitask5)/launch/explorer.launch">
+    <arg name="time_limit" value="$(arg time_limit)"/>
+    <arg name="report_path" value="$(arg report_path)"/>
+  </include>
+</launch>

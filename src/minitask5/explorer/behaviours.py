@@ -1,0 +1,280 @@
+"""The explorer's behaviours and the subsumption arbiter that runs them.
+
+Priority, highest first: avoid obstacle > avoid blue tile > red object > green object >
+explore. Each cycle the highest behaviour that wants control takes it; the one it replaces
+is suppressed (it cancels its goal or stops its command) and resumes later. Behaviours see a
+:class:`Context` and answer with a :class:`Command`. Speeds in m/s and rad/s, distances in m,
+angles in rad (left positive), times in sim seconds.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional, Sequence, Tuple
+
+from minitask5.explorer.model import ObjectInView, Target
+
+Pose = Tuple[float, float, float]
+
+
+@dataclass
+class Context:
+    """A cycle's view of the world, assembled by the ROS layer from the latest data."""
+
+    now: float
+    pose: Optional[Pose]
+    front_range: float  # m, nearest laser return in the front sector
+    back_range: float  # m, nearest return behind
+    left_space: float  # m, mean clearance on the left half
+    right_space: float  # m, mean clearance on the right half
+    tile_ahead: bool
+    tile_side: float  # +1: tiles mostly on the left
+    objects: List[ObjectInView]
+    goal_state: str  # "idle", "active", "succeeded", "aborted", "unavailable"
+    targets: Callable[[List[Tuple[float, float]]], List[Target]]
+
+
+@dataclass
+class Command:
+    """What a behaviour asks for this cycle: a direct velocity, a move_base goal, a cancel, or nothing."""
+
+    drive: Optional[Tuple[float, float]] = None
+    goal: Optional[Tuple[float, float, float]] = None
+    cancel: bool = False
+    done: Optional[str] = None  # the mission is over, with this reason
+
+
+@dataclass(frozen=True)
+class BehaviourConfig:
+    obstacle_distance: float = 0.30
+    back_obstacle_distance: float = 0.20
+    clear_margin: float = 0.08
+    turn_speed: float = 0.8
+    blue_escape_count: int = 3
+    approach_speed: float = 0.2
+    approach_slow_speed: float = 0.1
+    approach_slow_distance: float = 0.75
+    stop_distance: float = 0.5
+    approach_timeout: float = 25.0
+    steer_gain: float = 1.5
+    goal_reselect_period: float = 2.0
+    done_patience: float = 3.0
+    blacklist_tolerance: float = 0.4
+
+
+class Behaviour:
+    name = "behaviour"
+
+    def wants(self, ctx: Context) -> bool:
+        raise NotImplementedError
+
+    def act(self, ctx: Context) -> Command:
+        raise NotImplementedError
+
+    def suppress(self) -> Command:
+        """Stop cleanly because a higher behaviour took over."""
+        return Command(drive=(0.0, 0.0))
+
+
+class AvoidObstacle(Behaviour):
+    name = "avoid obstacle"
+
+    def __init__(self, config: BehaviourConfig):
+        self.config = config
+        self.turning = 0.0
+
+    def wants(self, ctx: Context) -> bool:
+        limit = self.config.obstacle_distance + (self.config.clear_margin if self.turning else 0.0)
+        return ctx.front_range < limit
+
+    def act(self, ctx: Context) -> Command:
+        if not self.turning:
+            self.turning = 1.0 if ctx.left_space >= ctx.right_space else -1.0
+        cramped = ctx.front_range < 0.5 * self.config.obstacle_distance
+        if cramped and ctx.back_range > self.config.back_obstacle_distance:
+            return Command(drive=(-0.05, 0.0), cancel=True)  # too close to turn on the spot: ease back first
+        return Command(drive=(0.0, self.turning * self.config.turn_speed), cancel=True)
+
+    def suppress(self) -> Command:
+        self.turning = 0.0
+        return Command(drive=(0.0, 0.0))
+
+
+class AvoidTile(Behaviour):
+    name = "avoid blue tile"
+
+    def __init__(self, config: BehaviourConfig):
+        self.config = config
+        self.triggers = 0
+        self.active = False
+        self.turn_left = 0.0
+        self.turn_around_until: Optional[float] = None
+        self.last_release = -math.inf
+
+    def wants(self, ctx: Context) -> bool:
+        turning_around = self.turn_around_until is not None and ctx.now < self.turn_around_until
+        wanted = ctx.tile_ahead or turning_around
+        if wanted and not self.active:
+            self.active = True
+            self.triggers = self.triggers + 1 if ctx.now - self.last_release < 10.0 else 1
+            self.turn_left = -ctx.tile_side
+            if self.triggers >= self.config.blue_escape_count:
+                self.turn_around_until = ctx.now + math.pi / self.config.turn_speed
+                self.triggers = 0
+        if not wanted and self.active:
+            self.active = False
+            self.last_release = ctx.now
+        return wanted
+
+    def act(self, ctx: Context) -> Command:
+        return Command(drive=(0.0, self.turn_left * self.config.turn_speed), cancel=True)
+
+    def suppress(self) -> Command:
+        self.active = False
+        self.turn_around_until = None
+        return Command(drive=(0.0, 0.0))
+
+
+class ApproachObject(Behaviour):
+    """Steer onto an object of one class not approached yet, slow down near it, stop at stop_distance.
+
+    Each object is approached once: where an approach ended is remembered, and blobs there are
+    not approached again (the object memory has them).
+    """
+
+    def __init__(self, cls: str, config: BehaviourConfig):
+        self.cls = cls
+        self.name = f"{cls} object"
+        self.config = config
+        self.started: Optional[float] = None
+        self.last_seen: float = -math.inf
+        self.done_near: List[Tuple[float, float]] = []  # where approaches ended, not to be repeated
+        self.target: Optional[ObjectInView] = None
+
+    def _candidate(self, ctx: Context) -> Optional[ObjectInView]:
+        new = [o for o in ctx.objects if o.cls == self.cls
+               and all(math.hypot(o.x - x, o.y - y) > 0.8 for x, y in self.done_near)]
+        return min(new, key=lambda o: o.range) if new else None
+
+    def wants(self, ctx: Context) -> bool:
+        candidate = self._candidate(ctx)
+        if candidate is not None:
+            self.target, self.last_seen = candidate, ctx.now
+            if self.started is None:
+                self.started = ctx.now
+            return True
+        if self.started is not None and ctx.now - self.last_seen < 1.5:
+            return True  # lost it for a moment: keep turning toward where it was
+        self._finish()
+        return False
+
+    def act(self, ctx: Context) -> Command:
+        cfg = self.config
+        assert self.target is not None and self.started is not None
+        seen_now = ctx.now - self.last_seen < 1e-6
+        if ctx.now - self.started > cfg.approach_timeout or ctx.tile_ahead:
+            self._finish()
+            return Command(drive=(0.0, 0.0), cancel=True)
+        if not seen_now:
+            return Command(drive=(0.0, math.copysign(0.4, self.target.bearing)), cancel=True)
+        distance = min(self.target.range, ctx.front_range)
+        if distance <= cfg.stop_distance:
+            self._finish()  # stopped in front of it, in view: the nearest sightings weigh most
+            return Command(drive=(0.0, 0.0), cancel=True)
+        speed = cfg.approach_slow_speed if distance < cfg.approach_slow_distance else cfg.approach_speed
+        w = max(-1.0, min(1.0, cfg.steer_gain * self.target.bearing))
+        v = speed * max(0.0, math.cos(self.target.bearing))
+        return Command(drive=(v, w), cancel=True)
+
+    def _finish(self) -> None:
+        if self.target is not None and self.started is not None:
+            self.done_near.append((self.target.x, self.target.y))
+        self.started, self.target = None, None
+
+    def suppress(self) -> Command:
+        return Command(drive=(0.0, 0.0))
+
+
+class Explore(Behaviour):
+    """Send the best target to move_base; keep it until reached, failed, or no longer useful."""
+
+    name = "explore"
+
+    def __init__(self, config: BehaviourConfig, log: Callable[[str], None] = lambda text: None):
+        self.config = config
+        self.log = log
+        self.goal: Optional[Target] = None
+        self.sent = False
+        self.checked_at = -math.inf
+        self.blacklist: List[Tuple[float, float]] = []
+        self.nothing_since: Optional[float] = None
+        self.goals_sent = 0
+
+    def wants(self, ctx: Context) -> bool:
+        return True
+
+    def act(self, ctx: Context) -> Command:
+        cfg = self.config
+        if ctx.goal_state == "unavailable":
+            return Command(drive=(0.0, 0.0))
+        if self.goal is not None and self.sent:
+            if ctx.goal_state == "succeeded":
+                self.goal = None
+            elif ctx.goal_state == "aborted":
+                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) aborted: blacklisted")
+                self.blacklist.append((self.goal.x, self.goal.y))
+                self.goal = None
+            elif ctx.now - self.checked_at < cfg.goal_reselect_period:
+                return Command()
+        self.checked_at = ctx.now
+        targets = ctx.targets(self.blacklist)
+        if not targets:
+            self.goal = None
+            if self.nothing_since is None:
+                self.nothing_since = ctx.now
+            if ctx.now - self.nothing_since >= cfg.done_patience:
+                return Command(cancel=True, done="explored")
+            return Command(cancel=self.sent)
+        self.nothing_since = None
+        if self.goal is not None and self.sent and _still_useful(self.goal, targets, cfg.blacklist_tolerance):
+            return Command()
+        self.goal, self.sent = targets[0], True
+        self.goals_sent += 1
+        return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+
+    def suppress(self) -> Command:
+        self.sent = False  # re-send (or re-choose) when resumed
+        self.goal = None
+        return Command(cancel=True)
+
+
+def _still_useful(goal: Target, targets: Sequence[Target], tolerance: float) -> bool:
+    return any(math.hypot(t.x - goal.x, t.y - goal.y) <= max(tolerance, 0.5) for t in targets)
+
+
+@dataclass
+class Arbiter:
+    """Runs the highest behaviour that wants control; suppresses the one it replaces."""
+
+    behaviours: List[Behaviour]
+    active: Optional[Behaviour] = None
+    switches: List[Tuple[float, str]] = field(default_factory=list)
+
+    def step(self, ctx: Context) -> Tuple[Command, Behaviour]:
+        chosen = next(b for b in self.behaviours if b.wants(ctx))
+        handover = Command()
+        if chosen is not self.active:
+            if self.active is not None:
+                handover = self.active.suppress()
+            self.switches.append((ctx.now, chosen.name))
+            self.active = chosen
+        command = chosen.act(ctx)
+        command.cancel = command.cancel or handover.cancel
+        if command.drive is None and command.goal is None and handover.drive is not None:
+            command.drive = handover.drive
+        return command, chosen
+
+
+def default_behaviours(config: BehaviourConfig, log: Callable[[str], None]) -> List[Behaviour]:
+    return [AvoidObstacle(config), AvoidTile(config), ApproachObject("red", config), ApproachObject("green", config),
+            Explore(config, log)]

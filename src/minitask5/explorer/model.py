@@ -1,0 +1,227 @@
+"""What the explorer knows: its grid, the camera coverage, the tiles, the objects, its path.
+
+Fed by the ROS layer with classified scans and camera images (poses in the global frame);
+asked by the behaviours for what is ahead of the robot and where to go next. Positions in
+metres in the global frame (``map``), angles in radians, times in sim seconds.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from minitask5.gridgraph import cost_wave
+from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
+from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
+from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.localise import LocaliseConfig, Sighting, localise
+from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
+from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
+from minitask5.robot import WAFFLE
+from minitask5.scan import ScanPoints, transform_points
+
+Pose = Tuple[float, float, float]
+KEEP_OFF_WALLS = 0.2  # m: cells this near an obstacle are neither driven to nor required to be seen
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    grid: GridConfig = field(default_factory=GridConfig)
+    coverage: CoverageConfig = field(default_factory=CoverageConfig)
+    frontiers: FrontierConfig = field(default_factory=FrontierConfig)
+    blobs: BlobConfig = field(default_factory=BlobConfig)
+    localise: LocaliseConfig = field(default_factory=LocaliseConfig)
+    memory: MemoryConfig = field(default_factory=MemoryConfig)
+    tiles: TileConfig = field(default_factory=TileConfig)
+    min_unseen_area: float = 0.3  # m^2
+    detection_range: float = 3.5  # m
+    found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
+
+
+@dataclass
+class ObjectInView:
+    """A red or green blob in the latest image: bearing from the camera (rad), range (m), map position."""
+
+    cls: str
+    bearing: float
+    range: float
+    x: float
+    y: float
+    known: bool
+
+
+@dataclass(frozen=True)
+class Target:
+    """Somewhere worth driving to: goal (m) and heading (rad), what it is, its score (lower is better)."""
+
+    x: float
+    y: float
+    yaw: float
+    kind: str  # "frontier" (laser) or "unseen" (camera)
+    score: float
+
+
+class WorldModel:
+    def __init__(self, config: ModelConfig = ModelConfig(), on_found=lambda obj: None):
+        self.config = config
+        self.grid = OccupancyGrid(config.grid)
+        self.coverage = CoverageLayer(self.grid.geometry, config.coverage)
+        self.keepout = KeepoutLayer(self.grid.geometry, config.tiles)
+        self.memory = ObjectMemory(config.memory, on_found=on_found)
+        self.path: List[Tuple[float, float]] = []
+        self.path_length = 0.0
+        self.laser_points = np.zeros((0, 2))  # latest hits in the global frame
+        self.laser_origin: Optional[Pose] = None
+        self.objects_in_view: List[ObjectInView] = []
+        self.blue_points = np.zeros((0, 2))  # latest blue floor points in the global frame
+
+    # ----------------------------------------------------------------- inputs
+
+    def add_pose(self, pose: Pose) -> None:
+        if self.path:
+            step = math.hypot(pose[0] - self.path[-1][0], pose[1] - self.path[-1][1])
+            if step < 0.02:
+                return
+            self.path_length += step
+        self.path.append((pose[0], pose[1]))
+
+    def add_scan(self, laser_pose: Pose, scan: ScanPoints) -> None:
+        self.grid.update(laser_pose, scan)
+        self.coverage.regrid(self.grid.geometry)
+        self.keepout.regrid(self.grid.geometry)
+        self.laser_points = transform_points(scan.hits, *laser_pose)
+        self.laser_origin = laser_pose
+
+    def add_image(self, image: np.ndarray, intrinsics: Intrinsics, camera: CameraPose, now: float,
+                  encoding: str = "rgb8") -> None:
+        """Detect objects and tiles in an rgb8/bgr8 image taken from ``camera``; update coverage."""
+        cfg = self.config
+        in_view: List[ObjectInView] = []
+        for blob in detect_blobs(image, cfg.blobs, encoding, classes=("red", "green")):
+            sighting = localise(blob, intrinsics, camera, self.laser_points, cfg.localise)
+            if sighting is None or sighting.range > cfg.detection_range:
+                continue
+            known = self._is_found(sighting)
+            if not known:
+                self.memory.add(sighting, now)
+            in_view.append(ObjectInView(blob.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
+                                        known or self._is_found(sighting)))
+        self.objects_in_view = in_view
+        code = cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV
+        blue = class_mask(cv2.cvtColor(image, code), cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
+        self.blue_points = tile_points(blue, intrinsics, camera, ranges_by_bearing(self.laser_points, camera),
+                                       cfg.tiles)
+        self.keepout.add(self.blue_points)
+        self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw))
+
+    def _is_found(self, sighting: Sighting) -> bool:
+        radius = self.config.memory.association_radius + self.config.found_margin
+        obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius)
+        return obj is not None and obj.number is not None
+
+    # ----------------------------------------------------------------- questions
+
+    def found_objects(self) -> List[TrackedObject]:
+        return self.memory.found()
+
+    def tile_ahead(self, pose: Pose, ahead: float = 0.35, half_width: float = 0.19) -> bool:
+        """Whether a mapped or currently seen tile lies in the strip ahead of the body's front edge."""
+        points = self.blue_points
+        mask = self.keepout.mask()
+        if mask.any():
+            rows, cols = np.nonzero(mask)
+            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        if points.size == 0:
+            return False
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        dx, dy = points[:, 0] - x, points[:, 1] - y
+        forward, lateral = c * dx + s * dy, -s * dx + c * dy
+        front = WAFFLE.footprint_center_x + WAFFLE.length / 2.0
+        return bool(np.any((forward > front - 0.05) & (forward < front + ahead) & (np.abs(lateral) < half_width)))
+
+    def tile_side(self, pose: Pose) -> float:
+        """+1 if tiles near the robot lie mostly to its left (turn right), -1 otherwise."""
+        mask = self.keepout.mask()
+        points = self.blue_points
+        if mask.any():
+            rows, cols = np.nonzero(mask)
+            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        if points.size == 0:
+            return 1.0
+        x, y, yaw = pose
+        lateral = -math.sin(yaw) * (points[:, 0] - x) + math.cos(yaw) * (points[:, 1] - y)
+        near = np.hypot(points[:, 0] - x, points[:, 1] - y) < 1.0
+        return 1.0 if np.sum(lateral[near] > 0) >= np.sum(lateral[near] < 0) else -1.0
+
+    def _drivable(self) -> np.ndarray:
+        """Free cells at least KEEP_OFF_WALLS from obstacles and off tiles (bool grid)."""
+        res = self.grid.geometry.resolution
+        blocked = self.grid.occupied() | self.keepout.mask()
+        distance = cv2.distanceTransform((~blocked).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
+        return self.grid.free() & (distance >= KEEP_OFF_WALLS)
+
+    def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
+        """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
+        geometry = self.grid.geometry
+        drivable = self._drivable()
+        start = geometry.cell_of(pose[0], pose[1])
+        if not geometry.inside(np.array(start[0]), np.array(start[1])):
+            return []
+        price = np.where(drivable, 1.0, np.inf)
+        price[start] = 1.0
+        costs, _ = cost_wave(price, geometry.resolution, start)
+        free, unknown = self.grid.free(), self.grid.unknown()
+        found: List[Target] = []
+        for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers,
+                                path_costs=self._reach(costs, drivable), blacklist=blacklist):
+            yaw = math.atan2(f.centroid[1] - f.goal[1], f.centroid[0] - f.goal[0]) if f.goal != f.centroid \
+                else math.atan2(f.goal[1] - pose[1], f.goal[0] - pose[0])
+            found.append(Target(f.goal[0], f.goal[1], yaw, "frontier", f.score))
+        found += self._unseen_targets(drivable, costs, blacklist)
+        found.sort(key=lambda t: t.score)
+        return found
+
+    def _reach(self, costs: np.ndarray, drivable: np.ndarray) -> np.ndarray:
+        """Path cost to each cell: frontier cells next to walls take the cost of the nearest drivable cell."""
+        reach = costs.copy()
+        finite = np.isfinite(costs)
+        if finite.any():
+            big = np.where(finite, costs, 1e9).astype(np.float32)
+            side = 2 * int(round(KEEP_OFF_WALLS / self.grid.geometry.resolution)) + 1
+            reach = cv2.erode(big, np.ones((side, side), np.uint8)).astype(float)
+            reach[reach >= 1e9] = np.inf
+        return reach
+
+    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, blacklist) -> List[Target]:
+        """Reachable clusters of drivable cells the camera has not seen, as targets facing into them."""
+        geometry = self.grid.geometry
+        res = geometry.resolution
+        unseen = (drivable & ~self.coverage.seen & np.isfinite(costs)).astype(np.uint8)
+        count, labels, stats, centroids = cv2.connectedComponentsWithStats(unseen, connectivity=8)
+        min_cells = self.config.min_unseen_area / res ** 2
+        out: List[Target] = []
+        for label in range(1, count):
+            cells = stats[label, cv2.CC_STAT_AREA]
+            if cells < min_cells:
+                continue
+            rows, cols = np.nonzero(labels == label)
+            pick = int(np.argmin(costs[rows, cols]))
+            gx, gy = geometry.center_of(int(rows[pick]), int(cols[pick]))
+            if any(math.hypot(gx - bx, gy - by) <= self.config.frontiers.blacklist_tolerance for bx, by in blacklist):
+                continue
+            cx = geometry.origin_x + (centroids[label][0] + 0.5) * res
+            cy = geometry.origin_y + (centroids[label][1] + 0.5) * res
+            area = cells * res ** 2
+            score = float(costs[rows[pick], cols[pick]]) - self.config.frontiers.gain_weight * area
+            out.append(Target(gx, gy, math.atan2(cy - gy, cx - gx), "unseen", score))
+        return out
+
+    def camera_coverage(self) -> float:
+        """Share (0..1) of the drivable area the camera has seen."""
+        return self.coverage.fraction_of(self._drivable())

@@ -1,0 +1,66 @@
+"""The mission report: JSON of what was found and how the mission ended, and a PNG of the map."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Dict, Optional
+
+import cv2
+import numpy as np
+
+from minitask5.explorer.model import WorldModel
+from minitask5.files import write_atomic
+
+COLORS_BGR = {"red": (40, 40, 230), "green": (40, 180, 40)}
+
+
+def default_report_path() -> Path:
+    """$ROS_HOME/minitask5/report.json (ROS_HOME defaults to ~/.ros)."""
+    home = os.environ.get("ROS_HOME") or os.path.join(os.path.expanduser("~"), ".ros")
+    return Path(home) / "minitask5" / "report.json"
+
+
+def report_data(model: WorldModel, reason: Optional[str], elapsed: float) -> Dict[str, Any]:
+    return {
+        "finished": reason,
+        "elapsed_s": round(elapsed, 2),
+        "path_length_m": round(model.path_length, 2),
+        "camera_coverage": round(model.camera_coverage(), 4),
+        "mapped_free_m2": round(float(model.grid.free().sum()) * model.grid.geometry.resolution ** 2, 2),
+        "objects": [{"class": o.cls, "number": o.number, "x": round(o.x, 3), "y": round(o.y, 3),
+                     "found_at_s": round(o.found_at or 0.0, 2), "sightings": o.sightings}
+                    for o in model.found_objects()],
+    }
+
+
+def map_image(model: WorldModel, scale: int = 4) -> np.ndarray:
+    """A BGR picture of the grid (north up) with tiles in blue, the path, and each object labelled."""
+    g = model.grid.geometry
+    data = model.grid.to_int8().astype(int)
+    gray = np.where(data < 0, 160, 255 - data * 255 // 100).astype(np.uint8)
+    image = cv2.cvtColor(gray, cv2.COLOR_GRAY2BGR)
+    image[model.keepout.mask()] = (230, 120, 30)
+    image = cv2.resize(np.flipud(image), None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+
+    def pixel(x: float, y: float):
+        return (int((x - g.origin_x) / g.resolution * scale), int((g.height - (y - g.origin_y) / g.resolution) * scale))
+
+    if len(model.path) > 1:
+        cv2.polylines(image, [np.array([pixel(x, y) for x, y in model.path], np.int32)], False, (200, 60, 160), 2)
+    for obj in model.found_objects():
+        centre = pixel(obj.x, obj.y)
+        cv2.circle(image, centre, 3 * scale, COLORS_BGR.get(obj.cls, (0, 0, 0)), -1)
+        cv2.putText(image, f"{obj.cls} {obj.number}", (centre[0] + 4 * scale, centre[1]), cv2.FONT_HERSHEY_SIMPLEX,
+                    0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    return image
+
+
+def write_report(model: WorldModel, path: Path, reason: Optional[str], elapsed: float) -> Dict[str, Any]:
+    """Write the JSON report and its PNG atomically; returns the report."""
+    data = report_data(model, reason, elapsed)
+    write_atomic(path, json.dumps(data, indent=2) + "\n")
+    ok, png = cv2.imencode(".png", map_image(model))
+    if ok:
+        write_atomic(path.with_suffix(".png"), png.tobytes())
+    return data

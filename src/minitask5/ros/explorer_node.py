@@ -1,0 +1,352 @@
+"""Node ``explorer``: the whole search mission, over the explorer core.
+
+Subscribes ``scan``, ``~camera_topic`` + ``~camera_info_topic``; tf ``~global_frame ->
+~robot_base_frame`` (falls back to ``~odom_frame``); client of ``~move_base_action``.
+Publishes ``~map`` and ``~keepout`` (OccupancyGrid), ``~objects`` (MarkerArray), ``~found``
+(String), ``cmd_vel`` (only while a behaviour drives directly), ``~heartbeat`` (Header).
+Services ``~pause``, ``~resume``, ``~report`` (std_srvs/Trigger). Parameters:
+:data:`minitask5.explorer.settings.EXPLORER_PARAMS`. Callbacks store; the timer decides.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import threading
+from pathlib import Path
+from typing import Optional
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_msgs.msg import Header, String
+from std_srvs.srv import Trigger, TriggerResponse
+from visualization_msgs.msg import Marker, MarkerArray
+
+from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Command, Context, default_behaviours
+from minitask5.explorer.model import ModelConfig, WorldModel
+from minitask5.explorer.report import default_report_path, write_report
+from minitask5.explorer.settings import EXPLORER_PARAMS
+from minitask5.mapping.coverage import CoverageConfig
+from minitask5.mapping.frontiers import FrontierConfig
+from minitask5.mapping.occupancy import GridConfig
+from minitask5.params import ParamError, read_params
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.objects import MemoryConfig, TrackedObject
+from minitask5.robot import WAFFLE
+from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
+from minitask5.scan import classify_scan
+
+FRONT_HALF_ANGLE = math.radians(25)
+BACK_HALF_ANGLE = math.radians(30)
+STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.SUCCEEDED: "succeeded",
+          GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "aborted", GoalStatus.PREEMPTED: "idle",
+          GoalStatus.RECALLED: "idle", GoalStatus.LOST: "idle"}
+
+
+class ExplorerNode:
+    def __init__(self, p: dict):
+        self.p = p
+        config = ModelConfig(
+            grid=GridConfig(resolution=p["resolution"]),
+            coverage=CoverageConfig(max_range=p["camera_range"]),
+            frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
+                                     blacklist_tolerance=p["blacklist_tolerance"]),
+            memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
+            min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"])
+        self.model = WorldModel(config, on_found=self._on_found)
+        behaviour_config = BehaviourConfig(
+            obstacle_distance=p["obstacle_distance"], back_obstacle_distance=p["back_obstacle_distance"],
+            blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
+            approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
+            stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
+            goal_reselect_period=p["goal_reselect_period"], done_patience=p["done_patience"],
+            blacklist_tolerance=p["blacklist_tolerance"])
+        self.arbiter = Arbiter(default_behaviours(behaviour_config, rospy.loginfo))
+        self.report_path = Path(p["report_path"]) if p["report_path"] else default_report_path()
+        self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self._lock = threading.Lock()
+        self._scan: Optional[LaserScan] = None
+        self._image: Optional[Image] = None
+        self._info: Optional[CameraInfo] = None
+        self._scan_used = None
+        self.frame = p["global_frame"]
+        self.started: Optional[float] = None
+        self.finished: Optional[str] = None
+        self.paused = False
+        self.goal_handle_state = "idle"
+        self._goal_active = False
+        self._last_map_pub = -math.inf
+        self._last_progress = -math.inf
+        self._keepout_version = -1
+        self._drove = False
+        self.client = actionlib.SimpleActionClient(p["move_base_action"], MoveBaseAction)
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
+        self.keepout_pub = rospy.Publisher("~keepout", OccupancyGrid, queue_size=1, latch=True)
+        self.objects_pub = rospy.Publisher("~objects", MarkerArray, queue_size=1, latch=True)
+        self.found_pub = rospy.Publisher("~found", String, queue_size=10)
+        self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self._store("_scan"), queue_size=1)
+        rospy.Subscriber(p["camera_topic"], Image, self._store("_image"), queue_size=1, buff_size=2 ** 24)
+        rospy.Subscriber(p["camera_info_topic"], CameraInfo, self._store("_info"), queue_size=1)
+        rospy.Service("~pause", Trigger, self._pause)
+        rospy.Service("~resume", Trigger, self._resume)
+        rospy.Service("~report", Trigger, self._report)
+        rospy.on_shutdown(self._on_shutdown)
+        self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
+
+    # ----------------------------------------------------------------- callbacks: store only
+
+    def _store(self, name: str):
+        def callback(msg) -> None:
+            with self._lock:
+                setattr(self, name, msg)
+        return callback
+
+    def _pause(self, _req) -> TriggerResponse:
+        self.paused = True
+        return TriggerResponse(True, "paused")
+
+    def _resume(self, _req) -> TriggerResponse:
+        self.paused = False
+        return TriggerResponse(True, "resumed")
+
+    def _report(self, _req) -> TriggerResponse:
+        return TriggerResponse(True, json.dumps(self._write_report()))
+
+    # ----------------------------------------------------------------- the cycle
+
+    def _cycle(self, _event) -> None:
+        now = rospy.Time.now()
+        t = now.to_sec()
+        self.beat_pub.publish(Header(stamp=now))
+        if self.finished is not None:
+            return
+        with self._lock:
+            scan, image, info = self._scan, self._image, self._info
+            self._image = None
+        pose = self._pose()
+        if pose is None or scan is None:
+            rospy.logwarn_throttle(5.0, "explorer: waiting for " + ("the robot's pose" if pose is None else
+                                                                    f"a scan on {rospy.resolve_name('scan')}"))
+            return
+        if self.started is None:
+            self.started = t
+            rospy.loginfo(f"explorer: mission started in frame {self.frame}")
+        self.model.add_pose(pose)
+        classified = self._use_scan(scan)
+        if image is not None:
+            self._use_image(image, info, t)
+        if self.paused:
+            self._apply(Command(drive=(0.0, 0.0), cancel=True))
+            return
+        ctx = self._context(t, pose, classified, scan)
+        command, behaviour = self.arbiter.step(ctx)
+        self._apply(command)
+        self._publish(t)
+        self._progress(t, behaviour.name)
+        if command.done:
+            self._finish(command.done)
+        elif self.p["time_limit"] > 0 and t - self.started >= self.p["time_limit"]:
+            self._finish("time_limit")
+
+    def _pose(self):
+        pose, why = lookup_pose2(self.tf, self.frame, self.p["robot_base_frame"])
+        if pose is None and self.frame != self.p["odom_frame"] and self.started is None:
+            odom_pose, _ = lookup_pose2(self.tf, self.p["odom_frame"], self.p["robot_base_frame"])
+            if odom_pose is not None and rospy.get_time() > 5.0:
+                rospy.logwarn(f"explorer: no {self.frame} frame ({why}); using {self.p['odom_frame']}")
+                self.frame = self.p["odom_frame"]
+                return odom_pose
+        return pose
+
+    def _use_scan(self, scan: LaserScan):
+        classified = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                                   scan.range_max)
+        if self._scan_used != scan.header.stamp:
+            self._scan_used = scan.header.stamp
+            laser_pose, why = lookup_pose2(self.tf, self.frame, scan.header.frame_id, scan.header.stamp)
+            if laser_pose is None:
+                rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
+            else:
+                self.model.add_scan(laser_pose, classified)
+        return classified
+
+    def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:
+        if image.encoding not in ("rgb8", "bgr8") or image.height == 0 or image.width == 0:
+            rospy.logerr_throttle(10.0, f"explorer: {rospy.resolve_name(self.p['camera_topic'])}: unsupported "
+                                        f"image ({image.encoding}, {image.width}x{image.height}); need rgb8 or bgr8")
+            return
+        pixels = np.frombuffer(image.data, np.uint8).reshape(image.height, image.step)[:, :image.width * 3]
+        pixels = pixels.reshape(image.height, image.width, 3)
+        if info is not None and info.K[0] > 0:
+            intrinsics = Intrinsics.from_k(info.K, info.width, info.height).scaled_to(image.width, image.height)
+        else:
+            intrinsics = Intrinsics.from_fov(image.width, image.height, WAFFLE.camera_hfov)
+        camera = self._camera_pose(image.header.frame_id, image.header.stamp)
+        if camera is not None:
+            self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
+
+    def _camera_pose(self, frame: str, stamp) -> Optional[CameraPose]:
+        try:
+            tf = self.tf.lookup_transform(self.frame, frame, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as err:
+            rospy.logwarn_throttle(5.0, f"explorer: no transform {self.frame} -> {frame}: {err}")
+            return None
+        q, t = tf.transform.rotation, tf.transform.translation
+        # the optical frame looks along its z axis; its direction in the global frame gives the heading
+        zx, zy = 2 * (q.x * q.z + q.w * q.y), 2 * (q.y * q.z - q.w * q.x)
+        if math.hypot(zx, zy) < 1e-6:  # a frame that looks along x (not an optical frame)
+            zx, zy = 1 - 2 * (q.y * q.y + q.z * q.z), 2 * (q.x * q.y + q.w * q.z)
+        return CameraPose(t.x, t.y, math.atan2(zy, zx), t.z)
+
+    def _context(self, t: float, pose, classified, scan: LaserScan) -> Context:
+        angles = np.arctan2(np.sin(classified.hit_angles), np.cos(classified.hit_angles))
+        ranges = classified.hit_ranges
+        front = ranges[np.abs(angles) < FRONT_HALF_ANGLE]
+        back = ranges[np.abs(angles) > math.pi - BACK_HALF_ANGLE]
+        limit = scan.range_max
+        left = np.where((angles > 0) & (angles < math.pi / 2), ranges, np.nan)
+        right = np.where((angles < 0) & (angles > -math.pi / 2), ranges, np.nan)
+        return Context(
+            now=t, pose=pose,
+            front_range=float(front.min()) if front.size else limit,
+            back_range=float(back.min()) if back.size else limit,
+            left_space=float(np.nanmean(left)) if np.isfinite(left).any() else limit,
+            right_space=float(np.nanmean(right)) if np.isfinite(right).any() else limit,
+            tile_ahead=self.model.tile_ahead(pose), tile_side=self.model.tile_side(pose),
+            objects=self.model.objects_in_view, goal_state=self._goal_state(),
+            targets=lambda blacklist: self.model.targets(pose, blacklist))
+
+    def _goal_state(self) -> str:
+        if not self.client.wait_for_server(rospy.Duration(0.001)):
+            rospy.logwarn_throttle(10.0, f"explorer: no move_base action server at "
+                                         f"{rospy.resolve_name(self.p['move_base_action'])}; waiting")
+            return "unavailable"
+        if not self._goal_active:
+            return "idle"
+        state = STATES.get(self.client.get_state(), "idle")
+        if state != "active":
+            self._goal_active = False
+        return state
+
+    def _apply(self, command: Command) -> None:
+        if command.cancel and self._goal_active:
+            self.client.cancel_goal()
+            self._goal_active = False
+        if command.goal is not None:
+            goal = MoveBaseGoal()
+            goal.target_pose.header.frame_id = self.frame
+            goal.target_pose.header.stamp = rospy.Time.now()
+            goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = command.goal[0], command.goal[1]
+            goal.target_pose.pose.orientation = quaternion_of(command.goal[2])
+            self.client.send_goal(goal)
+            self._goal_active = True
+        if command.drive is not None and (command.drive != (0.0, 0.0) or self._drove):
+            cmd = Twist()
+            cmd.linear.x, cmd.angular.z = command.drive
+            self.cmd_pub.publish(cmd)
+            self._drove = command.drive != (0.0, 0.0)
+
+    # ----------------------------------------------------------------- outputs
+
+    def _on_found(self, obj: TrackedObject) -> None:
+        text = f"Found {obj.cls} object {obj.number} at ({obj.x:.2f}, {obj.y:.2f})"
+        rospy.loginfo(f"explorer: {text}")
+        self.found_pub.publish(String(data=text))
+        self._publish_objects()
+        self._write_report()
+
+    def _grid_msg(self, data: np.ndarray) -> OccupancyGrid:
+        g = self.model.grid.geometry
+        msg = OccupancyGrid()
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = self.frame
+        msg.info.resolution = g.resolution
+        msg.info.width, msg.info.height = g.width, g.height
+        msg.info.origin.position.x, msg.info.origin.position.y = g.origin_x, g.origin_y
+        msg.info.origin.orientation.w = 1.0
+        msg.data = data.ravel().tolist()
+        return msg
+
+    def _publish(self, t: float) -> None:
+        if t - self._last_map_pub >= 1.0:
+            self._last_map_pub = t
+            self.map_pub.publish(self._grid_msg(self.model.grid.to_int8()))
+        if self.model.keepout.version != self._keepout_version:
+            self._keepout_version = self.model.keepout.version
+            self.keepout_pub.publish(self._grid_msg(self.model.keepout.to_int8()))
+
+    def _publish_objects(self) -> None:
+        markers = MarkerArray()
+        for i, obj in enumerate(self.model.found_objects()):
+            color = (0.9, 0.1, 0.1) if obj.cls == "red" else (0.1, 0.8, 0.1)
+            for kind, offset in ((Marker.CYLINDER, 0), (Marker.TEXT_VIEW_FACING, 1000)):
+                m = Marker()
+                m.header.frame_id, m.header.stamp = self.frame, rospy.Time.now()
+                m.ns, m.id, m.type, m.action = "objects", i + offset, kind, Marker.ADD
+                m.pose.position.x, m.pose.position.y = obj.x, obj.y
+                m.pose.position.z = 0.25 if kind == Marker.CYLINDER else 0.8
+                m.pose.orientation.w = 1.0
+                m.scale.x = m.scale.y = 0.3
+                m.scale.z = 0.5 if kind == Marker.CYLINDER else 0.25
+                m.color.r, m.color.g, m.color.b, m.color.a = (*color, 1.0)
+                m.text = f"{obj.cls} {obj.number}"
+                markers.markers.append(m)
+        self.objects_pub.publish(markers)
+
+    def _progress(self, t: float, behaviour: str) -> None:
+        if t - self._last_progress < self.p["progress_log_period"]:
+            return
+        self._last_progress = t
+        found = self.model.found_objects()
+        rospy.loginfo(f"explorer: {t - (self.started or t):.0f} s, camera coverage "
+                      f"{100 * self.model.camera_coverage():.0f} %, {len(found)} objects found "
+                      f"({', '.join(f'{o.cls} {o.number}' for o in found) or 'none'}), active: {behaviour}")
+
+    def _write_report(self, reason: Optional[str] = None) -> dict:
+        elapsed = rospy.get_time() - self.started if self.started is not None else 0.0
+        return write_report(self.model, self.report_path, reason or self.finished, elapsed)
+
+    def _finish(self, reason: str) -> None:
+        self.finished = reason
+        self._apply(Command(drive=(0.0, 0.0), cancel=True))
+        report = self._write_report(reason)
+        lines = [f"explorer: mission over ({reason}) after {report['elapsed_s']:.0f} s, "
+                 f"{report['path_length_m']:.1f} m driven, camera coverage {100 * report['camera_coverage']:.0f} %"]
+        lines += [f"  {o['class']} object {o['number']} at ({o['x']:.2f}, {o['y']:.2f})" for o in report["objects"]]
+        if not report["objects"]:
+            lines.append("  no objects found")
+        lines.append(f"  report: {self.report_path} (map: {self.report_path.with_suffix('.png')})")
+        rospy.loginfo("\n".join(lines))
+        if not self.p["keep_alive"]:
+            rospy.signal_shutdown(f"mission over: {reason}")
+
+    def _on_shutdown(self) -> None:
+        if self.finished is None and self.started is not None:
+            self.finished = "shutdown"
+            try:
+                self.cmd_pub.publish(Twist())
+            except rospy.ROSException:
+                pass
+        if self.started is not None:
+            self._write_report()
+
+
+def main() -> None:
+    rospy.init_node("explorer")
+    try:
+        values = read_params(EXPLORER_PARAMS, rospy.get_param, source=rospy.get_name())
+    except ParamError as err:
+        rospy.logfatal(f"explorer: {err}")
+        sys.exit(1)
+    ExplorerNode(values)
+    rospy.spin()
