@@ -28,6 +28,10 @@ report_path: ''
 resolution: 0.05
 # Range within which camera coverage counts a cell as searched. [m]
 camera_range: 2.5
+# Clearance the planner keeps from obstacles (keep equal to move_base's). [m]
+robot_radius: 0.18
+# Clearance the planner keeps from tiles (keep equal to move_base's). [m]
+keepout_radius: 0.27
 # Front sector range (from the laser) that triggers avoid-obstacle. [m]
 obstacle_distance: 0.3
 # Rear sector range that stops a reverse. [m]

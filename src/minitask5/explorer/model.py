@@ -26,7 +26,6 @@ from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
 Pose = Tuple[float, float, float]
-KEEP_OFF_WALLS = 0.2  # m: cells this near an obstacle are neither driven to nor required to be seen
 
 
 @dataclass(frozen=True)
@@ -39,6 +38,8 @@ class ModelConfig:
     memory: MemoryConfig = field(default_factory=MemoryConfig)
     tiles: TileConfig = field(default_factory=TileConfig)
     min_unseen_area: float = 0.3  # m^2
+    robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
+    keepout_radius: float = 0.27  # m: kept off tiles, as the planner's
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
 
@@ -160,11 +161,16 @@ class WorldModel:
         return 1.0 if np.sum(lateral[near] > 0) >= np.sum(lateral[near] < 0) else -1.0
 
     def _drivable(self) -> np.ndarray:
-        """Free cells at least KEEP_OFF_WALLS from obstacles and off tiles (bool grid)."""
+        """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
+        tiles by keepout_radius (bool grid)."""
         res = self.grid.geometry.resolution
-        blocked = self.grid.occupied() | self.keepout.mask()
-        distance = cv2.distanceTransform((~blocked).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
-        return self.grid.free() & (distance >= KEEP_OFF_WALLS)
+        drivable = self.grid.free()
+        for mask, radius in ((self.grid.occupied(), self.config.robot_radius),
+                             (self.keepout.mask(), self.config.keepout_radius)):
+            if mask.any():
+                distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+                drivable &= distance * res - res / 2.0 > radius
+        return drivable
 
     def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
@@ -174,7 +180,7 @@ class WorldModel:
         if not geometry.inside(np.array(start[0]), np.array(start[1])):
             return []
         price = np.where(drivable, 1.0, np.inf)
-        price[start] = 1.0
+        self._open_escape(price, start)
         costs, _ = cost_wave(price, geometry.resolution, start)
         free, unknown = self.grid.free(), self.grid.unknown()
         found: List[Target] = []
@@ -187,13 +193,27 @@ class WorldModel:
         found.sort(key=lambda t: t.score)
         return found
 
+    def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.4) -> None:
+        """Let the wave leave the robot's surroundings when the robot stands in the planner's margin
+        (next to a wall or a tile): free cells within ``radius`` open at a high price."""
+        geometry = self.grid.geometry
+        reach = int(np.ceil(radius / geometry.resolution))
+        r0, r1 = max(0, start[0] - reach), min(geometry.height, start[0] + reach + 1)
+        c0, c1 = max(0, start[1] - reach), min(geometry.width, start[1] + reach + 1)
+        rows, cols = np.mgrid[r0:r1, c0:c1]
+        near = np.hypot(rows - start[0], cols - start[1]) * geometry.resolution <= radius
+        passable = near & (self.grid.free() | ~self.grid.observed)[r0:r1, c0:c1] & ~self.keepout.mask()[r0:r1, c0:c1]
+        window = price[r0:r1, c0:c1]
+        window[passable & ~np.isfinite(window)] = 20.0
+        price[start] = 1.0
+
     def _reach(self, costs: np.ndarray, drivable: np.ndarray) -> np.ndarray:
         """Path cost to each cell: frontier cells next to walls take the cost of the nearest drivable cell."""
         reach = costs.copy()
         finite = np.isfinite(costs)
         if finite.any():
             big = np.where(finite, costs, 1e9).astype(np.float32)
-            side = 2 * int(round(KEEP_OFF_WALLS / self.grid.geometry.resolution)) + 1
+            side = 2 * int(round(self.config.robot_radius / self.grid.geometry.resolution)) + 1
             reach = cv2.erode(big, np.ones((side, side), np.uint8)).astype(float)
             reach[reach >= 1e9] = np.inf
         return reach

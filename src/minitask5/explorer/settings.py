@@ -24,6 +24,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     # mapping
     P("resolution", float, 0.05, "m", "Cell size of the explorer's grid.", 0.01, 1.0),
     P("camera_range", float, 2.5, "m", "Range within which camera coverage counts a cell as searched.", 0.5),
+    P("robot_radius", float, 0.18, "m", "Clearance the planner keeps from obstacles (keep equal to move_base's).",
+      0.05),
+    P("keepout_radius", float, 0.27, "m", "Clearance the planner keeps from tiles (keep equal to move_base's).",
+      0.05),
     # behaviours
     P("obstacle_distance", float, 0.30, "m", "Front sector range (from the laser) that triggers avoid-obstacle.",
       0.05),

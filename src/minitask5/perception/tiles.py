@@ -92,8 +92,9 @@ def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int 
         bearing = np.arctan2(dy, dx) - pose.yaw
         index = ((np.arctan2(np.sin(bearing), np.cos(bearing)) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
         np.minimum.at(table, index, np.hypot(dx, dy))
-        # a bin between two beams takes the nearer of its neighbours: no gaps for a blue pixel to slip through
-        table = np.minimum(table, np.minimum(np.roll(table, 1), np.roll(table, -1)))
+        # each bin takes the nearest hit within two bins either side: no gap between beams, and a blue
+        # pixel at a standing object's edge is judged by the object, not by the floor beside it
+        table = np.min(np.stack([np.roll(table, k) for k in range(-2, 3)]), axis=0)
 
     def lookup(bearings: np.ndarray) -> np.ndarray:
         index = ((np.asarray(bearings) + np.pi) / (2 * np.pi) * bins).astype(int) % bins

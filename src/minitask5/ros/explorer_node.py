@@ -59,7 +59,8 @@ class ExplorerNode:
             frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
                                      blacklist_tolerance=p["blacklist_tolerance"]),
             memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
-            min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"])
+            min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
+            robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"])
         self.model = WorldModel(config, on_found=self._on_found)
         behaviour_config = BehaviourConfig(
             obstacle_distance=p["obstacle_distance"], back_obstacle_distance=p["back_obstacle_distance"],

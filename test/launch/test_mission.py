@@ -1,0 +1,68 @@
+"""A whole mission in the simulator on the training world: the explorer's promises, end to end.
+
+Runs mission.launch (sim + navigator + explorer, sim time as fast as the nodes keep up) on a
+roscore of its own, then checks the report against the world file (the test may see ground
+truth; the explorer never does): every object found once, within 0.5 m, in its class; no
+collision; no tile entry; finished because nothing was left, within 400 s of sim time.
+"""
+import json
+import math
+import subprocess
+import time
+
+import pytest
+
+from minitask5.world import open_world
+
+from conftest import end_process, free_port
+
+
+@pytest.fixture(scope="module")
+def mission(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mission")
+    port = free_port()
+    env = dict(__import__("os").environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    log = open(out / "mission.log", "wb")
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", "mission.launch", "seed:=1",
+                             "time_limit:=400", f"report_path:={out / 'report.json'}",
+                             f"stats_path:={out / 'stats.json'}"],
+                            stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    deadline = time.monotonic() + 600
+    try:
+        while proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(1.0)
+    finally:
+        end_process(proc, timeout=20)
+        log.close()
+    text = (out / "mission.log").read_text(errors="replace")
+    assert (out / "report.json").exists(), text[-3000:]
+    return (json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text,
+            out)
+
+
+def test_every_object_is_found_once_within_half_a_metre(mission):
+    report, _, _, _ = mission
+    world = open_world("comp4034_training")
+    truth = list(world.objects)
+    assert len(report["objects"]) == len(truth), report["objects"]
+    for reported in report["objects"]:
+        near = [o for o in truth if o.kind == reported["class"]
+                and math.hypot(o.center[0] - reported["x"], o.center[1] - reported["y"]) <= 0.5]
+        assert near, f"false report: {reported}"
+        truth.remove(near[0])  # each true object matched once: no duplicates
+    numbers = sorted((o["class"], o["number"]) for o in report["objects"])
+    assert numbers == [("green", 1), ("green", 2), ("red", 1), ("red", 2)]
+
+
+def test_no_collision_no_tile_entry(mission):
+    _, stats, _, _ = mission
+    assert stats["collisions"] == 0, stats["contacts"]
+    assert stats["tile_entries"] == 0, stats["entries"]
+
+
+def test_finished_by_itself_within_400_s_with_a_report_and_its_picture(mission):
+    report, _, log, out = mission
+    assert report["finished"] == "explored", log[-2000:]
+    assert report["elapsed_s"] <= 400
+    assert (out / "report.png").stat().st_size > 1000
+    assert log.count("Found ") >= 4 and "mission over (explored)" in log

@@ -1,0 +1,116 @@
+"""The explorer's arbiter and behaviours, and its world model, without ROS."""
+import math
+
+import numpy as np
+
+from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, default_behaviours
+from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
+from minitask5.mapping.occupancy import GridConfig
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.robot import WAFFLE
+from minitask5.scan import classify_scan
+from minitask5.sim.simulator import SimConfig, Simulator
+from minitask5.world import open_world
+
+
+def context(now=0.0, front=3.0, tile=False, objects=(), goal_state="idle", targets=None, back=3.0):
+    found = [Target(2.0, 0.0, 0.0, "frontier", 1.0)] if targets is None else targets
+    return Context(now=now, pose=(0.0, 0.0, 0.0), front_range=front, back_range=back, left_space=2.0,
+                   right_space=1.0, tile_ahead=tile, tile_side=1.0, objects=list(objects), goal_state=goal_state,
+                   targets=lambda blacklist: [t for t in found if (t.x, t.y) not in blacklist])
+
+
+def arbiter():
+    return Arbiter(default_behaviours(BehaviourConfig(), lambda text: None))
+
+
+RED = ObjectInView("red", 0.2, 2.0, 2.0, 0.4, known=False)
+
+
+def test_obstacle_beats_everything():
+    arb = arbiter()
+    command, behaviour = arb.step(context(front=0.2, tile=True, objects=[RED]))
+    assert behaviour.name == "avoid obstacle"
+    assert command.drive is not None and command.drive[0] <= 0.0 and command.cancel
+
+
+def test_explore_sends_one_goal_and_keeps_it_while_active():
+    arb = arbiter()
+    command, behaviour = arb.step(context())
+    assert behaviour.name == "explore" and command.goal == (2.0, 0.0, 0.0)
+    command, _ = arb.step(context(now=0.1, goal_state="active"))
+    assert command.goal is None and not command.cancel  # no run-then-cancel: the goal stays
+
+
+def test_a_tile_ahead_preempts_an_active_goal_and_explore_resumes_after():
+    arb = arbiter()
+    arb.step(context())
+    command, behaviour = arb.step(context(now=0.1, tile=True, goal_state="active"))
+    assert behaviour.name == "avoid blue tile" and command.cancel and command.drive[1] != 0.0
+    command, behaviour = arb.step(context(now=0.2, goal_state="idle"))
+    assert behaviour.name == "explore" and command.goal is not None  # re-sent after the suppression
+
+
+def test_repeated_tile_triggers_turn_all_the_way_round():
+    arb = arbiter()
+    t = 0.0
+    for _ in range(3):
+        arb.step(context(now=t, tile=True))
+        arb.step(context(now=t + 0.1))
+        t += 1.0
+    _, behaviour = arb.step(context(now=t + 0.5))
+    assert behaviour.name == "avoid blue tile"  # still turning round, though nothing is ahead now
+
+
+def test_red_beats_green_and_an_object_is_approached_once():
+    arb = arbiter()
+    green = ObjectInView("green", -0.3, 2.5, 2.0, -0.8, known=False)
+    command, behaviour = arb.step(context(objects=[green, RED]))
+    assert behaviour.name == "red object" and command.drive[0] > 0 and command.drive[1] > 0
+    near = ObjectInView("red", 0.0, 0.45, 2.0, 0.4, known=True)
+    command, behaviour = arb.step(context(now=0.1, objects=[near], front=0.45))
+    assert command.drive == (0.0, 0.0)  # stopped at stop_distance
+    _, behaviour = arb.step(context(now=0.2, objects=[near], front=0.45))
+    assert behaviour.name == "explore"  # the same object is not approached again
+
+
+def test_aborted_goals_are_blacklisted_and_the_mission_ends_when_nothing_is_left():
+    arb = arbiter()
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+    command, _ = arb.step(context(targets=targets))
+    assert command.goal[:2] == (2.0, 0.0)
+    command, _ = arb.step(context(now=1.0, goal_state="aborted", targets=targets))
+    assert command.goal[:2] == (0.0, 3.0)
+    command, _ = arb.step(context(now=2.0, goal_state="succeeded", targets=[]))
+    assert command.done is None
+    command, _ = arb.step(context(now=5.5, goal_state="idle", targets=[]))
+    assert command.done == "explored"
+
+
+def test_model_maps_sees_and_finds_a_hydrant_in_the_simulated_training_world():
+    world = open_world("comp4034_training")
+    sim = Simulator(world, SimConfig(seed=2))
+    found = []
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-3, -5, 7, 5))), on_found=found.append)
+    cfg = sim.config.laser
+    intrinsics = Intrinsics.from_fov(640, 480, WAFFLE.camera_hfov)
+    sim.body.x, sim.body.y, sim.body.yaw = 1.0, 1.2, -1.57  # facing the first hydrant, 1.4 m away
+    for step in range(4):
+        scan = classify_scan(sim.scan(), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+        model.add_scan(sim.sensor_pose(WAFFLE.scan_xyz), scan)
+        cx, cy, cyaw = sim.sensor_pose(WAFFLE.camera_xyz)
+        model.add_image(sim.image(), intrinsics, CameraPose(cx, cy, cyaw, WAFFLE.camera_height), now=step * 0.1)
+    assert [o.label for o in found] == ["red object 1"]
+    assert math.hypot(found[0].x - 1.026, found[0].y + 0.236) < 0.2
+    assert model.coverage.seen.sum() > 100 and model.keepout.mask().sum() > 0  # it also saw tiles
+    targets = model.targets((1.0, 1.2, -1.57), blacklist=[])
+    assert targets and all(np.isfinite(t.score) for t in targets)
+    rows, cols = np.nonzero(model.keepout.mask())
+    west = int(np.argmin(cols))  # the westmost tile cell: approach it from the west
+    tx, ty = model.grid.geometry.center_of(int(rows[west]), int(cols[west]))
+    inside = [t for t in world.tiles if abs(tx - t.center[0]) <= 0.3 and abs(ty - t.center[1]) <= 0.3]
+    assert inside, (tx, ty)  # keepout cells lie on true tiles
+    front = WAFFLE.footprint_center_x + WAFFLE.length / 2
+    assert model.tile_ahead((tx - front - 0.15, ty, 0.0))  # 0.15 m ahead of the bumper
+    assert not model.tile_ahead((tx - front - 0.6, ty, 0.0))  # 0.6 m short of it
+    assert not model.tile_ahead((tx - 0.1, ty, math.pi))  # facing away from it
