@@ -20,8 +20,6 @@ time_limit: 600.0
 progress_log_period: 10.0
 # Keep the node running after the mission ends. [-]
 keep_alive: false
-# Drive back to the start pose after the mission. [-]
-return_home: false
 # Report JSON ('' = $ROS_HOME/minitask5/report.json); a PNG is written beside it. [-]
 report_path: ''
 # Cell size of the explorer's grid. [m]

@@ -8,12 +8,14 @@
   <arg name="report_path" default=""/>
   <arg name="stats_path" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on)"/>
   <include file="$(find minitask5)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="stats_path" value="$(arg stats_path)"/>
+    <arg name="sim_params" value="$(arg sim_params)"/>
     <arg name="sync_topics" value="[/explorer/heartbeat, /navigator/heartbeat]"/>
   </include>
   <include file="$(find minitask5)/launch/navigator.launch">

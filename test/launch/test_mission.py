@@ -6,12 +6,12 @@ truth; the explorer never does): every object found once, within 0.5 m, in its c
 collision; no tile entry; finished because nothing was left, within 400 s of sim time.
 """
 import json
-import math
 import subprocess
 import time
 
 import pytest
 
+from minitask5.evaluation.scoring import score_objects
 from minitask5.world import open_world
 
 from conftest import end_process, free_port
@@ -42,14 +42,8 @@ def mission(tmp_path_factory):
 
 def test_every_object_is_found_once_within_half_a_metre(mission):
     report, _, _, _ = mission
-    world = open_world("comp4034_training")
-    truth = list(world.objects)
-    assert len(report["objects"]) == len(truth), report["objects"]
-    for reported in report["objects"]:
-        near = [o for o in truth if o.kind == reported["class"]
-                and math.hypot(o.center[0] - reported["x"], o.center[1] - reported["y"]) <= 0.5]
-        assert near, f"false report: {reported}"
-        truth.remove(near[0])  # each true object matched once: no duplicates
+    score = score_objects(open_world("comp4034_training"), report["objects"], match_radius=0.5)
+    assert score.all_found and score.false_positives == 0, (report["objects"], score.unmatched_reports)
     numbers = sorted((o["class"], o["number"]) for o in report["objects"])
     assert numbers == [("green", 1), ("green", 2), ("red", 1), ("red", 2)]
 

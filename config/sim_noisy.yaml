@@ -1,0 +1,31 @@
+# The sim's defaults with sensor noise on everywhere: laser range noise (default), camera pixel noise
+# and lighting variation, odometry drift (default). Used by the noisy mission runs (docs/benchmarks.md).
+world: comp4034_training
+seed: 0
+speed: 1.0
+time_limit: 0.0
+physics_rate: 100.0
+odom_rate: 30.0
+laser_rate: 5.0
+laser_range_min: 0.12
+laser_range_max: 3.5
+laser_noise_std: 0.01
+laser_no_return_zero: false
+camera_rate: 10.0
+camera_width: 640
+camera_height: 480
+camera_hfov: 1.085
+camera_noise_std: 4.0
+camera_lighting_variation: 0.2
+max_linear_accel: 1.0
+max_angular_accel: 4.0
+cmd_vel_timeout: 0.5
+odom_linear_noise: 0.01
+odom_angular_noise: 0.02
+odom_yaw_drift: 0.001
+localization: perfect
+stats_path: ''
+sync_topics: []
+sync_lag: 0.25
+sync_timeout: 2.0
+sync_startup_timeout: 30.0
