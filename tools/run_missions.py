@@ -72,7 +72,7 @@ def main() -> int:
     parser.add_argument("--wall-limit", type=float, default=900.0, help="wall seconds before a mission is ended")
     parser.add_argument("--out", default=str(REPO / "out" / "missions"))
     args = parser.parse_args()
-    out = Path(args.out)
+    out = Path(args.out).resolve()  # nodes run in $ROS_HOME: relative paths would land there
     rows = []
     keys = ["seed", "finished", "sim_s", "all_found_at_s", "found", "false", "max_error_m", "collisions",
             "tile_entries", "path_m", "coverage", "wall_s"]

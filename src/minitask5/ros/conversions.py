@@ -3,34 +3,16 @@ from __future__ import annotations
 
 import numpy as np
 import rospy
-from geometry_msgs.msg import Pose
-from nav_msgs.msg import MapMetaData, OccupancyGrid
+from nav_msgs.msg import OccupancyGrid
 
+from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
 
 
 def grid_to_occupancy_grid(grid: GridMap, frame_id: str, stamp: rospy.Time) -> OccupancyGrid:
     """A nav_msgs/OccupancyGrid of ``grid`` in ``frame_id``."""
-    msg = OccupancyGrid()
-    msg.header.frame_id = frame_id
-    msg.header.stamp = stamp
-    msg.info = map_metadata(grid, stamp)
-    msg.data = np.ascontiguousarray(grid.data, dtype=np.int8).ravel().tolist()
-    return msg
-
-
-def map_metadata(grid: GridMap, stamp: rospy.Time) -> MapMetaData:
-    """The nav_msgs/MapMetaData of ``grid``."""
-    info = MapMetaData()
-    info.map_load_time = stamp
-    info.resolution = float(grid.resolution)
-    info.width = grid.width
-    info.height = grid.height
-    origin = Pose()
-    origin.position.x, origin.position.y = float(grid.origin[0]), float(grid.origin[1])
-    origin.orientation.w = 1.0
-    info.origin = origin
-    return info
+    geometry = GridGeometry(grid.resolution, grid.origin[0], grid.origin[1], grid.width, grid.height)
+    return occupancy_msg(grid.data, geometry, frame_id, stamp)
 
 
 def occupancy_grid_to_grid(msg: OccupancyGrid) -> GridMap:
@@ -38,3 +20,17 @@ def occupancy_grid_to_grid(msg: OccupancyGrid) -> GridMap:
     data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
     origin = (msg.info.origin.position.x, msg.info.origin.position.y)
     return GridMap(data.copy(), msg.info.resolution, origin)
+
+
+def occupancy_msg(data: np.ndarray, geometry: GridGeometry, frame_id: str, stamp: rospy.Time) -> OccupancyGrid:
+    """A nav_msgs/OccupancyGrid of int8 ``data`` laid on ``geometry``."""
+    msg = OccupancyGrid()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    msg.info.map_load_time = stamp
+    msg.info.resolution = float(geometry.resolution)
+    msg.info.width, msg.info.height = geometry.width, geometry.height
+    msg.info.origin.position.x, msg.info.origin.position.y = float(geometry.origin_x), float(geometry.origin_y)
+    msg.info.origin.orientation.w = 1.0
+    msg.data = np.ascontiguousarray(data, dtype=np.int8).ravel().tolist()
+    return msg

@@ -40,6 +40,7 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import MemoryConfig, TrackedObject
 from minitask5.robot import WAFFLE
+from minitask5.ros.conversions import occupancy_msg
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
 
@@ -267,16 +268,7 @@ class ExplorerNode:
         self._write_report()
 
     def _grid_msg(self, data: np.ndarray) -> OccupancyGrid:
-        g = self.model.grid.geometry
-        msg = OccupancyGrid()
-        msg.header.stamp = rospy.Time.now()
-        msg.header.frame_id = self.frame
-        msg.info.resolution = g.resolution
-        msg.info.width, msg.info.height = g.width, g.height
-        msg.info.origin.position.x, msg.info.origin.position.y = g.origin_x, g.origin_y
-        msg.info.origin.orientation.w = 1.0
-        msg.data = data.ravel().tolist()
-        return msg
+        return occupancy_msg(data, self.model.grid.geometry, self.frame, rospy.Time.now())
 
     def _publish(self, t: float) -> None:
         if t - self._last_map_pub >= 1.0:

@@ -29,6 +29,7 @@ from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.settings import NAV_PARAMS, navigator_config
 from minitask5.params import ParamError, read_params
+from minitask5.ros.conversions import occupancy_msg
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
 
@@ -259,14 +260,7 @@ class NavigatorNode:
         if self.costmap_pub.get_num_connections() == 0:
             return
         self._last_costmap_pub = now
-        msg = OccupancyGrid()
-        msg.header.stamp = now
-        msg.header.frame_id = self.p["global_frame"]
-        msg.info.resolution = geometry.resolution
-        msg.info.width, msg.info.height = geometry.width, geometry.height
-        msg.info.origin.position.x, msg.info.origin.position.y = geometry.origin_x, geometry.origin_y
-        msg.info.origin.orientation.w = 1.0
-        msg.data = self.costmap.as_occupancy().ravel().tolist()
+        msg = occupancy_msg(self.costmap.as_occupancy(), geometry, self.p["global_frame"], now)
         self.costmap_pub.publish(msg)
 
 
