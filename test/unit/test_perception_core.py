@@ -120,3 +120,13 @@ def test_training_world_tiles_and_postbox_from_a_real_view():
     for t in world.tiles:
         inside_a_tile |= (np.abs(points[:, 0] - t.center[0]) <= 0.3) & (np.abs(points[:, 1] - t.center[1]) <= 0.3)
     assert inside_a_tile.all()
+
+
+def test_the_postbox_cut_by_the_image_edge_where_the_laser_has_a_gap_is_not_a_tile():
+    # from here the postbox's corner sits at the left image edge and the laser has no return along
+    # the bearings of its lowest pixels: only the region test (it reaches the horizon) rejects them
+    world = open_world("comp4034_training")
+    image, intrinsics, camera, hits = view(world, 4.68, 1.3, -0.44)
+    mask = blue_mask(image)
+    assert mask[:, :30].sum() > 1000
+    assert len(tile_points(mask, intrinsics, camera, ranges_by_bearing(hits, camera))) == 0

@@ -1,8 +1,9 @@
 """Blue floor tiles: blue pixels below the horizon projected onto the floor, into a keepout layer.
 
-A blue pixel is floor only if it lies below the horizon, within ``max_range`` on the floor,
-and nearer than what the laser sees along its bearing (a blue thing that stands up, such as
-the postbox, is hit by the laser at or before the floor point the pixel would project to).
+A blue pixel is floor only if its blue region lies wholly below the horizon (a region that
+reaches the horizon stands up: the postbox), it is within ``max_range`` on the floor, and it
+is nearer than what the laser sees along its bearing (a standing blue thing is hit by the
+laser at or before the floor point its pixels would project to).
 Every accepted pixel marks the cell under its floor point, so the layer holds the tile's
 extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from minitask5.gridgeom import GridGeometry
@@ -29,11 +31,16 @@ def tile_points(blue_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose,
                 config: TileConfig = TileConfig()) -> np.ndarray:
     """Map points (N, 2) of blue floor pixels. ``laser_range_at(bearings) -> ranges`` (m, inf if none)."""
     step = config.pixel_step
-    rows, cols = np.nonzero(blue_mask[::step, ::step])
-    v = rows * step + 0.5
-    u = cols * step + 0.5
-    below = v > intrinsics.cy + config.horizon_margin
-    u, v = u[below], v[below]
+    sampled = np.ascontiguousarray(blue_mask[::step, ::step]).astype(np.uint8)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(sampled, connectivity=8)
+    # a blue region that reaches the horizon stands up (a postbox, a blue wall): none of it is floor
+    horizon_row = (intrinsics.cy + config.horizon_margin) / step
+    standing = np.zeros(count, dtype=bool)
+    standing[1:] = stats[1:, cv2.CC_STAT_TOP] <= horizon_row
+    rows, cols = np.nonzero(sampled)
+    keep = ~standing[labels[rows, cols]]
+    v = rows[keep] * step + 0.5
+    u = cols[keep] * step + 0.5
     if u.size == 0:
         return np.zeros((0, 2))
     points = floor_points(intrinsics, pose, u, v)
