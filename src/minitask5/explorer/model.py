@@ -186,9 +186,10 @@ class WorldModel:
         found: List[Target] = []
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers,
                                 path_costs=self._reach(costs, drivable), blacklist=blacklist):
-            yaw = math.atan2(f.centroid[1] - f.goal[1], f.centroid[0] - f.goal[0]) if f.goal != f.centroid \
-                else math.atan2(f.goal[1] - pose[1], f.goal[0] - pose[0])
-            found.append(Target(f.goal[0], f.goal[1], yaw, "frontier", f.score))
+            gx, gy = self._drivable_near(f.goal_cell, costs)  # the frontier cell itself may hug a wall
+            yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
+                else math.atan2(gy - pose[1], gx - pose[0])
+            found.append(Target(gx, gy, yaw, "frontier", f.score))
         found += self._unseen_targets(drivable, costs, blacklist)
         found.sort(key=lambda t: t.score)
         return found
@@ -206,6 +207,18 @@ class WorldModel:
         window = price[r0:r1, c0:c1]
         window[passable & ~np.isfinite(window)] = 20.0
         price[start] = 1.0
+
+    def _drivable_near(self, cell: Tuple[int, int], costs: np.ndarray) -> Tuple[float, float]:
+        """Centre of the cheapest reachable cell within robot_radius (+ a cell) of ``cell``."""
+        geometry = self.grid.geometry
+        reach = int(np.ceil(self.config.robot_radius / geometry.resolution)) + 1
+        r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
+        c0, c1 = max(0, cell[1] - reach), min(geometry.width, cell[1] + reach + 1)
+        window = costs[r0:r1, c0:c1]
+        if not np.isfinite(window).any():
+            return geometry.center_of(*cell)
+        row, col = np.unravel_index(int(np.argmin(window)), window.shape)
+        return geometry.center_of(r0 + int(row), c0 + int(col))
 
     def _reach(self, costs: np.ndarray, drivable: np.ndarray) -> np.ndarray:
         """Path cost to each cell: frontier cells next to walls take the cost of the nearest drivable cell."""
