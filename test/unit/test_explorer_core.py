@@ -81,7 +81,9 @@ def test_aborted_goals_are_blacklisted_and_the_mission_ends_when_nothing_is_left
     assert command.goal[:2] == (2.0, 0.0)
     command, _ = arb.step(context(now=1.0, goal_state="aborted", targets=targets))
     assert command.goal[:2] == (0.0, 3.0)
-    command, _ = arb.step(context(now=2.0, goal_state="succeeded", targets=[]))
+    command, _ = arb.step(context(now=2.0, goal_state="succeeded", targets=targets))
+    assert command.goal is None and command.done is None  # both visited or failed: nothing left to send
+    command, _ = arb.step(context(now=2.1, goal_state="idle", targets=[]))
     assert command.done is None
     command, _ = arb.step(context(now=5.5, goal_state="idle", targets=[]))
     assert command.done == "explored"

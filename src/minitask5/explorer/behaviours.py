@@ -196,7 +196,11 @@ class ApproachObject(Behaviour):
 
 
 class Explore(Behaviour):
-    """Send the best target to move_base; keep it until reached, failed, or no longer useful."""
+    """Send the best target to move_base; keep it until reached, failed, or no longer useful.
+
+    A goal that failed, and one that was reached, is not chosen again (blacklist): a target that
+    survives a visit cannot be seen from where the visit ended.
+    """
 
     name = "explore"
 
@@ -219,6 +223,8 @@ class Explore(Behaviour):
             return Command(drive=(0.0, 0.0))
         if self.goal is not None and self.sent:
             if ctx.goal_state == "succeeded":
+                # been there and looked: what is still unseen or unknown there cannot be seen from there
+                self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal = None
             elif ctx.goal_state == "aborted":
                 self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) aborted: blacklisted")
