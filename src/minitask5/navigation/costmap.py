@@ -42,6 +42,7 @@ class Costmap:
         self._keepout: Optional[np.ndarray] = None
         self._keepout_geometry: Optional[GridGeometry] = None
         self._cost: Optional[np.ndarray] = None
+        self._keepout_mask: Optional[np.ndarray] = None
 
     # ----------------------------------------------------------------- layers
 
@@ -54,19 +55,25 @@ class Costmap:
         self.geometry = geometry
         self.static = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
         self._cost = None
+        self._keepout_mask = None
 
     def set_keepout(self, data: np.ndarray, geometry: GridGeometry) -> None:
         """Take a keepout grid (cells of 100 are forbidden) on its own geometry."""
         self._keepout = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
         self._keepout_geometry = geometry
         self._cost = None
+        self._keepout_mask = None
 
     def keepout_mask(self) -> np.ndarray:
-        """Forbidden cells on the costmap's geometry."""
+        """Forbidden cells on the costmap's geometry (cached until the map or the keepout changes)."""
         assert self.geometry is not None
-        if self._keepout is None or self._keepout_geometry is None:
-            return np.zeros(self.geometry.shape, dtype=bool)
-        return resample_nearest(self._keepout, self._keepout_geometry, self.geometry, fill=0) >= 100
+        if self._keepout_mask is None:
+            if self._keepout is None or self._keepout_geometry is None:
+                self._keepout_mask = np.zeros(self.geometry.shape, dtype=bool)
+            else:
+                resampled = resample_nearest(self._keepout, self._keepout_geometry, self.geometry, fill=0)
+                self._keepout_mask = resampled >= 100
+        return self._keepout_mask
 
     def update_scan(self, origin: np.ndarray, hits: np.ndarray, no_return_ends: np.ndarray) -> None:
         """Clear marks along every beam from ``origin`` (2,), then mark ``hits`` (N, 2) within range.
