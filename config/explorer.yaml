@@ -62,5 +62,7 @@ min_unseen_area: 0.3
 blacklist_tolerance: 0.4
 # How often the active goal is checked for still being useful. [s]
 goal_reselect_period: 2.0
+# A goal active this long is cancelled and blacklisted (a hung move_base). [s]
+goal_timeout: 90.0
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0

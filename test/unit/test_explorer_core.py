@@ -116,3 +116,15 @@ def test_model_maps_sees_and_finds_a_hydrant_in_the_simulated_training_world():
     assert model.tile_ahead((tx - front - 0.15, ty, 0.0))  # 0.15 m ahead of the bumper
     assert not model.tile_ahead((tx - front - 0.6, ty, 0.0))  # 0.6 m short of it
     assert not model.tile_ahead((tx - 0.1, ty, math.pi))  # facing away from it
+
+
+def test_a_goal_that_never_ends_is_cancelled_and_blacklisted():
+    arb = arbiter()
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+    arb.step(context(targets=targets))
+    command, _ = arb.step(context(now=50.0, goal_state="active", targets=targets))
+    assert command.goal is None and not command.cancel
+    command, _ = arb.step(context(now=91.0, goal_state="active", targets=targets))
+    assert command.cancel  # a hung move_base does not hold the mission
+    command, _ = arb.step(context(now=91.1, goal_state="idle", targets=targets))
+    assert command.goal[:2] == (0.0, 3.0)

@@ -231,3 +231,19 @@ def test_navigator_recovers_then_aborts_when_it_cannot_move():
         t += 0.1
     assert out.status == Status.ABORTED and "no progress" in out.message
     assert any("recovery: rotate" in m for m in messages) and any("recovery: backoff" in m for m in messages)
+
+
+def test_navigator_aborts_when_it_reaches_the_goal_but_cannot_turn_to_its_heading():
+    _, grid, geometry = room()
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))
+    nav.set_goal(-1.5, 0.0, math.pi, now=0.0)
+    walls = np.array([[0.12, 0.19], [0.12, -0.19], [-0.1, 0.2], [-0.1, -0.2]])  # boxed in: no room to turn
+    t, out = 0.0, None
+    while t < 30.0:
+        out = nav.update(t, (-1.5, 0.0, 0.0), walls, clearance=0.2)
+        if out.status != Status.ACTIVE:
+            break
+        assert (out.v, out.w) == (0.0, 0.0)
+        t += 0.1
+    assert out.status == Status.ABORTED and "cannot turn to its heading" in out.message
+    assert 4.9 <= t <= 5.5

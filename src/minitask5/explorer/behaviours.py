@@ -58,6 +58,7 @@ class BehaviourConfig:
     approach_timeout: float = 25.0
     steer_gain: float = 1.5
     goal_reselect_period: float = 2.0
+    goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
 
@@ -209,6 +210,7 @@ class Explore(Behaviour):
         self.log = log
         self.goal: Optional[Target] = None
         self.sent = False
+        self.sent_at = -math.inf
         self.checked_at = -math.inf
         self.blacklist: List[Tuple[float, float]] = []
         self.nothing_since: Optional[float] = None
@@ -230,6 +232,12 @@ class Explore(Behaviour):
                 self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) aborted: blacklisted")
                 self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal = None
+            elif ctx.now - self.sent_at > cfg.goal_timeout:
+                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) still active after "
+                         f"{cfg.goal_timeout:.0f} s: cancelled and blacklisted")
+                self.blacklist.append((self.goal.x, self.goal.y))
+                self.goal, self.sent = None, False
+                return Command(cancel=True)
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
@@ -244,7 +252,7 @@ class Explore(Behaviour):
         self.nothing_since = None
         if self.goal is not None and self.sent and _still_useful(self.goal, targets, cfg.blacklist_tolerance):
             return Command()
-        self.goal, self.sent = targets[0], True
+        self.goal, self.sent, self.sent_at = targets[0], True, ctx.now
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
 

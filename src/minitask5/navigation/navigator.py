@@ -82,6 +82,9 @@ class _Goal:
     recovery_turned: float = 0.0
     last_yaw: Optional[float] = None
     goal_used: Optional[Tuple[float, float]] = None
+    turning_since: Optional[float] = None
+    best_yaw_error: float = math.inf
+    yaw_progress_at: float = 0.0
 
 
 class Navigator:
@@ -114,9 +117,16 @@ class Navigator:
         cfg = self.config
         x, y, yaw = pose
         if math.hypot(goal.x - x, goal.y - y) <= cfg.xy_goal_tolerance:
-            if abs(wrap(goal.yaw - yaw)) <= cfg.yaw_goal_tolerance:
+            error = abs(wrap(goal.yaw - yaw))
+            if error <= cfg.yaw_goal_tolerance:
                 self.goal = None
                 return Output(0.0, 0.0, Status.SUCCEEDED, "goal reached")
+            if goal.turning_since is None or error < goal.best_yaw_error - 0.1:
+                goal.turning_since = goal.turning_since if goal.turning_since is not None else now
+                goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
+            if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
+                return self._abort(f"at the goal but cannot turn to its heading (blocked for "
+                                   f"{now - goal.yaw_progress_at:.0f} s)")
             v, w = turn_to(yaw, goal.yaw, cfg.controller)
             return self._guarded(points, v, w)
         if goal.recovery is not None:

@@ -68,7 +68,8 @@ class ExplorerNode:
             blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
             approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
             stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
-            goal_reselect_period=p["goal_reselect_period"], done_patience=p["done_patience"],
+            goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
+            done_patience=p["done_patience"],
             blacklist_tolerance=p["blacklist_tolerance"])
         self.arbiter = Arbiter(default_behaviours(behaviour_config, rospy.loginfo))
         self.report_path = Path(p["report_path"]) if p["report_path"] else default_report_path()
