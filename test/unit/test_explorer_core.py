@@ -128,3 +128,27 @@ def test_a_goal_that_never_ends_is_cancelled_and_blacklisted():
     assert command.cancel  # a hung move_base does not hold the mission
     command, _ = arb.step(context(now=91.1, goal_state="idle", targets=targets))
     assert command.goal[:2] == (0.0, 3.0)
+
+
+def test_direct_turns_never_swing_the_body_onto_a_tile():
+    from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes
+    from minitask5.sim.drive import integrate_pose
+
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    geometry = model.grid.geometry
+    rows, cols = np.mgrid[0:geometry.height, 0:geometry.width]
+    centres = geometry.centers_of(rows.ravel(), cols.ravel()).reshape(geometry.height, geometry.width, 2)
+    tile = (np.abs(centres[..., 0] + 0.25) <= 0.25) & (np.abs(centres[..., 1] - 0.46) <= 0.25)  # behind-left
+    model.keepout.hits[tile] = 10
+    box = OrientedBoxes.from_corners(np.array([[[-0.5, 0.21], [0.0, 0.21], [0.0, 0.71], [-0.5, 0.71]]]))
+    half = np.array([WAFFLE.length / 2, WAFFLE.width / 2])
+    pose, turned = (0.0, 0.0, 0.0), 0.0
+    for _ in range(100):  # keep asking to turn right, as avoid-tile would, for 10 s
+        v, w = model.safe_drive(pose, 0.0, -0.8)
+        pose = integrate_pose(*pose, v, w, 0.1)
+        turned += w * 0.1
+        centre = np.array([pose[0] + WAFFLE.footprint_center_x * math.cos(pose[2]),
+                           pose[1] + WAFFLE.footprint_center_x * math.sin(pose[2])])
+        assert not rectangle_overlaps_boxes(centre, half, pose[2], box).any(), pose
+    assert turned > 0.5  # it got round the other way instead of freezing
+    assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] > 0  # driving away is fine

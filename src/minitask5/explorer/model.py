@@ -17,6 +17,7 @@ from minitask5.gridgraph import cost_wave
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+from minitask5.navigation.safety import SafetyConfig, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
@@ -80,6 +81,7 @@ class WorldModel:
         self.laser_origin: Optional[Pose] = None
         self.objects_in_view: List[ObjectInView] = []
         self.blue_points = np.zeros((0, 2))  # latest blue floor points in the global frame
+        self._flipped_turn = 0.0  # sign of a requested turn that safe_drive is turning the other way
 
     # ----------------------------------------------------------------- inputs
 
@@ -159,6 +161,39 @@ class WorldModel:
         lateral = -math.sin(yaw) * (points[:, 0] - x) + math.cos(yaw) * (points[:, 1] - y)
         near = np.hypot(points[:, 0] - x, points[:, 1] - y) < 1.0
         return 1.0 if np.sum(lateral[near] > 0) >= np.sum(lateral[near] < 0) else -1.0
+
+    def nearby_points(self, pose: Pose, radius: float = 1.5) -> np.ndarray:
+        """Laser hits and tile cells within ``radius`` of the robot, in its base frame (m)."""
+        points = self.laser_points
+        mask = self.keepout.mask()
+        if mask.any():
+            rows, cols = np.nonzero(mask)
+            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        x, y, yaw = pose
+        near = points[np.hypot(points[:, 0] - x, points[:, 1] - y) <= radius]
+        c, s = math.cos(yaw), math.sin(yaw)
+        dx, dy = near[:, 0] - x, near[:, 1] - y
+        return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+
+    def safe_drive(self, pose: Pose, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> Tuple[float, float]:
+        """A direct command made safe: the footprint, rolled forward, must touch no obstacle and no tile.
+
+        A turn on the spot that has to be slowed or stopped is turned the other way instead when that
+        way is free, and keeps turning that way while the same turn is asked for (no dithering).
+        """
+        points = self.nearby_points(pose)
+        turn_on_spot = v == 0.0 and w != 0.0
+        if not turn_on_spot:
+            self._flipped_turn = 0.0
+        elif self._flipped_turn == math.copysign(1.0, w):
+            w = -w
+        safe_v, safe_w, limited = safe_command(points, v, w, config)
+        if turn_on_spot and limited and self._flipped_turn == 0.0:
+            other_v, other_w, other_limited = safe_command(points, 0.0, -w, config)
+            if not other_limited:
+                self._flipped_turn = math.copysign(1.0, w)
+                return other_v, other_w
+        return safe_v, safe_w
 
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off

@@ -90,6 +90,7 @@ class ExplorerNode:
         self._last_progress = -math.inf
         self._keepout_version = -1
         self._drove = False
+        self._pose_now = None
         self.client = actionlib.SimpleActionClient(p["move_base_action"], MoveBaseAction)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
@@ -137,6 +138,7 @@ class ExplorerNode:
             scan, image, info = self._scan, self._image, self._info
             self._image = None
         pose = self._pose()
+        self._pose_now = pose
         if pose is None or scan is None:
             rospy.logwarn_throttle(5.0, "explorer: waiting for " + ("the robot's pose" if pose is None else
                                                                     f"a scan on {rospy.resolve_name('scan')}"))
@@ -253,6 +255,8 @@ class ExplorerNode:
             goal.target_pose.pose.orientation = quaternion_of(command.goal[2])
             self.client.send_goal(goal)
             self._goal_active = True
+        if command.drive is not None and self._pose_now is not None:
+            command.drive = self.model.safe_drive(self._pose_now, *command.drive)
         if command.drive is not None and (command.drive != (0.0, 0.0) or self._drove):
             cmd = Twist()
             cmd.linear.x, cmd.angular.z = command.drive
