@@ -152,3 +152,17 @@ def test_direct_turns_never_swing_the_body_onto_a_tile():
         assert not rectangle_overlaps_boxes(centre, half, pose[2], box).any(), pose
     assert turned > 0.5  # it got round the other way instead of freezing
     assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] > 0  # driving away is fine
+
+
+def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
+    arb = arbiter()
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+    t, sent = 0.0, []
+    while t < 120.0:
+        command, behaviour = arb.step(context(now=t, goal_state="active" if sent else "idle", targets=targets,
+                                              tile=(int(t) % 10 == 5)))  # a tile interrupts every 10 s
+        if command.goal is not None:
+            sent.append((t, command.goal[:2]))
+        t += 0.5
+    assert sent[0][1] == (2.0, 0.0) and any(goal == (0.0, 3.0) for _, goal in sent)
+    assert max(when for when, goal in sent if goal == (2.0, 0.0)) < 95.0

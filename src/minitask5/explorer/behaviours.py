@@ -200,7 +200,9 @@ class Explore(Behaviour):
     """Send the best target to move_base; keep it until reached, failed, or no longer useful.
 
     A goal that failed, and one that was reached, is not chosen again (blacklist): a target that
-    survives a visit cannot be seen from where the visit ended.
+    survives a visit cannot be seen from where the visit ended. A target's ``goal_timeout`` runs
+    from when it was first sent, through interruptions by higher behaviours, so a target that
+    keeps being interrupted is given up too.
     """
 
     name = "explore"
@@ -211,6 +213,7 @@ class Explore(Behaviour):
         self.goal: Optional[Target] = None
         self.sent = False
         self.sent_at = -math.inf
+        self.last_target: Optional[Tuple[float, float]] = None
         self.checked_at = -math.inf
         self.blacklist: List[Tuple[float, float]] = []
         self.nothing_since: Optional[float] = None
@@ -232,7 +235,7 @@ class Explore(Behaviour):
                 self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) aborted: blacklisted")
                 self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal = None
-            elif ctx.now - self.sent_at > cfg.goal_timeout:
+            elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
                 self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) still active after "
                          f"{cfg.goal_timeout:.0f} s: cancelled and blacklisted")
                 self.blacklist.append((self.goal.x, self.goal.y))
@@ -252,7 +255,12 @@ class Explore(Behaviour):
         self.nothing_since = None
         if self.goal is not None and self.sent and _still_useful(self.goal, targets, cfg.blacklist_tolerance):
             return Command()
-        self.goal, self.sent, self.sent_at = targets[0], True, ctx.now
+        chosen = targets[0]
+        same = self.last_target is not None and math.hypot(chosen.x - self.last_target[0],
+                                                           chosen.y - self.last_target[1]) <= cfg.blacklist_tolerance
+        if not same:  # a new target starts its clock; sending an interrupted one again does not
+            self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
+        self.goal, self.sent = chosen, True
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
 
