@@ -166,3 +166,14 @@ def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
         t += 0.5
     assert sent[0][1] == (2.0, 0.0) and any(goal == (0.0, 3.0) for _, goal in sent)
     assert max(when for when, goal in sent if goal == (2.0, 0.0)) < 95.0
+
+
+def test_direct_drives_stop_short_of_a_spot_where_a_tile_would_block_turning():
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    geometry = model.grid.geometry
+    rows, cols = np.mgrid[0:geometry.height, 0:geometry.width]
+    centres = geometry.centers_of(rows.ravel(), cols.ravel()).reshape(geometry.height, geometry.width, 2)
+    model.keepout.hits[(np.abs(centres[..., 0] - 0.3) <= 0.25) & (np.abs(centres[..., 1] - 0.5) <= 0.25)] = 10
+    assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] == 0.0  # 0.2 m on, the tile is within turning reach
+    assert model.safe_drive((0.0, -0.5, 0.0), 0.2, 0.0)[0] > 0.0  # passing well clear of it
+    assert model.safe_drive((0.3, -0.05, math.pi / 2), -0.1, 0.0)[0] < 0.0  # backing away from it

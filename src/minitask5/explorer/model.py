@@ -17,7 +17,7 @@ from minitask5.gridgraph import cost_wave
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
-from minitask5.navigation.safety import SafetyConfig, safe_command
+from minitask5.navigation.safety import SafetyConfig, arc_poses, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
@@ -182,6 +182,8 @@ class WorldModel:
         way is free, and keeps turning that way while the same turn is asked for (no dithering).
         """
         points = self.nearby_points(pose)
+        if v != 0.0 and self._boxed_in_by_tiles(pose, v, w, config):
+            v = 0.0  # never drive into a spot next to a tile where the robot could not turn round
         turn_on_spot = v == 0.0 and w != 0.0
         if not turn_on_spot:
             self._flipped_turn = 0.0
@@ -194,6 +196,21 @@ class WorldModel:
                 self._flipped_turn = math.copysign(1.0, w)
                 return other_v, other_w
         return safe_v, safe_w
+
+    def _boxed_in_by_tiles(self, pose: Pose, v: float, w: float, config: SafetyConfig) -> bool:
+        """Whether (v, w) held for the safety horizon ends with a tile inside the robot's turning circle."""
+        mask = self.keepout.mask()
+        if not mask.any():
+            return False
+        end = arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance)[-1]
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        ex, ey = pose[0] + c * end[0] - s * end[1], pose[1] + s * end[0] + c * end[1]
+        rows, cols = np.nonzero(mask)
+        tiles = self.grid.geometry.centers_of(rows, cols)
+        radius = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2) + config.margin
+        now_near = np.hypot(tiles[:, 0] - pose[0], tiles[:, 1] - pose[1]).min()
+        then_near = np.hypot(tiles[:, 0] - ex, tiles[:, 1] - ey).min()
+        return bool(then_near < radius and then_near < now_near)  # moving away from a tile is always allowed
 
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
