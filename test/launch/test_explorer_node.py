@@ -30,6 +30,10 @@ def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_rep
                            "_progress_log_period:=2.0")
     service = f"/explorer_x{n}/report"
     ros_client.wait_for_service(service, timeout=30)
+    from visualization_msgs.msg import MarkerArray
+
+    targets = ros_client.wait_for_message(f"/explorer_x{n}/frontiers", MarkerArray, timeout=60)
+    assert any(m.ns == "targets" for m in targets.markers)  # the targets it may drive to, for RViz
     assert wait_for(lambda: "aborted: blacklisted" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
     answer = ros_client.ServiceProxy(service, Trigger)()
     assert answer.success and json.loads(answer.message)["finished"] is None

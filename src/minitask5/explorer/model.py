@@ -82,6 +82,7 @@ class WorldModel:
         self.objects_in_view: List[ObjectInView] = []
         self.blue_points = np.zeros((0, 2))  # latest blue floor points in the global frame
         self._flipped_turn = 0.0  # sign of a requested turn that safe_drive is turning the other way
+        self.last_targets: List[Target] = []  # the targets found by the latest call to targets()
 
     # ----------------------------------------------------------------- inputs
 
@@ -244,6 +245,7 @@ class WorldModel:
             found.append(Target(gx, gy, yaw, "frontier", f.score))
         found += self._unseen_targets(drivable, costs, blacklist)
         found.sort(key=lambda t: t.score)
+        self.last_targets = found
         return found
 
     def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.4) -> None:

@@ -96,6 +96,7 @@ class ExplorerNode:
         self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
         self.keepout_pub = rospy.Publisher("~keepout", OccupancyGrid, queue_size=1, latch=True)
         self.objects_pub = rospy.Publisher("~objects", MarkerArray, queue_size=1, latch=True)
+        self.frontiers_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1)
         self.found_pub = rospy.Publisher("~found", String, queue_size=10)
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
         rospy.Subscriber("scan", LaserScan, self._store("_scan"), queue_size=1)
@@ -279,6 +280,7 @@ class ExplorerNode:
         if t - self._last_map_pub >= 1.0:
             self._last_map_pub = t
             self.map_pub.publish(self._grid_msg(self.model.grid.to_int8()))
+            self._publish_targets()
         if self.model.keepout.version != self._keepout_version:
             self._keepout_version = self.model.keepout.version
             self.keepout_pub.publish(self._grid_msg(self.model.keepout.to_int8()))
@@ -300,6 +302,26 @@ class ExplorerNode:
                 m.text = f"{obj.cls} {obj.number}"
                 markers.markers.append(m)
         self.objects_pub.publish(markers)
+
+    def _publish_targets(self) -> None:
+        """Every current target as an arrow at its goal pose: laser frontiers orange, unseen areas blue;
+        the best one larger."""
+        markers = MarkerArray()
+        clear = Marker()
+        clear.action = Marker.DELETEALL
+        markers.markers.append(clear)
+        for i, target in enumerate(self.model.last_targets[:50]):
+            m = Marker()
+            m.header.frame_id, m.header.stamp = self.frame, rospy.Time.now()
+            m.ns, m.id, m.type, m.action = "targets", i, Marker.ARROW, Marker.ADD
+            m.pose.position.x, m.pose.position.y = target.x, target.y
+            m.pose.orientation = quaternion_of(target.yaw)
+            size = 0.4 if i == 0 else 0.25
+            m.scale.x, m.scale.y, m.scale.z = size, 0.05, 0.05
+            m.color.r, m.color.g, m.color.b = (1.0, 0.55, 0.0) if target.kind == "frontier" else (0.2, 0.5, 1.0)
+            m.color.a = 1.0
+            markers.markers.append(m)
+        self.frontiers_pub.publish(markers)
 
     def _progress(self, t: float, behaviour: str) -> None:
         if t - self._last_progress < self.p["progress_log_period"]:
