@@ -82,7 +82,9 @@ class WorldModel:
         self.objects_in_view: List[ObjectInView] = []
         self.blue_points = np.zeros((0, 2))  # latest blue floor points in the global frame
         self._flipped_turn = 0.0  # sign of a requested turn that safe_drive is turning the other way
-        self.last_targets: List[Target] = []  # the targets found by the latest call to targets()
+        self.last_targets: List[Target] = []
+        self._tile_cells = np.zeros((0, 2))
+        self._tile_cells_version = -1  # the targets found by the latest call to targets()
 
     # ----------------------------------------------------------------- inputs
 
@@ -133,13 +135,17 @@ class WorldModel:
     def found_objects(self) -> List[TrackedObject]:
         return self.memory.found()
 
+    def tile_cells(self) -> np.ndarray:
+        """Centres (N, 2) m of the keepout cells, recomputed only when the layer changes."""
+        if self._tile_cells_version != self.keepout.version:
+            rows, cols = np.nonzero(self.keepout.mask())
+            self._tile_cells = self.grid.geometry.centers_of(rows, cols).reshape(-1, 2)
+            self._tile_cells_version = self.keepout.version
+        return self._tile_cells
+
     def tile_ahead(self, pose: Pose, ahead: float = 0.35, half_width: float = 0.19) -> bool:
         """Whether a mapped or currently seen tile lies in the strip ahead of the body's front edge."""
-        points = self.blue_points
-        mask = self.keepout.mask()
-        if mask.any():
-            rows, cols = np.nonzero(mask)
-            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        points = np.concatenate([self.blue_points, self.tile_cells()])
         if points.size == 0:
             return False
         x, y, yaw = pose
@@ -151,11 +157,7 @@ class WorldModel:
 
     def tile_side(self, pose: Pose) -> float:
         """+1 if tiles near the robot lie mostly to its left (turn right), -1 otherwise."""
-        mask = self.keepout.mask()
-        points = self.blue_points
-        if mask.any():
-            rows, cols = np.nonzero(mask)
-            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        points = np.concatenate([self.blue_points, self.tile_cells()])
         if points.size == 0:
             return 1.0
         x, y, yaw = pose
@@ -165,11 +167,7 @@ class WorldModel:
 
     def nearby_points(self, pose: Pose, radius: float = 1.5) -> np.ndarray:
         """Laser hits and tile cells within ``radius`` of the robot, in its base frame (m)."""
-        points = self.laser_points
-        mask = self.keepout.mask()
-        if mask.any():
-            rows, cols = np.nonzero(mask)
-            points = np.concatenate([points, self.grid.geometry.centers_of(rows, cols)])
+        points = np.concatenate([self.laser_points, self.tile_cells()])
         x, y, yaw = pose
         near = points[np.hypot(points[:, 0] - x, points[:, 1] - y) <= radius]
         c, s = math.cos(yaw), math.sin(yaw)
@@ -200,14 +198,12 @@ class WorldModel:
 
     def _boxed_in_by_tiles(self, pose: Pose, v: float, w: float, config: SafetyConfig) -> bool:
         """Whether (v, w) held for the safety horizon ends with a tile inside the robot's turning circle."""
-        mask = self.keepout.mask()
-        if not mask.any():
+        tiles = self.tile_cells()
+        if tiles.size == 0:
             return False
         end = arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance)[-1]
         c, s = math.cos(pose[2]), math.sin(pose[2])
         ex, ey = pose[0] + c * end[0] - s * end[1], pose[1] + s * end[0] + c * end[1]
-        rows, cols = np.nonzero(mask)
-        tiles = self.grid.geometry.centers_of(rows, cols)
         radius = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2) + config.margin
         now_near = np.hypot(tiles[:, 0] - pose[0], tiles[:, 1] - pose[1]).min()
         then_near = np.hypot(tiles[:, 0] - ex, tiles[:, 1] - ey).min()

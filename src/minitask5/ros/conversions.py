@@ -34,3 +34,11 @@ def occupancy_msg(data: np.ndarray, geometry: GridGeometry, frame_id: str, stamp
     msg.info.origin.orientation.w = 1.0
     msg.data = np.ascontiguousarray(data, dtype=np.int8).ravel().tolist()
     return msg
+
+
+def store_latest(owner, lock, name: str):
+    """A subscriber callback that only stores its message as ``owner.<name>`` under ``lock``."""
+    def store(msg) -> None:
+        with lock:
+            setattr(owner, name, msg)
+    return store

@@ -40,7 +40,7 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import MemoryConfig, TrackedObject
 from minitask5.robot import WAFFLE
-from minitask5.ros.conversions import occupancy_msg
+from minitask5.ros.conversions import occupancy_msg, store_latest
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
 
@@ -99,9 +99,10 @@ class ExplorerNode:
         self.frontiers_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1)
         self.found_pub = rospy.Publisher("~found", String, queue_size=10)
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
-        rospy.Subscriber("scan", LaserScan, self._store("_scan"), queue_size=1)
-        rospy.Subscriber(p["camera_topic"], Image, self._store("_image"), queue_size=1, buff_size=2 ** 24)
-        rospy.Subscriber(p["camera_info_topic"], CameraInfo, self._store("_info"), queue_size=1)
+        rospy.Subscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)
+        rospy.Subscriber(p["camera_topic"], Image, store_latest(self, self._lock, "_image"), queue_size=1,
+                         buff_size=2 ** 24)
+        rospy.Subscriber(p["camera_info_topic"], CameraInfo, store_latest(self, self._lock, "_info"), queue_size=1)
         rospy.Service("~pause", Trigger, self._pause)
         rospy.Service("~resume", Trigger, self._resume)
         rospy.Service("~report", Trigger, self._report)
@@ -109,12 +110,6 @@ class ExplorerNode:
         self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
 
     # ----------------------------------------------------------------- callbacks: store only
-
-    def _store(self, name: str):
-        def callback(msg) -> None:
-            with self._lock:
-                setattr(self, name, msg)
-        return callback
 
     def _pause(self, _req) -> TriggerResponse:
         self.paused = True

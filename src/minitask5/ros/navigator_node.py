@@ -29,7 +29,7 @@ from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.settings import NAV_PARAMS, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import occupancy_msg
+from minitask5.ros.conversions import occupancy_msg, store_latest
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
 
@@ -71,9 +71,10 @@ class NavigatorNode:
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
         self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1, latch=True)
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
-        rospy.Subscriber(values["map_topic"], OccupancyGrid, self._store("_map"), queue_size=1)
-        rospy.Subscriber(values["keepout_topic"], OccupancyGrid, self._store("_keepout"), queue_size=1)
-        rospy.Subscriber("scan", LaserScan, self._store("_scan"), queue_size=1)
+        rospy.Subscriber(values["map_topic"], OccupancyGrid, store_latest(self, self._lock, "_map"), queue_size=1)
+        rospy.Subscriber(values["keepout_topic"], OccupancyGrid, store_latest(self, self._lock, "_keepout"),
+                         queue_size=1)
+        rospy.Subscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
         self.server.register_goal_callback(self._on_goal)
@@ -82,12 +83,6 @@ class NavigatorNode:
         self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
 
     # ----------------------------------------------------------------- callbacks: store only
-
-    def _store(self, name: str):
-        def callback(msg) -> None:
-            with self._lock:
-                setattr(self, name, msg)
-        return callback
 
     def _on_goal(self) -> None:
         goal: MoveBaseGoal = self.server.accept_new_goal()  # a running goal becomes PREEMPTED
@@ -127,7 +122,7 @@ class NavigatorNode:
         if preempt and self._active:
             self.core.cancel()
             self._finish(Status.IDLE, "preempted")
-        points, clearance, scan_ok = self._use_scan(scan, now)
+        points, clearance, scan_ok = self._use_scan(scan, now, pose)
         if self._active and pose is None:
             rospy.logwarn_throttle(5.0, f"navigator: waiting for the robot's pose: {why}")
         out = self.core.update(now.to_sec(), pose, points, clearance)
@@ -175,7 +170,8 @@ class NavigatorNode:
 
     # ----------------------------------------------------------------- scan handling
 
-    def _use_scan(self, scan: Optional[LaserScan], now: rospy.Time) -> Tuple[np.ndarray, float, bool]:
+    def _use_scan(self, scan: Optional[LaserScan], now: rospy.Time, pose: Optional[Pose2]
+                  ) -> Tuple[np.ndarray, float, bool]:
         """Mark the costmap with a new scan; obstacle and tile points near the robot (base frame)."""
         empty = np.zeros((0, 2))
         if scan is None:
@@ -202,15 +198,12 @@ class NavigatorNode:
         near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
         ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
         clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
-        return np.concatenate([near, self._keepout_points()]), clearance, fresh
+        return np.concatenate([near, self._keepout_points(pose)]), clearance, fresh
 
-    def _keepout_points(self) -> np.ndarray:
-        """Centres of tile cells near the robot, in the base frame."""
+    def _keepout_points(self, pose: Optional[Pose2]) -> np.ndarray:
+        """Centres of tile cells near the robot (at ``pose``, the cycle's), in the base frame."""
         geometry = self.costmap.geometry
-        if geometry is None:
-            return np.zeros((0, 2))
-        pose, _ = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
-        if pose is None:
+        if geometry is None or pose is None:
             return np.zeros((0, 2))
         rows, cols = np.nonzero(self.costmap.keepout_mask())
         if rows.size == 0:
