@@ -32,8 +32,13 @@ def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_rep
     ros_client.wait_for_service(service, timeout=30)
     from visualization_msgs.msg import MarkerArray
 
-    targets = ros_client.wait_for_message(f"/explorer_x{n}/frontiers", MarkerArray, timeout=60)
-    assert any(m.ns == "targets" for m in targets.markers)  # the targets it may drive to, for RViz
+    # The first messages may come before the first target search; some later one must hold targets for RViz.
+    seen_targets = []
+    subscriber = ros_client.Subscriber(
+        f"/explorer_x{n}/frontiers", MarkerArray,
+        lambda msg: seen_targets.extend(m for m in msg.markers if m.ns == "targets"))
+    assert wait_for(lambda: seen_targets, 60), nodes.output(explorer)[-2000:]
+    subscriber.unregister()
     assert wait_for(lambda: "aborted: blacklisted" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
     answer = ros_client.ServiceProxy(service, Trigger)()
     assert answer.success and json.loads(answer.message)["finished"] is None
