@@ -1,6 +1,7 @@
 """Occupancy grid, frontiers and camera coverage."""
 import math
 
+import cv2
 import numpy as np
 import pytest
 
@@ -66,6 +67,50 @@ def test_beam_readings_follow_the_laserscan_spec():
     data = grid.to_int8()
     assert data[g.cell_of(1.01, 0.0)] > 65 and 0 <= data[g.cell_of(0.0, 1.0)] < 35
     assert data[g.cell_of(-1.0, 0.0)] == -1 and data.dtype == np.int8
+
+
+def test_one_update_touches_the_cells_a_sampled_ray_trace_crosses():
+    """The OpenCV line tracing against gridgeom.ray_cells (independent: samples each beam at a third of a cell)."""
+    from minitask5.gridgeom import ray_cells
+    from minitask5.world import open_world
+    from minitask5.sim.laser import LaserConfig as Cfg
+
+    laser = Laser(build_scene(open_world("comp4034_training")), Cfg(beams=360))
+    rng = np.random.default_rng(3)
+    for pose in ((5.0, -1.0, 0.3), (1.0, 1.2, 2.0), (3.3, 0.4, -1.0)):
+        ranges = laser.scan(*pose, rng)
+        scan = classify(ranges, laser.config)
+        grid = OccupancyGrid(GridConfig(initial_extent=(-3, -5, 7, 5), fixed_extent=True))
+        grid.update(pose, scan)
+        g = grid.geometry
+        hits = np.stack([pose[0] + scan.hit_ranges * np.cos(scan.hit_angles + pose[2]),
+                         pose[1] + scan.hit_ranges * np.sin(scan.hit_angles + pose[2])], axis=1)
+        angles = scan.no_return_angles + pose[2]
+        opens = pose[:2] + grid.config.max_free_range * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        expected = np.zeros(g.shape, bool)
+        expected[ray_cells(g, np.array(pose[:2]), np.concatenate([hits, opens]))] = True
+        expected[g.cells_of(np.concatenate([hits, opens]))] = True
+        hit_cells = np.zeros(g.shape, bool)
+        hit_cells[g.cells_of(hits)] = True
+        assert np.array_equal(grid.log_odds > 0, hit_cells)  # exactly the hit cells went up
+        touched = grid.observed
+        # OpenCV's 4-connected line picks one of the two cells at each diagonal step, the sampled trace
+        # both or either: the two agree to one cell everywhere and in number to a few percent
+        near = np.ones((3, 3), np.uint8)
+        assert not (touched & ~cv2.dilate(expected.astype(np.uint8), near).astype(bool)).any()
+        assert not (expected & ~cv2.dilate(touched.astype(np.uint8), near).astype(bool)).any()
+        assert abs(int(touched.sum()) - int(expected.sum())) <= 0.05 * expected.sum()
+
+
+def test_a_fixed_grid_cuts_beams_at_its_edge():
+    grid = OccupancyGrid(GridConfig(initial_extent=(0, 0, 2, 2), fixed_extent=True))
+    scan = classify_scan(np.array([3.0, 1.0, np.inf]), 0.0, math.pi / 2, 0.1, 3.5)  # east 3 m, north 1 m
+    grid.update((1.0, 0.5, 0.0), scan)
+    g = grid.geometry
+    assert grid.geometry.width == 40  # did not grow
+    assert grid.free()[g.cell_of(1.95, 0.5)] or grid.observed[g.cell_of(1.95, 0.5)]  # east beam cut at the edge
+    assert grid.log_odds[g.cell_of(1.0, 1.51)] > 0  # the north hit, inside
+    assert (grid.log_odds > 0).sum() == 1  # the east hit lies outside and is dropped
 
 
 def test_grid_grows_to_hold_what_the_scan_reaches_and_keeps_its_contents():

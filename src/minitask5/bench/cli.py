@@ -58,7 +58,8 @@ def bench_core() -> None:
     print(f"# core benchmark; {_pin_to_one_core()}")
     g = grid_update()
     print(f"grid update, one {g['beams']}-beam scan at 0.05 m: {g['ours_ms']:.2f} ms median; the coursework's per-beam "
-          f"get_line update (baseline): {g['baseline_ms']:.1f} ms; {g['baseline_ms'] / g['ours_ms']:.0f}x faster")
+          f"get_line update (baseline): {g['baseline_ms']:.1f} ms; {g['ratio']:.0f}x faster "
+          "(median of interleaved rounds)")
     f = frontier_extraction()
     print(f"frontier extraction: 400x400 {f['ours_400_ms']:.1f} ms, 2000x2000 {f['ours_2000_ms']:.0f} ms; "
           f"pure-Python neighbour scan of 400x400 (baseline, cells only): {f['baseline_400_ms']:.0f} ms; "

@@ -89,11 +89,18 @@ def grid_update() -> Dict[str, float]:
     pose = sim.sensor_pose((-0.064, 0.0, 0.122))
     grid = OccupancyGrid(GridConfig(initial_extent=(-3, -5, 7, 5)))
     grid.update(pose, scan)
-    ours = _median_ms(lambda: grid.update(pose, scan), 50)
     plain = np.zeros(grid.geometry.shape)
-    baseline = _median_ms(lambda: coursework_update(plain, pose, ranges.tolist(), cfg.angle_min, cfg.angle_increment,
-                                                    grid.config.max_free_range, grid.geometry), 10)
-    return {"ours_ms": ours, "baseline_ms": baseline, "beams": len(scan.hits) + len(scan.no_return_angles)}
+    # interleaved rounds, so that both sides see the same machine load; the ratio is the median of the rounds'
+    ours_rounds, baseline_rounds = [], []
+    for _ in range(15):
+        ours_rounds.append(_median_ms(lambda: grid.update(pose, scan), 20))
+        baseline_rounds.append(_median_ms(lambda: coursework_update(
+            plain, pose, ranges.tolist(), cfg.angle_min, cfg.angle_increment, grid.config.max_free_range,
+            grid.geometry), 1))
+    ours, baseline = float(np.median(ours_rounds)), float(np.median(baseline_rounds))
+    ratio = float(np.median(np.array(baseline_rounds) / np.array(ours_rounds)))
+    beams = len(scan.hits) + len(scan.no_return_angles)
+    return {"ours_ms": ours, "baseline_ms": baseline, "ratio": ratio, "beams": beams}
 
 
 def half_explored(size: int, seed: int = 0):

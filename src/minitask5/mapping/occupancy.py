@@ -55,9 +55,10 @@ class OccupancyGrid:
         self.geometry = _geometry_for(config.initial_extent, config.resolution)
         self.log_odds = np.zeros(self.geometry.shape, dtype=np.float32)
         self.observed = np.zeros(self.geometry.shape, dtype=bool)
-        self._stamp = np.zeros(self.geometry.shape, dtype=np.int32)
-        self._scans = 0
         self.version = 0  # bumps on every change, for consumers that cache
+        # log-odds change per window label (0 untouched, 1 crossed: free, 2 hit: occupied), as a cv2.LUT table
+        self._label_delta = np.zeros(256, dtype=np.float32)
+        self._label_delta[1:3] = config.log_odds_miss, config.log_odds_hit
 
     # ----------------------------------------------------------------- growth
 
@@ -65,10 +66,15 @@ class OccupancyGrid:
         """Grow the grid (unless fixed) so that ``points`` (N, 2) m lie inside; True if it grew."""
         if self.config.fixed_extent or points.size == 0:
             return False
+        return self._ensure_box(points.min(axis=0), points.max(axis=0))
+
+    def _ensure_box(self, lo, hi) -> bool:
+        """Grow (unless fixed) to hold the box from ``lo`` to ``hi`` (x, y) m; True if it grew."""
+        if self.config.fixed_extent:
+            return False
         g = self.geometry
         xmin, ymin = g.origin_x, g.origin_y
         xmax, ymax = xmin + g.width * g.resolution, ymin + g.height * g.resolution
-        lo, hi = points.min(axis=0), points.max(axis=0)
         step = self.config.grow_step
         new = (xmin - step * math.ceil(max(0.0, xmin - lo[0]) / step),
                ymin - step * math.ceil(max(0.0, ymin - lo[1]) / step),
@@ -80,7 +86,7 @@ class OccupancyGrid:
                                 int(round((new[3] - new[1]) / g.resolution)))
         col0 = int(round((xmin - new[0]) / g.resolution))
         row0 = int(round((ymin - new[1]) / g.resolution))
-        for name, dtype in (("log_odds", np.float32), ("observed", bool), ("_stamp", np.int32)):
+        for name, dtype in (("log_odds", np.float32), ("observed", bool)):
             grown = np.zeros(geometry.shape, dtype=dtype)
             grown[row0:row0 + g.height, col0:col0 + g.width] = getattr(self, name)
             setattr(self, name, grown)
@@ -93,54 +99,68 @@ class OccupancyGrid:
                ) -> None:
         """Integrate one classified scan taken from ``laser_pose`` (x, y, yaw in map)."""
         x, y, yaw = laser_pose
-        origin = np.array([x, y])
-        c, s = math.cos(yaw), math.sin(yaw)
-        hits = origin + scan.hits @ np.array([[c, s], [-s, c]])
+        n_hits, n_open = len(scan.hit_ranges), len(scan.no_return_angles)
+        if n_hits + n_open == 0:
+            return
         reach = self.config.max_free_range if max_free_range is None else max_free_range
-        angles = scan.no_return_angles + yaw
-        open_ends = origin + reach * np.stack([np.cos(angles), np.sin(angles)], axis=1)
-        ends = np.concatenate([hits, open_ends])
-        self.ensure_contains(np.concatenate([ends, origin[None, :]]))
-        self._scans += 1
-        log_odds, observed, stamp = self.log_odds.reshape(-1), self.observed.reshape(-1), self._stamp.reshape(-1)
-        hit_index = self._flat_cells(hits)
-        stamp[hit_index] = self._scans
-        free_index = self._crossed_cells(origin, ends)
-        free_index = free_index[stamp[free_index] != self._scans]
-        cfg = self.config
-        log_odds[free_index] = np.maximum(log_odds[free_index] + cfg.log_odds_miss, cfg.log_odds_min)
-        log_odds[hit_index] = np.minimum(log_odds[hit_index] + cfg.log_odds_hit, cfg.log_odds_max)
-        observed[free_index] = True
-        observed[hit_index] = True
+        angles = np.concatenate((scan.hit_angles, scan.no_return_angles))
+        angles += yaw
+        lengths = np.concatenate((scan.hit_ranges, np.full(n_open, reach)))
+        end_x = np.cos(angles)
+        end_x *= lengths
+        end_x += x
+        end_y = np.sin(angles)
+        end_y *= lengths
+        end_y += y
+        lo = (min(float(end_x.min()), x), min(float(end_y.min()), y))
+        hi = (max(float(end_x.max()), x), max(float(end_y.max()), y))
+        self._ensure_box(lo, hi)
+        (r0, c0), labels = self._beam_window((x, y), end_x, end_y, n_hits, lo, hi)
+        rows, cols = slice(r0, r0 + labels.shape[0]), slice(c0, c0 + labels.shape[1])
+        log_odds = self.log_odds[rows, cols]
+        log_odds += cv2.LUT(labels, self._label_delta)  # a quarter of numpy's fancy-indexing time
+        np.maximum(log_odds, self.config.log_odds_min, out=log_odds)  # np.clip is several times slower
+        np.minimum(log_odds, self.config.log_odds_max, out=log_odds)
+        self.observed[rows, cols] |= labels > 0
         self.version += 1
+
+    def _beam_window(self, origin: Tuple[float, float], end_x: np.ndarray, end_y: np.ndarray, n_hits: int,
+                     lo: Tuple[float, float], hi: Tuple[float, float]) -> Tuple[Tuple[int, int], np.ndarray]:
+        """Label the cells the beams touch inside the smallest grid window around them.
+
+        Returns ((row0, col0) of the window, uint8 labels: 0 untouched, 1 crossed, 2 hit). All beams
+        (origin to each end, m in map) are drawn at once as 4-connected lines (OpenCV, sub-cell
+        precise endpoints), end cells included; then the first ``n_hits`` end cells are set to hit,
+        so a hit beats a crossing and each cell changes at most once per scan. ``lo`` and ``hi``
+        bound the beams and the origin (x, y) m; the window is cut at the grid's edge.
+        """
+        g = self.geometry
+        to_cells = 1.0 / g.resolution
+        c0 = max(0, min(int((lo[0] - g.origin_x) * to_cells) - 1, g.width - 1))
+        r0 = max(0, min(int((lo[1] - g.origin_y) * to_cells) - 1, g.height - 1))
+        c1 = max(1, min(int((hi[0] - g.origin_x) * to_cells) + 2, g.width))
+        r1 = max(1, min(int((hi[1] - g.origin_y) * to_cells) + 2, g.height))
+        labels = np.zeros((r1 - r0, c1 - c0), dtype=np.uint8)
+        # OpenCV puts pixel centres on integers; 4 fractional bits keep the endpoints sub-cell exact
+        to_fixed = 16.0 * to_cells
+        corner_x, corner_y = g.origin_x + (c0 + 0.5) * g.resolution, g.origin_y + (r0 + 0.5) * g.resolution
+        lines = np.empty((len(end_x), 2, 2), dtype=np.int32)
+        lines[:, 0] = (round((origin[0] - corner_x) * to_fixed), round((origin[1] - corner_y) * to_fixed))
+        np.rint((end_x - corner_x) * to_fixed, out=lines[:, 1, 0], casting="unsafe")
+        np.rint((end_y - corner_y) * to_fixed, out=lines[:, 1, 1], casting="unsafe")
+        cv2.polylines(labels, lines, False, 1, 1, cv2.LINE_4, 4)
+        hit_cols = np.floor((end_x[:n_hits] - g.origin_x) * to_cells).astype(np.intp) - c0
+        hit_rows = np.floor((end_y[:n_hits] - g.origin_y) * to_cells).astype(np.intp) - r0
+        if self.config.fixed_extent:  # ends beyond the grid's edge lie outside the window
+            keep = (hit_rows >= 0) & (hit_rows < labels.shape[0]) & (hit_cols >= 0) & (hit_cols < labels.shape[1])
+            hit_rows, hit_cols = hit_rows[keep], hit_cols[keep]
+        labels[hit_rows, hit_cols] = 2
+        return (r0, c0), labels
 
     def _flat_cells(self, points: np.ndarray) -> np.ndarray:
         rows, cols = self.geometry.cells_of(points)
         keep = self.geometry.inside(rows, cols)
         return rows[keep] * self.geometry.width + cols[keep]
-
-    def _crossed_cells(self, origin: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Flat indices of the cells the beams cross, end cells included (the caller lets hits win).
-
-        All beams are drawn at once as 4-connected lines (OpenCV, sub-cell precise
-        endpoints) into a scratch window around them; each cell appears once.
-        """
-        if ends.shape[0] == 0:
-            return np.zeros(0, dtype=np.int64)
-        g = self.geometry
-        cells = (np.concatenate([ends, origin[None, :]]) - (g.origin_x, g.origin_y)) / g.resolution
-        low = np.clip(np.floor(cells.min(axis=0)).astype(int) - 1, 0, (g.width - 1, g.height - 1))
-        high = np.clip(np.floor(cells.max(axis=0)).astype(int) + 2, 1, (g.width, g.height))
-        window = np.zeros((high[1] - low[1], high[0] - low[0]), dtype=np.uint8)
-        # OpenCV puts pixel centres on integers; 4 fractional bits keep the endpoints sub-cell exact
-        fixed = np.round((cells - low - 0.5) * 16.0).astype(np.int32)
-        lines = np.stack([np.broadcast_to(fixed[-1], (len(ends), 2)), fixed[:-1]], axis=1)
-        cv2.polylines(window, lines, False, 1, 1, cv2.LINE_4, 4)
-        drawn = cv2.findNonZero(window)  # (N, 1, 2) as x, y; much faster than np.nonzero
-        if drawn is None:
-            return np.zeros(0, dtype=np.int64)
-        drawn = drawn.reshape(-1, 2).astype(np.int64)
-        return (drawn[:, 1] + low[1]) * g.width + (drawn[:, 0] + low[0])
 
     def seed(self, prebuilt: GridMap) -> None:
         """Start from a prebuilt map (nav_msgs values): occupied and free cells are taken as certain."""
