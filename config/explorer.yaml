@@ -66,3 +66,29 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
+# Red is hue 0..this (the low end of the hue circle). [hue]
+red_hue_low_max: 5
+# Red is also hue this..180 (the high end). [hue]
+red_hue_high_min: 172
+# Minimum saturation of red (brick walls are less saturated). [-]
+red_min_saturation: 180
+# Minimum value (brightness) of red. [-]
+red_min_value: 40
+# Green is hue green_hue_min..green_hue_max. [hue]
+green_hue_min: 45
+# Upper hue of green. [hue]
+green_hue_max: 80
+# Minimum saturation of green. [-]
+green_min_saturation: 120
+# Minimum value (brightness) of green. [-]
+green_min_value: 40
+# Blue (tiles) is hue blue_hue_min..blue_hue_max. [hue]
+blue_hue_min: 105
+# Upper hue of blue. [hue]
+blue_hue_max: 130
+# Minimum saturation of blue. [-]
+blue_min_saturation: 150
+# Minimum value (brightness) of blue. [-]
+blue_min_value: 40
+# Smallest red/green blob, as a fraction of the image's pixels. [image]
+min_blob_area: 0.0008

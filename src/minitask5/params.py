@@ -21,7 +21,10 @@ class ParamError(ValueError):
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One ``~name`` parameter: Python type, default, unit (``-`` if none), limits or choices, meaning."""
+    """One ``~name`` parameter: Python type, default, unit (``-`` if none), limits or choices, meaning.
+
+    ``live`` parameters may also be changed on a running node (dynamic_reconfigure).
+    """
 
     name: str
     kind: type
@@ -31,6 +34,7 @@ class ParamSpec:
     minimum: Optional[float] = None
     maximum: Optional[float] = None
     choices: Optional[Tuple[Any, ...]] = None
+    live: bool = False
 
     def validate(self, value: Any, source: str = "") -> Any:
         """``value`` converted to this parameter's type, or a :class:`ParamError` naming it."""
@@ -105,5 +109,6 @@ def markdown_table(specs: Iterable[ParamSpec]) -> str:
             low = spec.minimum if spec.minimum is not None else "-inf"
             high = spec.maximum if spec.maximum is not None else "inf"
             limits = f" Range [{low}, {high}]."
-        rows.append(f"| `~{spec.name}` | {spec.kind.__name__} | {spec.unit} | {default} | {spec.doc}{limits} |")
+        live = " Live (dynamic_reconfigure)." if spec.live else ""
+        rows.append(f"| `~{spec.name}` | {spec.kind.__name__} | {spec.unit} | {default} | {spec.doc}{limits}{live} |")
     return "\n".join(rows)

@@ -60,3 +60,22 @@ def test_explorer_waits_and_warns_without_a_move_base(nodes, ros_client, tmp_pat
     assert wait_for(lambda: "no move_base action server at /nobody_here" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]
     assert explorer.poll() is None  # still running, waiting
+
+
+def test_live_parameters_change_through_dynamic_reconfigure(nodes, ros_client, tmp_path):
+    from dynamic_reconfigure.client import Client
+
+    n = next(NAMES)
+    name = f"/explorer_z{n}"
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:={name[1:]}",
+                           f"_report_path:={tmp_path / 'r.json'}")
+    client = Client(name, timeout=30)
+    assert client.get_configuration(timeout=10)["green_min_saturation"] == 120
+    answer = client.update_configuration({"green_min_saturation": 90, "approach_speed": 0.15,
+                                          "stop_distance": 99.0})
+    assert answer["green_min_saturation"] == 90
+    assert answer["stop_distance"] == 3.0  # clamped to the declared maximum
+    assert wait_for(lambda: "parameters changed: approach_speed 0.2 -> 0.15, green_min_saturation 120 -> 90, "
+                            "stop_distance 0.5 -> 3.0" in nodes.output(explorer), 20), nodes.output(explorer)[-2000:]
+    assert ros_client.get_param(f"{name}/green_min_saturation") == 90
+    client.close()

@@ -177,3 +177,11 @@ def test_direct_drives_stop_short_of_a_spot_where_a_tile_would_block_turning():
     assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] == 0.0  # 0.2 m on, the tile is within turning reach
     assert model.safe_drive((0.0, -0.5, 0.0), 0.2, 0.0)[0] > 0.0  # passing well clear of it
     assert model.safe_drive((0.3, -0.05, math.pi / 2), -0.1, 0.0)[0] < 0.0  # backing away from it
+
+
+def test_a_live_config_change_reaches_every_behaviour():
+    arb = arbiter()
+    assert arb.step(context(front=0.35))[1].name == "explore"  # 0.35 m ahead is outside 0.30 m
+    arb.reconfigure(BehaviourConfig(obstacle_distance=0.4, approach_speed=0.1))
+    assert arb.step(context(front=0.35))[1].name == "avoid obstacle"
+    assert all(b.config.approach_speed == 0.1 for b in arb.behaviours)

@@ -18,7 +18,7 @@ def param_tables():
     return param_table
 
 
-@pytest.mark.parametrize("node", ["sim", "navigator", "fake_move_base"])
+@pytest.mark.parametrize("node", ["sim", "navigator", "fake_move_base", "explorer"])
 def test_config_yaml_holds_every_default(node):
     specs = param_tables().NODES[node]
     assert check_yaml_defaults(specs, REPO / "config" / f"{node}.yaml") == []
@@ -103,3 +103,38 @@ def test_fake_move_base_schedule_cycles_through_its_script():
     assert schedule.result_due(2, received=10.0, now=1000.0) is None
     with pytest.raises(ValueError, match="~script: unknown outcome 'crash'"):
         FakeSchedule.from_params(["crash"], 1.0)
+
+
+def test_live_parameters_make_a_dynamic_reconfigure_config_type():
+    from dynamic_reconfigure.encoding import encode_description, extract_params
+    from minitask5.explorer.settings import EXPLORER_PARAMS
+    from minitask5.reconfigure import changed_values, config_type
+
+    values = {s.name: s.default for s in EXPLORER_PARAMS}
+    values["red_min_saturation"] = 200  # the node's current value is where the server starts
+    kind = config_type(EXPLORER_PARAMS, values)
+    live = {s.name for s in EXPLORER_PARAMS if s.live}
+    assert {"red_hue_low_max", "green_min_saturation", "blue_hue_min", "approach_speed", "stop_distance",
+            "obstacle_distance"} <= live
+    assert {p["name"] for p in extract_params(kind.config_description)} == live
+    assert kind.defaults["red_min_saturation"] == 200 and kind.max["red_min_saturation"] == 255
+    assert kind.type["approach_speed"] == "double" and kind.max["approach_speed"] == 0.26
+    assert kind.all_level == 1
+    assert len(encode_description(kind).groups[0].parameters) == len(live)  # what the server publishes
+    assert changed_values(EXPLORER_PARAMS, values, {"red_min_saturation": 200, "approach_speed": 0.15,
+                                                    "rate": 99.0}) == {"approach_speed": 0.15}  # rate is not live
+    with pytest.raises(ParamError, match="~stop_distance"):
+        changed_values(EXPLORER_PARAMS, values, {"stop_distance": float("nan")})
+
+
+def test_colour_parameters_build_the_blob_classes():
+    from minitask5.explorer.settings import EXPLORER_PARAMS, blob_config
+    from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig
+
+    values = {s.name: s.default for s in EXPLORER_PARAMS}
+    assert blob_config(values) == BlobConfig()  # the parameter defaults are the detector's defaults
+    assert blob_config(values).classes == DEFAULT_CLASSES
+    values.update(red_hue_low_max=8, red_hue_high_min=170, green_min_saturation=90, min_blob_area=0.002)
+    tuned = blob_config(values)
+    assert tuned.classes["red"].hue_bands == ((0, 8), (170, 180))
+    assert tuned.classes["green"].min_saturation == 90 and tuned.min_area_fraction == 0.002

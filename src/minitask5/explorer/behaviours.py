@@ -296,6 +296,11 @@ class Arbiter:
             command.drive = handover.drive
         return command, chosen
 
+    def reconfigure(self, config: BehaviourConfig) -> None:
+        """Give every behaviour a new config (live parameter changes); their state is kept."""
+        for behaviour in self.behaviours:
+            behaviour.config = config
+
 
 def default_behaviours(config: BehaviourConfig, log: Callable[[str], None]) -> List[Behaviour]:
     return [AvoidObstacle(config), AvoidTile(config), ApproachObject("red", config), ApproachObject("green", config),

@@ -1,9 +1,16 @@
 """The explorer node's parameters, and how they become the core's configs."""
 from __future__ import annotations
 
-from typing import Tuple
+from typing import Any, Dict, Tuple
 
+from minitask5.explorer.behaviours import BehaviourConfig
+from minitask5.explorer.model import ModelConfig
+from minitask5.mapping.coverage import CoverageConfig
+from minitask5.mapping.frontiers import FrontierConfig
+from minitask5.mapping.occupancy import GridConfig
 from minitask5.params import ParamSpec
+from minitask5.perception.blobs import BlobConfig, ColorClass
+from minitask5.perception.objects import MemoryConfig
 
 P = ParamSpec
 EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
@@ -29,15 +36,18 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       0.05),
     # behaviours
     P("obstacle_distance", float, 0.30, "m", "Front sector range (from the laser) that triggers avoid-obstacle.",
-      0.05),
-    P("back_obstacle_distance", float, 0.20, "m", "Rear sector range that stops a reverse.", 0.05),
+      0.05, 2.0, live=True),
+    P("back_obstacle_distance", float, 0.20, "m", "Rear sector range that stops a reverse.", 0.05, 2.0, live=True),
     P("blue_escape_count", int, 3, "-", "Tile triggers in a row before a full turn-around.", 1),
-    P("approach_speed", float, 0.2, "m/s", "Approach speed toward a new object.", 0.01, 0.26),
-    P("approach_slow_speed", float, 0.1, "m/s", "Approach speed within approach_slow_distance.", 0.01, 0.26),
-    P("approach_slow_distance", float, 0.75, "m", "Distance to the object below which the approach slows.", 0.1),
-    P("stop_distance", float, 0.5, "m", "Distance to the object at which the approach stops.", 0.2),
+    P("approach_speed", float, 0.2, "m/s", "Approach speed toward a new object.", 0.01, 0.26, live=True),
+    P("approach_slow_speed", float, 0.1, "m/s", "Approach speed within approach_slow_distance.", 0.01, 0.26,
+      live=True),
+    P("approach_slow_distance", float, 0.75, "m", "Distance to the object below which the approach slows.", 0.1,
+      5.0, live=True),
+    P("stop_distance", float, 0.5, "m", "Distance to the object at which the approach stops.", 0.2, 3.0, live=True),
     P("approach_timeout", float, 25.0, "s", "Give up an approach after this long.", 1.0),
-    P("detection_range", float, 3.5, "m", "Objects estimated farther than this are not approached yet.", 0.5),
+    P("detection_range", float, 3.5, "m", "Objects estimated farther than this are not approached yet.", 0.5,
+      10.0, live=True),
     P("min_sightings", int, 3, "-", "Sightings before an object counts as found.", 1),
     P("association_radius", float, 0.6, "m", "Sightings of one class nearer than this are one object.", 0.05),
     P("frontier_scoring", str, "path_gain", "-", "Frontier choice: path_gain, explore_lite or nearest.",
@@ -49,4 +59,57 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
+    # colour thresholds, OpenCV HSV: hue 0..180 (red wraps around 0), saturation and value 0..255
+    P("red_hue_low_max", int, 5, "hue", "Red is hue 0..this (the low end of the hue circle).", 0, 180, live=True),
+    P("red_hue_high_min", int, 172, "hue", "Red is also hue this..180 (the high end).", 0, 180, live=True),
+    P("red_min_saturation", int, 180, "-", "Minimum saturation of red (brick walls are less saturated).", 0, 255,
+      live=True),
+    P("red_min_value", int, 40, "-", "Minimum value (brightness) of red.", 0, 255, live=True),
+    P("green_hue_min", int, 45, "hue", "Green is hue green_hue_min..green_hue_max.", 0, 180, live=True),
+    P("green_hue_max", int, 80, "hue", "Upper hue of green.", 0, 180, live=True),
+    P("green_min_saturation", int, 120, "-", "Minimum saturation of green.", 0, 255, live=True),
+    P("green_min_value", int, 40, "-", "Minimum value (brightness) of green.", 0, 255, live=True),
+    P("blue_hue_min", int, 105, "hue", "Blue (tiles) is hue blue_hue_min..blue_hue_max.", 0, 180, live=True),
+    P("blue_hue_max", int, 130, "hue", "Upper hue of blue.", 0, 180, live=True),
+    P("blue_min_saturation", int, 150, "-", "Minimum saturation of blue.", 0, 255, live=True),
+    P("blue_min_value", int, 40, "-", "Minimum value (brightness) of blue.", 0, 255, live=True),
+    P("min_blob_area", float, 0.0008, "image", "Smallest red/green blob, as a fraction of the image's pixels.",
+      0.0, 0.5, live=True),
 )
+
+
+def blob_config(p: Dict[str, Any]) -> BlobConfig:
+    """Colour classes and the minimum blob area from the parameters."""
+    classes = {
+        "red": ColorClass(((0, p["red_hue_low_max"]), (p["red_hue_high_min"], 180)), p["red_min_saturation"],
+                          p["red_min_value"]),
+        "green": ColorClass(((p["green_hue_min"], p["green_hue_max"]),), p["green_min_saturation"],
+                            p["green_min_value"]),
+        "blue": ColorClass(((p["blue_hue_min"], p["blue_hue_max"]),), p["blue_min_saturation"],
+                           p["blue_min_value"]),
+    }
+    return BlobConfig(classes=classes, min_area_fraction=p["min_blob_area"])
+
+
+def model_config(p: Dict[str, Any]) -> ModelConfig:
+    """The world model's config from the parameters."""
+    return ModelConfig(
+        grid=GridConfig(resolution=p["resolution"]),
+        coverage=CoverageConfig(max_range=p["camera_range"]),
+        frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
+                                 blacklist_tolerance=p["blacklist_tolerance"]),
+        blobs=blob_config(p),
+        memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
+        min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
+        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"])
+
+
+def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
+    """The behaviours' config from the parameters."""
+    return BehaviourConfig(
+        obstacle_distance=p["obstacle_distance"], back_obstacle_distance=p["back_obstacle_distance"],
+        blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
+        approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
+        stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
+        goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
+        done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"])

@@ -13,6 +13,7 @@ import json
 import math
 import sys
 import threading
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
@@ -29,18 +30,16 @@ from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
-from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Command, Context, default_behaviours
-from minitask5.explorer.model import ModelConfig, WorldModel
+from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
+from minitask5.explorer.model import WorldModel
 from minitask5.explorer.report import default_report_path, write_report
-from minitask5.explorer.settings import EXPLORER_PARAMS
-from minitask5.mapping.coverage import CoverageConfig
-from minitask5.mapping.frontiers import FrontierConfig
-from minitask5.mapping.occupancy import GridConfig
+from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_config, model_config
 from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
-from minitask5.perception.objects import MemoryConfig, TrackedObject
+from minitask5.perception.objects import TrackedObject
 from minitask5.robot import WAFFLE
 from minitask5.ros.conversions import occupancy_msg, store_latest
+from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
 
@@ -54,24 +53,9 @@ STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.
 class ExplorerNode:
     def __init__(self, p: dict):
         self.p = p
-        config = ModelConfig(
-            grid=GridConfig(resolution=p["resolution"]),
-            coverage=CoverageConfig(max_range=p["camera_range"]),
-            frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
-                                     blacklist_tolerance=p["blacklist_tolerance"]),
-            memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
-            min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
-            robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"])
-        self.model = WorldModel(config, on_found=self._on_found)
-        behaviour_config = BehaviourConfig(
-            obstacle_distance=p["obstacle_distance"], back_obstacle_distance=p["back_obstacle_distance"],
-            blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
-            approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
-            stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
-            goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
-            done_patience=p["done_patience"],
-            blacklist_tolerance=p["blacklist_tolerance"])
-        self.arbiter = Arbiter(default_behaviours(behaviour_config, rospy.loginfo))
+        self.model = WorldModel(model_config(p), on_found=self._on_found)
+        self.arbiter = Arbiter(default_behaviours(behaviour_config(p), rospy.loginfo))
+        self._live_changes: dict = {}
         self.report_path = Path(p["report_path"]) if p["report_path"] else default_report_path()
         self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
@@ -107,6 +91,7 @@ class ExplorerNode:
         rospy.Service("~resume", Trigger, self._resume)
         rospy.Service("~report", Trigger, self._report)
         rospy.on_shutdown(self._on_shutdown)
+        self.reconfigure_server = serve_live_params(EXPLORER_PARAMS, p, self._on_reconfigure)
         self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
 
     # ----------------------------------------------------------------- callbacks: store only
@@ -122,6 +107,23 @@ class ExplorerNode:
     def _report(self, _req) -> TriggerResponse:
         return TriggerResponse(True, json.dumps(self._write_report()))
 
+    def _on_reconfigure(self, changes: dict) -> None:
+        with self._lock:
+            self._live_changes.update(changes)
+
+    def _apply_live_changes(self) -> None:
+        """Live parameter changes (dynamic_reconfigure) take effect at the start of a cycle."""
+        with self._lock:
+            changes, self._live_changes = self._live_changes, {}
+        if not changes:
+            return
+        rospy.loginfo("explorer: parameters changed: " + ", ".join(
+            f"{name} {self.p[name]} -> {value}" for name, value in sorted(changes.items())))
+        self.p.update(changes)
+        self.model.config = replace(self.model.config, blobs=blob_config(self.p),
+                                    detection_range=self.p["detection_range"])
+        self.arbiter.reconfigure(behaviour_config(self.p))
+
     # ----------------------------------------------------------------- the cycle
 
     def _cycle(self, _event) -> None:
@@ -130,6 +132,7 @@ class ExplorerNode:
         self.beat_pub.publish(Header(stamp=now))
         if self.finished is not None:
             return
+        self._apply_live_changes()
         with self._lock:
             scan, image, info = self._scan, self._image, self._info
             self._image = None
