@@ -30,6 +30,8 @@ camera_range: 2.5
 robot_radius: 0.18
 # Clearance the planner keeps from tiles (keep equal to move_base's). [m]
 keepout_radius: 0.27
+# Height of the ~keepout_cloud points (inside an obstacle layer's min/max_obstacle_height). [m]
+keepout_cloud_height: 0.1
 # Front sector range (from the laser) that triggers avoid-obstacle. [m]
 obstacle_distance: 0.3
 # Rear sector range that stops a reverse. [m]

@@ -34,6 +34,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       0.05),
     P("keepout_radius", float, 0.27, "m", "Clearance the planner keeps from tiles (keep equal to move_base's).",
       0.05),
+    P("keepout_cloud_height", float, 0.1, "m", "Height of the ~keepout_cloud points (inside an obstacle layer's "
+      "min/max_obstacle_height).", 0.0),
     # behaviours
     P("obstacle_distance", float, 0.30, "m", "Front sector range (from the laser) that triggers avoid-obstacle.",
       0.05, 2.0, live=True),

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import rospy
 from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
@@ -33,6 +34,21 @@ def occupancy_msg(data: np.ndarray, geometry: GridGeometry, frame_id: str, stamp
     msg.info.origin.position.x, msg.info.origin.position.y = float(geometry.origin_x), float(geometry.origin_y)
     msg.info.origin.orientation.w = 1.0
     msg.data = np.ascontiguousarray(data, dtype=np.int8).ravel().tolist()
+    return msg
+
+
+def cloud_xyz(points: np.ndarray, z: float, frame_id: str, stamp: rospy.Time) -> PointCloud2:
+    """An unorganised sensor_msgs/PointCloud2 (float32 x, y, z) of ``points`` (N, 2) m at height ``z`` m."""
+    xyz = np.empty((len(points), 3), dtype=np.float32)
+    xyz[:, :2] = np.asarray(points, dtype=np.float32).reshape(-1, 2)
+    xyz[:, 2] = z
+    msg = PointCloud2()
+    msg.header.frame_id, msg.header.stamp = frame_id, stamp
+    msg.height, msg.width = 1, len(xyz)
+    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1) for i, name in enumerate("xyz")]
+    msg.is_bigendian, msg.point_step, msg.row_step = False, 12, 12 * len(xyz)
+    msg.is_dense = True
+    msg.data = xyz.tobytes()
     return msg
 
 

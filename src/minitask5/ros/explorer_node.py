@@ -25,7 +25,7 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid
-from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2
 from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
@@ -38,7 +38,7 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
 from minitask5.robot import WAFFLE
-from minitask5.ros.conversions import occupancy_msg, store_latest
+from minitask5.ros.conversions import cloud_xyz, occupancy_msg, store_latest
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
@@ -79,6 +79,7 @@ class ExplorerNode:
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
         self.keepout_pub = rospy.Publisher("~keepout", OccupancyGrid, queue_size=1, latch=True)
+        self.keepout_cloud_pub = rospy.Publisher("~keepout_cloud", PointCloud2, queue_size=1)
         self.objects_pub = rospy.Publisher("~objects", MarkerArray, queue_size=1, latch=True)
         self.frontiers_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1)
         self.found_pub = rospy.Publisher("~found", String, queue_size=10)
@@ -279,6 +280,9 @@ class ExplorerNode:
             self._last_map_pub = t
             self.map_pub.publish(self._grid_msg(self.model.grid.to_int8()))
             self._publish_targets()
+            # an obstacle layer keeps only fresh observations: the tile cloud goes out at 1 Hz, changed or not
+            self.keepout_cloud_pub.publish(cloud_xyz(self.model.tile_cells(), self.p["keepout_cloud_height"],
+                                                     self.frame, rospy.Time.now()))
         if self.model.keepout.version != self._keepout_version:
             self._keepout_version = self.model.keepout.version
             self.keepout_pub.publish(self._grid_msg(self.model.keepout.to_int8()))
