@@ -185,3 +185,23 @@ def test_a_live_config_change_reaches_every_behaviour():
     arb.reconfigure(BehaviourConfig(obstacle_distance=0.4, approach_speed=0.1))
     assert arb.step(context(front=0.35))[1].name == "avoid obstacle"
     assert all(b.config.approach_speed == 0.1 for b in arb.behaviours)
+
+
+def test_with_no_room_to_turn_the_robot_eases_back_before_turning():
+    arb = arbiter()
+    ctx = context(front=0.25)
+    ctx.turn_room = lambda angle: (False, False)  # the body's corners would swing into something either way
+    command, behaviour = arb.step(ctx)
+    assert behaviour.name == "avoid obstacle" and command.drive[0] < 0.0 and command.drive[1] == 0.0
+    ctx.turn_room = lambda angle: (False, True)  # left is freer (left_space 2 m) but only the right has room
+    assert arb.step(ctx)[0].drive == (0.0, -0.8)
+    ctx.turn_room = lambda angle: (True, True)
+    assert arb.step(ctx)[0].drive == (0.0, -0.8)  # keeps its side: no dithering
+
+
+def test_the_model_knows_when_a_turn_on_the_spot_would_hit_something():
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    model.laser_points = np.array([[0.2, y] for y in np.linspace(-0.15, 0.05, 9)])  # a crate's face 0.2 m ahead
+    assert model.turn_room((0.0, 0.0, 0.0)) == (False, False)
+    model.laser_points = np.array([[0.6, y] for y in np.linspace(-0.15, 0.05, 9)])
+    assert model.turn_room((0.0, 0.0, 0.0)) == (True, True)

@@ -15,6 +15,8 @@ from typing import Callable, List, Optional, Sequence, Tuple
 from minitask5.explorer.model import ObjectInView, Target
 
 Pose = Tuple[float, float, float]
+QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
+MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 
 
 @dataclass
@@ -32,6 +34,8 @@ class Context:
     objects: List[ObjectInView]
     goal_state: str  # "idle", "active", "succeeded", "aborted", "unavailable"
     targets: Callable[[List[Tuple[float, float]]], List[Target]]
+    # whether a turn on the spot by this angle (rad) to the left, and to the right, keeps the body clear
+    turn_room: Callable[[float], Tuple[bool, bool]] = lambda angle: (True, True)
 
 
 @dataclass
@@ -82,22 +86,33 @@ class AvoidObstacle(Behaviour):
 
     def __init__(self, config: BehaviourConfig):
         self.config = config
-        self.turning = 0.0
+        self.turning = 0.0  # +1 left, -1 right, 0 not avoiding
+        self.start_yaw = 0.0  # rad, heading when this side was chosen
+        self.switched = False  # the side was switched once in this avoidance: from now on, ease back instead
 
     def wants(self, ctx: Context) -> bool:
         limit = self.config.obstacle_distance + (self.config.clear_margin if self.turning else 0.0)
         return ctx.front_range < limit
 
     def act(self, ctx: Context) -> Command:
+        yaw = ctx.pose[2] if ctx.pose is not None else 0.0
         if not self.turning:
             self.turning = 1.0 if ctx.left_space >= ctx.right_space else -1.0
-        cramped = ctx.front_range < 0.5 * self.config.obstacle_distance
+            self.start_yaw = yaw
+        # a quarter turn from where the avoidance began clears the front sector; room is needed for the rest
+        turned = abs(math.atan2(math.sin(yaw - self.start_yaw), math.cos(yaw - self.start_yaw)))
+        room_left, room_right = ctx.turn_room(max(QUARTER_TURN - turned, MIN_TURN_CHECK))
+        room = room_left if self.turning > 0 else room_right
+        if not room and not self.switched and ctx.turn_room(QUARTER_TURN)[0 if self.turning < 0 else 1]:
+            # this side has no room to swing the body round but the other has: switch, once (no dithering)
+            self.turning, self.start_yaw, self.switched, room = -self.turning, yaw, True, True
+        cramped = ctx.front_range < 0.5 * self.config.obstacle_distance or not room
         if cramped and ctx.back_range > self.config.back_obstacle_distance:
-            return Command(drive=(-0.05, 0.0), cancel=True)  # too close to turn on the spot: ease back first
+            return Command(drive=(-0.05, 0.0), cancel=True)  # no room to turn on the spot: ease back first
         return Command(drive=(0.0, self.turning * self.config.turn_speed), cancel=True)
 
     def suppress(self) -> Command:
-        self.turning = 0.0
+        self.turning, self.switched = 0.0, False
         return Command(drive=(0.0, 0.0))
 
 

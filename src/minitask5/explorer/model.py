@@ -7,7 +7,7 @@ metres in the global frame (``map``), angles in radians, times in sim seconds.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import List, Optional, Tuple
 
 import cv2
@@ -17,7 +17,7 @@ from minitask5.gridgraph import cost_wave
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
-from minitask5.navigation.safety import SafetyConfig, arc_poses, safe_command
+from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
@@ -174,11 +174,20 @@ class WorldModel:
         dx, dy = near[:, 0] - x, near[:, 1] - y
         return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
 
+    def turn_room(self, pose: Pose, angle: float = math.pi / 2, w: float = 0.8,
+                  config: SafetyConfig = SafetyConfig()) -> Tuple[bool, bool]:
+        """Whether the body can turn on the spot by ``angle`` rad to the left, and to the right, without
+        touching anything the laser sees or a tile."""
+        points = self.nearby_points(pose)
+        sweep = replace(config, horizon=angle / w)
+        return is_safe(points, 0.0, w, sweep), is_safe(points, 0.0, -w, sweep)
+
     def safe_drive(self, pose: Pose, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> Tuple[float, float]:
         """A direct command made safe: the footprint, rolled forward, must touch no obstacle and no tile.
 
         A turn on the spot that has to be slowed or stopped is turned the other way instead when that
-        way is free, and keeps turning that way while the same turn is asked for (no dithering).
+        way is free, and keeps turning that way while the same turn is asked for (no dithering), until
+        that way is blocked in turn and the first one is free again.
         """
         points = self.nearby_points(pose)
         if v != 0.0 and self._boxed_in_by_tiles(pose, v, w, config):
@@ -189,10 +198,12 @@ class WorldModel:
         elif self._flipped_turn == math.copysign(1.0, w):
             w = -w
         safe_v, safe_w, limited = safe_command(points, v, w, config)
-        if turn_on_spot and limited and self._flipped_turn == 0.0:
+        if turn_on_spot and limited:
+            # the way it turns is blocked: take the other way if that one is free (back to the one
+            # asked for when a flipped turn runs into something in its turn)
             other_v, other_w, other_limited = safe_command(points, 0.0, -w, config)
             if not other_limited:
-                self._flipped_turn = math.copysign(1.0, w)
+                self._flipped_turn = 0.0 if self._flipped_turn else math.copysign(1.0, w)
                 return other_v, other_w
         return safe_v, safe_w
 

@@ -83,6 +83,8 @@ class ExplorerNode:
         self.objects_pub = rospy.Publisher("~objects", MarkerArray, queue_size=1, latch=True)
         self.frontiers_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1)
         self.found_pub = rospy.Publisher("~found", String, queue_size=10)
+        self.behaviour_pub = rospy.Publisher("~behaviour", String, queue_size=10, latch=True)
+        self._behaviour_name = ""
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
         rospy.Subscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)
         rospy.Subscriber(p["camera_topic"], Image, store_latest(self, self._lock, "_image"), queue_size=1,
@@ -155,6 +157,9 @@ class ExplorerNode:
             return
         ctx = self._context(t, pose, classified, scan)
         command, behaviour = self.arbiter.step(ctx)
+        if behaviour.name != self._behaviour_name:
+            self._behaviour_name = behaviour.name
+            self.behaviour_pub.publish(String(data=behaviour.name))
         self._apply(command)
         self._publish(t)
         self._progress(t, behaviour.name)
@@ -229,7 +234,8 @@ class ExplorerNode:
             right_space=float(np.nanmean(right)) if np.isfinite(right).any() else limit,
             tile_ahead=self.model.tile_ahead(pose), tile_side=self.model.tile_side(pose),
             objects=self.model.objects_in_view, goal_state=self._goal_state(),
-            targets=lambda blacklist: self.model.targets(pose, blacklist))
+            targets=lambda blacklist: self.model.targets(pose, blacklist),
+            turn_room=lambda angle: self.model.turn_room(pose, angle))
 
     def _goal_state(self) -> str:
         if not self.client.wait_for_server(rospy.Duration(0.001)):
