@@ -15,6 +15,7 @@ catkin_install_python(PROGRAMS
   scripts/map_publisher
   scripts/navigator
   scripts/sim
+  scripts/serve_map
   scripts/sim_snapshot
   scripts/world_to_map
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -12,6 +12,8 @@ odom_frame: odom
 robot_base_frame: base_footprint
 # Name of the move_base action server. [-]
 move_base_action: move_base
+# A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid from; '' explores from scratch. [-]
+prebuilt_map_topic: ''
 # Decision cycles per second. [Hz]
 rate: 10.0
 # Sim time after which the mission ends (0: no limit). [s]

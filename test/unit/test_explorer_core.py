@@ -205,3 +205,15 @@ def test_the_model_knows_when_a_turn_on_the_spot_would_hit_something():
     assert model.turn_room((0.0, 0.0, 0.0)) == (False, False)
     model.laser_points = np.array([[0.6, y] for y in np.linspace(-0.15, 0.05, 9)])
     assert model.turn_room((0.0, 0.0, 0.0)) == (True, True)
+
+
+def test_a_prebuilt_map_leaves_only_camera_targets():
+    from minitask5.maps import rasterize_world
+
+    world = open_world("comp4034_training")
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-1, -1, 1, 1))))
+    model.seed_map(rasterize_world(world, 0.05))
+    assert model.coverage.seen.shape == model.grid.geometry.shape == model.keepout.mask().shape
+    pose = (world.robot_pose.x, world.robot_pose.y, world.robot_pose.yaw)
+    targets = model.targets(pose, blacklist=[])
+    assert targets and {t.kind for t in targets} == {"unseen"}  # no laser frontier is left to explore

@@ -17,6 +17,7 @@ from minitask5.gridgraph import cost_wave
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+from minitask5.maps import GridMap
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
@@ -95,6 +96,13 @@ class WorldModel:
                 return
             self.path_length += step
         self.path.append((pose[0], pose[1]))
+
+    def seed_map(self, prebuilt: GridMap) -> None:
+        """Start from a prebuilt map (nav_msgs values, in the global frame): its walls and free space are
+        taken as known, so exploring is left to what the camera has not seen."""
+        self.grid.seed(prebuilt)
+        self.coverage.regrid(self.grid.geometry)
+        self.keepout.regrid(self.grid.geometry)
 
     def add_scan(self, laser_pose: Pose, scan: ScanPoints) -> None:
         self.grid.update(laser_pose, scan)

@@ -21,6 +21,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("odom_frame", str, "odom", "-", "Fallback global frame without a localiser."),
     P("robot_base_frame", str, "base_footprint", "-", "The robot's base frame."),
     P("move_base_action", str, "move_base", "-", "Name of the move_base action server."),
+    P("prebuilt_map_topic", str, "", "-", "A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid "
+      "from; '' explores from scratch."),
     # timing
     P("rate", float, 10.0, "Hz", "Decision cycles per second.", 1.0, 50.0),
     P("time_limit", float, 600.0, "s", "Sim time after which the mission ends (0: no limit).", 0.0),

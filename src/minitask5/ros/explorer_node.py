@@ -38,7 +38,7 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
 from minitask5.robot import WAFFLE
-from minitask5.ros.conversions import cloud_xyz, occupancy_msg, store_latest
+from minitask5.ros.conversions import cloud_xyz, occupancy_grid_to_grid, occupancy_msg, store_latest
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
@@ -90,6 +90,10 @@ class ExplorerNode:
         rospy.Subscriber(p["camera_topic"], Image, store_latest(self, self._lock, "_image"), queue_size=1,
                          buff_size=2 ** 24)
         rospy.Subscriber(p["camera_info_topic"], CameraInfo, store_latest(self, self._lock, "_info"), queue_size=1)
+        self._prebuilt: Optional[OccupancyGrid] = None
+        if p["prebuilt_map_topic"]:
+            rospy.Subscriber(p["prebuilt_map_topic"], OccupancyGrid, store_latest(self, self._lock, "_prebuilt"),
+                             queue_size=1)
         rospy.Service("~pause", Trigger, self._pause)
         rospy.Service("~resume", Trigger, self._resume)
         rospy.Service("~report", Trigger, self._report)
@@ -137,8 +141,10 @@ class ExplorerNode:
             return
         self._apply_live_changes()
         with self._lock:
-            scan, image, info = self._scan, self._image, self._info
-            self._image = None
+            scan, image, info, prebuilt = self._scan, self._image, self._info, self._prebuilt
+            self._image, self._prebuilt = None, None
+        if prebuilt is not None:
+            self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
         if pose is None or scan is None:
@@ -167,6 +173,19 @@ class ExplorerNode:
             self._finish(command.done)
         elif self.p["time_limit"] > 0 and t - self.started >= self.p["time_limit"]:
             self._finish("time_limit")
+
+    def _seed(self, msg: OccupancyGrid) -> None:
+        topic = rospy.resolve_name(self.p["prebuilt_map_topic"])
+        if msg.header.frame_id.lstrip("/") not in ("", self.frame):
+            rospy.logerr(f"explorer: {topic}: map in frame {msg.header.frame_id!r}, not {self.frame!r}: ignored")
+            return
+        if msg.info.width * msg.info.height != len(msg.data) or msg.info.resolution <= 0:
+            rospy.logerr(f"explorer: {topic}: malformed map ({msg.info.width}x{msg.info.height} cells, "
+                         f"{len(msg.data)} values, resolution {msg.info.resolution}): ignored")
+            return
+        self.model.seed_map(occupancy_grid_to_grid(msg))
+        rospy.loginfo(f"explorer: grid seeded from {topic} ({msg.info.width}x{msg.info.height} cells at "
+                      f"{msg.info.resolution:.3f} m)")
 
     def _pose(self):
         pose, why = lookup_pose2(self.tf, self.frame, self.p["robot_base_frame"])

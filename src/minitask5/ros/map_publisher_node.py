@@ -39,8 +39,9 @@ def _load_grid() -> tuple[GridMap, str]:
     return rasterize(world, resolution), f"the {layer} of world {world.name} ({world.source})"
 
 
-def main() -> None:
-    rospy.init_node("map_publisher")
+def main(initialised: bool = False) -> None:
+    if not initialised:
+        rospy.init_node("map_publisher")
     try:
         grid, origin_text = _load_grid()
     except (ValueError, MapFileError, WorldError) as err:

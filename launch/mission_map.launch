@@ -1,0 +1,34 @@
+<launch>
+  <!-- The mission with a prebuilt map: the simulator, the map served on /map (map_server if
+       installed, else minitask5's map_publisher), the navigator planning on /map, and the explorer
+       starting its grid from /map, so that it only searches what the camera has not seen.
+       The map must be of the simulated world (rosrun minitask5 world_to_map WORLD DIR makes one). -->
+  <arg name="world" default="comp4034_training"/>
+  <arg name="map" default="$(find minitask5)/config/maps/comp4034_training/comp4034_training.yaml" doc="map_server YAML of the world"/>
+  <arg name="speed" default="0" doc="real-time factor; 0 = as fast as the nodes keep up"/>
+  <arg name="seed" default="0"/>
+  <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends"/>
+  <arg name="report_path" default=""/>
+  <arg name="stats_path" default=""/>
+  <arg name="rviz" default="false"/>
+  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml"/>
+  <include file="$(find minitask5)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="stats_path" value="$(arg stats_path)"/>
+    <arg name="sim_params" value="$(arg sim_params)"/>
+    <arg name="sync_topics" value="[/explorer/heartbeat, /navigator/heartbeat]"/>
+  </include>
+  <node pkg="minitask5" type="serve_map" name="map_server" args="$(arg map)" output="screen" required="true"/>
+  <include file="$(find minitask5)/launch/navigator.launch">
+    <arg name="map_topic" value="/map"/>
+    <arg name="keepout_topic" value="/explorer/keepout"/>
+  </include>
+  <include file="$(find minitask5)/launch/explorer.launch">
+    <arg name="time_limit" value="$(arg time_limit)"/>
+    <arg name="report_path" value="$(arg report_path)"/>
+    <arg name="prebuilt_map_topic" value="/map"/>
+  </include>
+</launch>
