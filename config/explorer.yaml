@@ -22,6 +22,10 @@ time_limit: 600.0
 progress_log_period: 10.0
 # Keep the node running after the mission ends. [-]
 keep_alive: false
+# When the mission ends (explored, time_limit), drive back to the start pose through move_base before exiting. [-]
+return_home: false
+# Give up returning home after this long. [s]
+return_timeout: 120.0
 # Report JSON ('' = $ROS_HOME/minitask5/report.json); a PNG is written beside it. [-]
 report_path: ''
 # Cell size of the explorer's grid. [m]

@@ -1,8 +1,11 @@
 """The explorer node against the simulator and a scripted fake move_base: client, services, report."""
 import itertools
 import json
+import re
 import signal
 import time
+
+import pytest
 
 NAMES = itertools.count()
 
@@ -79,3 +82,28 @@ def test_live_parameters_change_through_dynamic_reconfigure(nodes, ros_client, t
                             "stop_distance 0.5 -> 3.0" in nodes.output(explorer), 20), nodes.output(explorer)[-2000:]
     assert ros_client.get_param(f"{name}/green_min_saturation") == 90
     client.close()
+
+
+def test_return_home_sends_the_start_pose_and_reports_it(nodes, ros_client, tmp_path, clean_params):
+    from geometry_msgs.msg import PoseStamped
+
+    clean_params("/use_sim_time", True)
+    report = tmp_path / "report.json"
+    n = next(NAMES)
+    goals = []
+    ros_client.Subscriber("/move_base/received", PoseStamped,
+                          lambda msg: goals.append((msg.pose.position.x, msg.pose.position.y)))
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_h{n}", "_speed:=3.0", "_camera_width:=160",
+                "_camera_height:=120")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[succeeded]", "_delay:=1.0")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_h{n}", f"_report_path:={report}",
+                           "_time_limit:=6.0", "_return_home:=true")
+    assert explorer.wait(90) == 0, nodes.output(explorer)[-3000:]  # it exits by itself after the return
+    output = nodes.output(explorer)
+    assert "mission over (time_limit)" in output and "returning to the start pose" in output
+    assert "back at the start pose" in output
+    written = json.loads(report.read_text())
+    assert written["finished"] == "time_limit" and written["returned_home"] is True
+    start = re.search(r"mission started in frame map at \((-?[\d.]+), (-?[\d.]+)\)", output)
+    assert start and goals, output[-2000:]
+    assert goals[-1] == pytest.approx((float(start.group(1)), float(start.group(2))), abs=0.01)

@@ -21,9 +21,12 @@ def default_report_path() -> Path:
     return Path(home) / "minitask5" / "report.json"
 
 
-def report_data(model: WorldModel, reason: Optional[str], elapsed: float) -> Dict[str, Any]:
+def report_data(model: WorldModel, reason: Optional[str], elapsed: float,
+                returned_home: Optional[bool] = None) -> Dict[str, Any]:
+    """The report: ``returned_home`` is None when no return was tried (~return_home off, or not over yet)."""
     return {
         "finished": reason,
+        "returned_home": returned_home,
         "elapsed_s": round(elapsed, 2),
         "path_length_m": round(model.path_length, 2),
         "camera_coverage": round(model.camera_coverage(), 4),
@@ -56,9 +59,10 @@ def map_image(model: WorldModel, scale: int = 4) -> np.ndarray:
     return image
 
 
-def write_report(model: WorldModel, path: Path, reason: Optional[str], elapsed: float) -> Dict[str, Any]:
+def write_report(model: WorldModel, path: Path, reason: Optional[str], elapsed: float,
+                 returned_home: Optional[bool] = None) -> Dict[str, Any]:
     """Write the JSON report and its PNG atomically; returns the report."""
-    data = report_data(model, reason, elapsed)
+    data = report_data(model, reason, elapsed, returned_home)
     write_atomic(path, json.dumps(data, indent=2) + "\n")
     ok, png = cv2.imencode(".png", map_image(model))
     if ok:

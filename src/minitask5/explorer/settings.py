@@ -28,6 +28,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("time_limit", float, 600.0, "s", "Sim time after which the mission ends (0: no limit).", 0.0),
     P("progress_log_period", float, 10.0, "s", "Period of the progress line on the console.", 0.5),
     P("keep_alive", bool, False, "-", "Keep the node running after the mission ends."),
+    P("return_home", bool, False, "-", "When the mission ends (explored, time_limit), drive back to the start pose "
+      "through move_base before exiting."),
+    P("return_timeout", float, 120.0, "s", "Give up returning home after this long.", 1.0),
     P("report_path", str, "", "-", "Report JSON ('' = $ROS_HOME/minitask5/report.json); a PNG is written beside it."),
     # mapping
     P("resolution", float, 0.05, "m", "Cell size of the explorer's grid.", 0.01, 1.0),

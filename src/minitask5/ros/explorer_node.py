@@ -67,6 +67,9 @@ class ExplorerNode:
         self.frame = p["global_frame"]
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
+        self.start_pose = None  # (x, y, yaw) in the global frame when the mission started
+        self.returning_since: Optional[float] = None  # sim s when the drive back to the start began
+        self.returned_home: Optional[bool] = None
         self.paused = False
         self.goal_handle_state = "idle"
         self._goal_active = False
@@ -138,6 +141,8 @@ class ExplorerNode:
         t = now.to_sec()
         self.beat_pub.publish(Header(stamp=now))
         if self.finished is not None:
+            if self.returning_since is not None:
+                self._watch_return(t)
             return
         self._apply_live_changes()
         with self._lock:
@@ -152,8 +157,8 @@ class ExplorerNode:
                                                                     f"a scan on {rospy.resolve_name('scan')}"))
             return
         if self.started is None:
-            self.started = t
-            rospy.loginfo(f"explorer: mission started in frame {self.frame}")
+            self.started, self.start_pose = t, pose
+            rospy.loginfo(f"explorer: mission started in frame {self.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
         self.model.add_pose(pose)
         classified = self._use_scan(scan)
         if image is not None:
@@ -361,7 +366,7 @@ class ExplorerNode:
 
     def _write_report(self, reason: Optional[str] = None) -> dict:
         elapsed = rospy.get_time() - self.started if self.started is not None else 0.0
-        return write_report(self.model, self.report_path, reason or self.finished, elapsed)
+        return write_report(self.model, self.report_path, reason or self.finished, elapsed, self.returned_home)
 
     def _finish(self, reason: str) -> None:
         self.finished = reason
@@ -374,6 +379,34 @@ class ExplorerNode:
             lines.append("  no objects found")
         lines.append(f"  report: {self.report_path} (map: {self.report_path.with_suffix('.png')})")
         rospy.loginfo("\n".join(lines))
+        if self.p["return_home"] and self.start_pose is not None:
+            x, y, yaw = self.start_pose
+            rospy.loginfo(f"explorer: returning to the start pose ({x:.2f}, {y:.2f})")
+            self.returning_since = rospy.get_time()
+            self._apply(Command(goal=self.start_pose))
+            return
+        self._exit(reason)
+
+    def _watch_return(self, t: float) -> None:
+        """Follow the goal back to the start pose; then report and exit."""
+        pose = self._pose()
+        if pose is not None:
+            self.model.add_pose(pose)  # the way back counts in the path length
+        state = self._goal_state()
+        if state in ("active", "unavailable") and t - self.returning_since < self.p["return_timeout"]:
+            return
+        self.returned_home = state == "succeeded"
+        self.returning_since = None
+        if self.returned_home:
+            rospy.loginfo("explorer: back at the start pose")
+        else:
+            self._apply(Command(cancel=True))
+            rospy.logwarn(f"explorer: could not return to the start pose (move_base: {state}, "
+                          f"{t - self.started:.0f} s into the mission)")
+        self._write_report()
+        self._exit(self.finished or "shutdown")
+
+    def _exit(self, reason: str) -> None:
         if not self.p["keep_alive"]:
             rospy.signal_shutdown(f"mission over: {reason}")
 
