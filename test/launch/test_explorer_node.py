@@ -107,3 +107,41 @@ def test_return_home_sends_the_start_pose_and_reports_it(nodes, ros_client, tmp_
     start = re.search(r"mission started in frame map at \((-?[\d.]+), (-?[\d.]+)\)", output)
     assert start and goals, output[-2000:]
     assert goals[-1] == pytest.approx((float(start.group(1)), float(start.group(2))), abs=0.01)
+
+
+def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up(
+        nodes, ros_client, tmp_path, clean_params):
+    from actionlib_msgs.msg import GoalStatus, GoalStatusArray
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    statuses = []
+    ros_client.Subscriber("/move_base/status", GoalStatusArray,
+                          lambda msg: statuses.extend(s.status for s in msg.status_list))
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_s{n}", "_speed:=2.0", "_camera_width:=160",
+                "_camera_height:=120")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_s{n}",
+                           f"_report_path:={tmp_path / 'r.json'}", "_goal_timeout:=4.0")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]",
+                "_startup_delay:=6.0")
+    assert wait_for(lambda: "no move_base action server at /move_base" in nodes.output(explorer), 60), \
+        nodes.output(explorer)[-2000:]
+    assert wait_for(lambda: "still active after 4 s: cancelled and blacklisted" in nodes.output(explorer), 60), \
+        nodes.output(explorer)[-2000:]  # the server came, took a goal that never ended: given up
+    assert wait_for(lambda: GoalStatus.PREEMPTED in statuses, 10)
+
+
+def test_without_a_map_frame_the_explorer_works_in_odom(nodes, ros_client, tmp_path, clean_params):
+    from nav_msgs.msg import OccupancyGrid
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_o{n}", "_speed:=3.0", "_localization:=none",
+                "_camera_width:=160", "_camera_height:=120")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_o{n}",
+                           f"_report_path:={tmp_path / 'r.json'}")
+    assert wait_for(lambda: "using odom" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
+    assert "mission started in frame odom" in nodes.output(explorer)
+    grid = ros_client.wait_for_message(f"/explorer_o{n}/map", OccupancyGrid, timeout=30)
+    assert grid.header.frame_id == "odom"

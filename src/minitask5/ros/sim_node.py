@@ -183,11 +183,11 @@ class SimNode:
         msg.pose.covariance[35] = 1e-3
         msg.twist.covariance[0] = msg.twist.covariance[35] = 1e-3
         self.odom_pub.publish(msg)
-        mx, my, myaw = self._map_to_odom()
-        self.tf_pub.publish(TFMessage([
-            transform("map", "odom", (mx, my, 0.0), yaw_quaternion(myaw), stamp),
-            transform("odom", "base_footprint", (odom.x, odom.y, 0.0), yaw_quaternion(odom.yaw), stamp),
-        ]))
+        transforms = [transform("odom", "base_footprint", (odom.x, odom.y, 0.0), yaw_quaternion(odom.yaw), stamp)]
+        if self.settings.localization != "none":
+            mx, my, myaw = self._map_to_odom()
+            transforms.append(transform("map", "odom", (mx, my, 0.0), yaw_quaternion(myaw), stamp))
+        self.tf_pub.publish(TFMessage(transforms))
         truth = Odometry()
         truth.header.stamp = stamp
         truth.header.frame_id = "map"

@@ -38,7 +38,8 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("odom_angular_noise", float, 0.02, "-", "Relative noise on each step's turn in odometry.", 0.0),
     P("odom_yaw_drift", float, 0.001, "rad/sqrt(s)", "Random-walk yaw drift of odometry while moving.", 0.0),
     P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift (as AMCL would); "
-      "odometry: map -> odom stays at the spawn.", choices=("perfect", "odometry")),
+      "odometry: map -> odom stays at the spawn; none: no map frame (a robot without a localiser).",
+      choices=("perfect", "odometry", "none")),
     P("stats_path", str, "", "-", "Where to write the final statistics JSON on shutdown ('' for nowhere)."),
     P("sync_topics", list, [], "-", "std_msgs/Header heartbeat topics of the nodes that sim time must not "
       "outrun (each node's decision cycle)."),
