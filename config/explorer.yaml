@@ -74,6 +74,12 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
+# > 0: cancel every move_base goal this long after sending it and choose again (the original design ran move_base for 1 s at a time). [s]
+goal_hold_time: 0.0
+# > 0: turn a full circle on the spot after driving this far (the original design spun every 5 m). [m]
+spin_every_distance: 0.0
+# When a blob is an object already found: distance (near a found one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the original design did). [-]
+known_object_rule: distance
 # Red is hue 0..this (the low end of the hue circle). [hue]
 red_hue_low_max: 5
 # Red is also hue this..180 (the high end). [hue]

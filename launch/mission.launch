@@ -8,6 +8,7 @@
   <arg name="report_path" default=""/>
   <arg name="stats_path" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="explorer_overrides" default="" doc="explorer parameters on top of config/explorer.yaml (config/original_design.yaml)"/>
   <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on)"/>
   <include file="$(find minitask5)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -25,5 +26,6 @@
   <include file="$(find minitask5)/launch/explorer.launch">
     <arg name="time_limit" value="$(arg time_limit)"/>
     <arg name="report_path" value="$(arg report_path)"/>
+    <arg name="overrides" value="$(arg explorer_overrides)"/>
   </include>
 </launch>

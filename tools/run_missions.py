@@ -2,7 +2,7 @@
 """Run whole missions in the simulator for several seeds and print a results table.
 
     tools/run_missions.py [--seeds 1 2 3] [--world comp4034_training] [--sim-params FILE]
-                          [--time-limit 400] [--out out/missions]
+                          [--time-limit 400] [--explorer-overrides FILE] [--out out/missions]
 
 Each mission runs mission.launch on a roscore of its own (a free port), sequentially, and is
 ended by PID if it overruns. A precursor of ``rosrun minitask5 evaluate`` (issue 7).
@@ -40,6 +40,8 @@ def run(seed: int, args, out: Path) -> dict:
                f"stats_path:={folder / 'stats.json'}"]
     if args.sim_params:
         command.append(f"sim_params:={Path(args.sim_params).resolve()}")
+    if args.explorer_overrides:
+        command.append(f"explorer_overrides:={Path(args.explorer_overrides).resolve()}")
     started = time.monotonic()
     with open(folder / "mission.log", "wb") as log:
         proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
@@ -68,6 +70,7 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     parser.add_argument("--world", default="comp4034_training")
     parser.add_argument("--sim-params", default="")
+    parser.add_argument("--explorer-overrides", default="", help="e.g. config/original_design.yaml")
     parser.add_argument("--time-limit", type=float, default=400.0)
     parser.add_argument("--wall-limit", type=float, default=900.0, help="wall seconds before a mission is ended")
     parser.add_argument("--out", default=str(REPO / "out" / "missions"))

@@ -217,3 +217,42 @@ def test_a_prebuilt_map_leaves_only_camera_targets():
     pose = (world.robot_pose.x, world.robot_pose.y, world.robot_pose.yaw)
     targets = model.targets(pose, blacklist=[])
     assert targets and {t.kind for t in targets} == {"unseen"}  # no laser frontier is left to explore
+
+
+def test_original_design_goal_loop_cancels_each_goal_after_the_hold_time_and_sends_again():
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_hold_time=1.0), lambda text: None))
+    assert arb.step(context(now=0.0))[0].goal is not None
+    assert arb.step(context(now=0.5, goal_state="active"))[0].goal is None  # held
+    command, _ = arb.step(context(now=1.0, goal_state="active"))
+    assert command.cancel and command.goal is None  # run for 1 s, then cancelled
+    assert arb.step(context(now=1.1))[0].goal == (2.0, 0.0, 0.0)  # and chosen again
+
+
+def test_original_design_spins_a_full_circle_after_every_five_metres():
+    arb = Arbiter(default_behaviours(BehaviourConfig(spin_every_distance=5.0), lambda text: None))
+    ctx = context(now=0.0)
+    ctx.path_length = 4.9
+    assert arb.step(ctx)[1].name == "explore"
+    ctx.path_length, yaw, turns = 5.0, 0.0, 0
+    while True:
+        ctx.pose = (0.0, 0.0, math.atan2(math.sin(yaw), math.cos(yaw)))
+        command, behaviour = arb.step(ctx)
+        if behaviour.name != "look around" or command.drive == (0.0, 0.0):
+            break
+        yaw += command.drive[1] * 0.1
+        turns += 1
+    assert 2 * math.pi <= turns * 0.8 * 0.1 < 2 * math.pi + 0.2  # one whole circle at 0.8 rad/s
+    ctx.path_length = 9.0
+    assert arb.step(ctx)[1].name == "explore"  # the next spin comes at 10 m
+
+
+def test_the_cardinal_rule_takes_a_second_object_in_the_same_direction_for_the_first():
+    from minitask5.perception.localise import Sighting
+    from minitask5.perception.objects import MemoryConfig
+
+    for rule, expected in (("cardinal", True), ("distance", False)):
+        model = WorldModel(ModelConfig(known_object_rule=rule, memory=MemoryConfig(min_sightings=1)))
+        camera = CameraPose(0.0, 0.0, 0.0, 0.1)
+        model.memory.add(Sighting("red", 2.0, 0.2, 2.0, 0.1, "laser"), now=0.0)  # red 1 found, east
+        second = Sighting("red", 4.0, -1.0, 4.1, -0.2, "laser")  # another red hydrant, also east of the robot
+        assert model._is_found(second, camera) is expected

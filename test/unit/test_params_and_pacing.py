@@ -138,3 +138,17 @@ def test_colour_parameters_build_the_blob_classes():
     tuned = blob_config(values)
     assert tuned.classes["red"].hue_bands == ((0, 8), (170, 180))
     assert tuned.classes["green"].min_saturation == 90 and tuned.min_area_fraction == 0.002
+
+
+def test_the_original_design_overrides_are_valid_explorer_parameters():
+    import yaml
+
+    from minitask5.explorer.settings import EXPLORER_PARAMS
+
+    specs = {s.name: s for s in EXPLORER_PARAMS}
+    overrides = yaml.safe_load((REPO / "config" / "original_design.yaml").read_text())
+    assert {"resolution", "frontier_scoring", "goal_hold_time", "spin_every_distance", "known_object_rule"} <= \
+        set(overrides)
+    for name, value in overrides.items():
+        assert name in specs, f"config/original_design.yaml: {name} is not an explorer parameter"
+        specs[name].validate(value, "config/original_design.yaml")

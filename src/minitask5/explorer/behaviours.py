@@ -1,10 +1,10 @@
 """The explorer's behaviours and the subsumption arbiter that runs them.
 
 Priority, highest first: avoid obstacle > avoid blue tile > red object > green object >
-explore. Each cycle the highest behaviour that wants control takes it; the one it replaces
-is suppressed (it cancels its goal or stops its command) and resumes later. Behaviours see a
-:class:`Context` and answer with a :class:`Command`. Speeds in m/s and rad/s, distances in m,
-angles in rad (left positive), times in sim seconds.
+look around (off by default) > explore. Each cycle the highest behaviour that wants control
+takes it; the one it replaces is suppressed (it cancels its goal or stops its command) and
+resumes later. Behaviours see a :class:`Context` and answer with a :class:`Command`. Speeds
+in m/s and rad/s, distances in m, angles in rad (left positive), times in sim seconds.
 """
 from __future__ import annotations
 
@@ -36,6 +36,7 @@ class Context:
     targets: Callable[[List[Tuple[float, float]]], List[Target]]
     # whether a turn on the spot by this angle (rad) to the left, and to the right, keeps the body clear
     turn_room: Callable[[float], Tuple[bool, bool]] = lambda angle: (True, True)
+    path_length: float = 0.0  # m driven since the mission started
 
 
 @dataclass
@@ -65,6 +66,8 @@ class BehaviourConfig:
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
+    goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
+    spin_every_distance: float = 0.0  # m: > 0 turns a full circle on the spot after driving this far
 
 
 class Behaviour:
@@ -211,6 +214,40 @@ class ApproachObject(Behaviour):
         return Command(drive=(0.0, 0.0))
 
 
+class LookAround(Behaviour):
+    """Turn a full circle on the spot after every ``spin_every_distance`` m driven (off when 0).
+
+    The original design's periodic spin, kept as an option so that it can be compared; the camera
+    coverage layer makes it unnecessary by default.
+    """
+
+    name = "look around"
+
+    def __init__(self, config: BehaviourConfig):
+        self.config = config
+        self.spun_at_length = 0.0  # path length (m) at the end of the latest spin
+        self.turned = 0.0  # rad turned in the current spin
+        self.last_yaw: Optional[float] = None
+
+    def wants(self, ctx: Context) -> bool:
+        every = self.config.spin_every_distance
+        return every > 0.0 and ctx.pose is not None and ctx.path_length - self.spun_at_length >= every
+
+    def act(self, ctx: Context) -> Command:
+        yaw = ctx.pose[2]
+        if self.last_yaw is not None:
+            self.turned += abs(math.atan2(math.sin(yaw - self.last_yaw), math.cos(yaw - self.last_yaw)))
+        self.last_yaw = yaw
+        if self.turned >= 2.0 * math.pi:
+            self.spun_at_length, self.turned, self.last_yaw = ctx.path_length, 0.0, None
+            return Command(drive=(0.0, 0.0))
+        return Command(drive=(0.0, self.config.turn_speed), cancel=True)
+
+    def suppress(self) -> Command:
+        self.last_yaw = None  # resumes, counting what is left of the circle
+        return Command(drive=(0.0, 0.0))
+
+
 class Explore(Behaviour):
     """Send the best target to move_base; keep it until reached, failed, or no longer useful.
 
@@ -233,6 +270,7 @@ class Explore(Behaviour):
         self.blacklist: List[Tuple[float, float]] = []
         self.nothing_since: Optional[float] = None
         self.goals_sent = 0
+        self.last_send = -math.inf  # sim s of the latest send of the current goal
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -256,6 +294,9 @@ class Explore(Behaviour):
                 self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
+            elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
+                self.goal, self.sent = None, False  # run for a while, cancel, choose again
+                return Command(cancel=True)
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
@@ -275,7 +316,7 @@ class Explore(Behaviour):
                                                            chosen.y - self.last_target[1]) <= cfg.blacklist_tolerance
         if not same:  # a new target starts its clock; sending an interrupted one again does not
             self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
-        self.goal, self.sent = chosen, True
+        self.goal, self.sent, self.last_send = chosen, True, ctx.now
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
 
@@ -319,4 +360,4 @@ class Arbiter:
 
 def default_behaviours(config: BehaviourConfig, log: Callable[[str], None]) -> List[Behaviour]:
     return [AvoidObstacle(config), AvoidTile(config), ApproachObject("red", config), ApproachObject("green", config),
-            Explore(config, log)]
+            LookAround(config), Explore(config, log)]

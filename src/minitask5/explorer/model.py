@@ -44,6 +44,7 @@ class ModelConfig:
     keepout_radius: float = 0.27  # m: kept off tiles, as the planner's
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
+    known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
 
 
 @dataclass
@@ -120,11 +121,11 @@ class WorldModel:
             sighting = localise(blob, intrinsics, camera, self.laser_points, cfg.localise)
             if sighting is None or sighting.range > cfg.detection_range:
                 continue
-            known = self._is_found(sighting)
+            known = self._is_found(sighting, camera)
             if not known:
                 self.memory.add(sighting, now)
             in_view.append(ObjectInView(blob.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
-                                        known or self._is_found(sighting)))
+                                        known or self._is_found(sighting, camera)))
         self.objects_in_view = in_view
         code = cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV
         blue = class_mask(cv2.cvtColor(image, code), cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
@@ -133,7 +134,10 @@ class WorldModel:
         self.keepout.add(self.blue_points)
         self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw))
 
-    def _is_found(self, sighting: Sighting) -> bool:
+    def _is_found(self, sighting: Sighting, camera: Optional[CameraPose] = None) -> bool:
+        if self.config.known_object_rule == "cardinal" and camera is not None:
+            direction = _quadrant(camera, sighting.x, sighting.y)
+            return any(o.cls == sighting.cls and _quadrant(camera, o.x, o.y) == direction for o in self.found_objects())
         radius = self.config.memory.association_radius + self.config.found_margin
         obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius)
         return obj is not None and obj.number is not None
@@ -327,3 +331,8 @@ class WorldModel:
     def camera_coverage(self) -> float:
         """Share (0..1) of the drivable area the camera has seen."""
         return self.coverage.fraction_of(self._drivable())
+
+
+def _quadrant(camera: CameraPose, x: float, y: float) -> int:
+    """Which cardinal direction (0 east, 1 north, 2 west, 3 south) the point (x, y) lies in from the camera."""
+    return int(round(math.atan2(y - camera.y, x - camera.x) / (math.pi / 2))) % 4

@@ -66,6 +66,14 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
+    # the original design's habits, off by default (config/original_design.yaml turns them on)
+    P("goal_hold_time", float, 0.0, "s", "> 0: cancel every move_base goal this long after sending it and choose "
+      "again (the original design ran move_base for 1 s at a time).", 0.0),
+    P("spin_every_distance", float, 0.0, "m", "> 0: turn a full circle on the spot after driving this far "
+      "(the original design spun every 5 m).", 0.0),
+    P("known_object_rule", str, "distance", "-", "When a blob is an object already found: distance (near a found "
+      "one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the "
+      "original design did).", choices=("distance", "cardinal")),
     # colour thresholds, OpenCV HSV: hue 0..180 (red wraps around 0), saturation and value 0..255
     P("red_hue_low_max", int, 5, "hue", "Red is hue 0..this (the low end of the hue circle).", 0, 180, live=True),
     P("red_hue_high_min", int, 172, "hue", "Red is also hue this..180 (the high end).", 0, 180, live=True),
@@ -108,7 +116,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
-        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"])
+        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"])
 
 
 def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
@@ -119,4 +127,5 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
-        done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"])
+        done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
+        goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])

@@ -259,7 +259,7 @@ class ExplorerNode:
             tile_ahead=self.model.tile_ahead(pose), tile_side=self.model.tile_side(pose),
             objects=self.model.objects_in_view, goal_state=self._goal_state(),
             targets=lambda blacklist: self.model.targets(pose, blacklist),
-            turn_room=lambda angle: self.model.turn_room(pose, angle))
+            turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length)
 
     def _goal_state(self) -> str:
         if not self.client.wait_for_server(rospy.Duration(0.001)):
