@@ -247,3 +247,23 @@ def test_navigator_aborts_when_it_reaches_the_goal_but_cannot_turn_to_its_headin
         t += 0.1
     assert out.status == Status.ABORTED and "cannot turn to its heading" in out.message
     assert 4.9 <= t <= 5.5
+
+
+def test_navigator_turns_the_long_way_round_when_the_short_way_is_blocked():
+    _, grid, geometry = room()
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))
+    nav.set_goal(-1.5, 0.0, -2.0, now=0.0)  # the short way is a right turn of 2 rad
+    # a post 0.25 m away at 120 deg (behind the left side): only the back corners reach that far out, and
+    # turning right 2 rad swings the back-left one through it; turning left 4.3 rad misses it
+    box = np.array([[0.25 * math.cos(math.radians(a)), 0.25 * math.sin(math.radians(a))] for a in (118, 120, 122)])
+    t, yaw, out = 0.0, 0.0, None
+    while t < 30.0:
+        c, s = math.cos(yaw), math.sin(yaw)
+        points = np.stack([c * box[:, 0] + s * box[:, 1], -s * box[:, 0] + c * box[:, 1]], axis=1)  # fixed in map
+        out = nav.update(t, (-1.5, 0.0, yaw), points, clearance=0.2)
+        if out.status != Status.ACTIVE:
+            break
+        yaw = math.atan2(math.sin(yaw + out.w * 0.1), math.cos(yaw + out.w * 0.1))
+        t += 0.1
+    assert out.status == Status.SUCCEEDED, out.message
+    assert abs(yaw - -2.0) < 0.3

@@ -85,6 +85,7 @@ class _Goal:
     turning_since: Optional[float] = None
     best_yaw_error: float = math.inf
     yaw_progress_at: float = 0.0
+    turn_sign: float = 0.0  # +1/-1: turning to the goal heading the long way round (the short way is blocked)
 
 
 class Navigator:
@@ -127,8 +128,7 @@ class Navigator:
             if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
                 return self._abort(f"at the goal but cannot turn to its heading (blocked for "
                                    f"{now - goal.yaw_progress_at:.0f} s)")
-            v, w = turn_to(yaw, goal.yaw, cfg.controller)
-            return self._guarded(points, v, w)
+            return self._turn_to_heading(goal, now, yaw, points)
         if goal.recovery is not None:
             return self._recover(goal, now, pose, points)
         new_plan = False
@@ -150,6 +150,22 @@ class Navigator:
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
         out = self._guarded(points, v, w)
         out.new_plan = new_plan
+        return out
+
+    def _turn_to_heading(self, goal: _Goal, now: float, yaw: float, points: np.ndarray) -> Output:
+        """Turn on the spot to the goal's heading: the short way, or the long way round when the short
+        way is blocked and the long one is not (kept once chosen, so it does not dither)."""
+        v, w = turn_to(yaw, goal.yaw, self.config.controller)
+        if goal.turn_sign:
+            w = goal.turn_sign * max(abs(w), 0.5)
+        out = self._guarded(points, v, w)
+        if out.limited and not goal.turn_sign:
+            other = self._guarded(points, 0.0, -math.copysign(max(abs(w), 0.5), w))
+            if not other.limited:
+                goal.turn_sign = -math.copysign(1.0, w)
+                goal.yaw_progress_at = now + 2.0 * math.pi / max(abs(other.w), 1e-3)  # time for the way round
+                self.log("navigator: the short turn to the goal heading is blocked; turning the other way")
+                return other
         return out
 
     # ----------------------------------------------------------------- planning
