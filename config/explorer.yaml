@@ -74,6 +74,8 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
+# Driving under 0.1 m and finding nothing for this long ends the mission as stuck (0: never). [s]
+stuck_timeout: 120.0
 # > 0: cancel every move_base goal this long after sending it and choose again (the original design ran move_base for 1 s at a time). [s]
 goal_hold_time: 0.0
 # > 0: turn a full circle on the spot after driving this far (the original design spun every 5 m). [m]

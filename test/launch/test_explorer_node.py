@@ -145,3 +145,16 @@ def test_without_a_map_frame_the_explorer_works_in_odom(nodes, ros_client, tmp_p
     assert "mission started in frame odom" in nodes.output(explorer)
     grid = ros_client.wait_for_message(f"/explorer_o{n}/map", OccupancyGrid, timeout=30)
     assert grid.header.frame_id == "odom"
+
+
+def test_a_mission_that_gets_nowhere_ends_as_stuck(nodes, ros_client, tmp_path, clean_params):
+    clean_params("/use_sim_time", True)
+    report = tmp_path / "report.json"
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_k{n}", "_speed:=3.0", "_camera_rate:=0.0")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_k{n}", f"_report_path:={report}",
+                           "_stuck_timeout:=8.0")
+    assert explorer.wait(90) == 0, nodes.output(explorer)[-3000:]
+    assert "no motion and no find for 8 s" in nodes.output(explorer)
+    assert json.loads(report.read_text())["finished"] == "stuck"

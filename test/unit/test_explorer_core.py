@@ -256,3 +256,17 @@ def test_the_cardinal_rule_takes_a_second_object_in_the_same_direction_for_the_f
         model.memory.add(Sighting("red", 2.0, 0.2, 2.0, 0.1, "laser"), now=0.0)  # red 1 found, east
         second = Sighting("red", 4.0, -1.0, 4.1, -0.2, "laser")  # another red hydrant, also east of the robot
         assert model._is_found(second, camera) is expected
+
+
+def test_no_motion_and_no_find_for_the_timeout_is_stuck():
+    from minitask5.explorer.progress import ProgressWatch
+
+    watch = ProgressWatch(timeout=10.0)
+    assert not watch.stuck(0.0, 0.0, 0)
+    assert not watch.stuck(9.0, 0.05, 0)  # 5 cm is not motion
+    assert watch.stuck(10.0, 0.05, 0)
+    assert not watch.stuck(11.0, 0.05, 1)  # a find restarts the clock
+    assert not watch.stuck(20.0, 0.2, 1)  # so does driving 0.15 m
+    watch.hold()  # paused
+    assert not watch.stuck(100.0, 0.2, 1) and not watch.stuck(109.0, 0.2, 1) and watch.stuck(110.0, 0.2, 1)
+    assert not ProgressWatch(timeout=0.0).stuck(1e6, 0.0, 0)

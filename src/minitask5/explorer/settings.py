@@ -66,6 +66,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
+    P("stuck_timeout", float, 120.0, "s", "Driving under 0.1 m and finding nothing for this long ends the mission "
+      "as stuck (0: never).", 0.0),
     # the original design's habits, off by default (config/original_design.yaml turns them on)
     P("goal_hold_time", float, 0.0, "s", "> 0: cancel every move_base goal this long after sending it and choose "
       "again (the original design ran move_base for 1 s at a time).", 0.0),

@@ -32,6 +32,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
 from minitask5.explorer.model import WorldModel
+from minitask5.explorer.progress import ProgressWatch
 from minitask5.explorer.report import default_report_path, write_report
 from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_config, model_config
 from minitask5.params import ParamError, read_params
@@ -56,6 +57,7 @@ class ExplorerNode:
         self.model = WorldModel(model_config(p), on_found=self._on_found)
         self.arbiter = Arbiter(default_behaviours(behaviour_config(p), rospy.loginfo))
         self._live_changes: dict = {}
+        self.progress = ProgressWatch(p["stuck_timeout"])
         self.report_path = Path(p["report_path"]) if p["report_path"] else default_report_path()
         self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
@@ -165,6 +167,7 @@ class ExplorerNode:
             self._use_image(image, info, t)
         if self.paused:
             self._apply(Command(drive=(0.0, 0.0), cancel=True))
+            self.progress.hold()
             return
         ctx = self._context(t, pose, classified, scan)
         command, behaviour = self.arbiter.step(ctx)
@@ -178,6 +181,9 @@ class ExplorerNode:
             self._finish(command.done)
         elif self.p["time_limit"] > 0 and t - self.started >= self.p["time_limit"]:
             self._finish("time_limit")
+        elif self.progress.stuck(t, self.model.path_length, len(self.model.found_objects())):
+            rospy.logwarn(f"explorer: no motion and no find for {self.p['stuck_timeout']:.0f} s")
+            self._finish("stuck")
 
     def _seed(self, msg: OccupancyGrid) -> None:
         topic = rospy.resolve_name(self.p["prebuilt_map_topic"])
