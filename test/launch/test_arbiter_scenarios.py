@@ -9,49 +9,21 @@ import threading
 import time
 from pathlib import Path
 
+from helpers import Recorder, wait_for
+
 WORLDS = Path(__file__).resolve().parents[1] / "data" / "worlds"
 NAMES = itertools.count()
 
 
-def wait_for(predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
-
-
-class Recorder:
-    """Every message of a topic, kept in order (thread-safe)."""
-
-    def __init__(self, rospy, topic, kind, convert=lambda msg: msg):
-        self._lock = threading.Lock()
-        self.values = []
-        self.subscriber = rospy.Subscriber(topic, kind, self._store, queue_size=100)
-        self._convert = convert
-
-    def _store(self, msg):
-        with self._lock:
-            self.values.append(self._convert(msg))
-
-    def snapshot(self):
-        with self._lock:
-            return list(self.values)
-
-    def close(self):
-        self.subscriber.unregister()
-
-
-def start_room(nodes, world, n, camera_topic="camera/rgb/image_raw", explorer_args=()):
+def start_room(nodes, world, n, report, camera_topic="camera/rgb/image_raw"):
     nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_a{n}", f"_world:={WORLDS / world}", "_speed:=1.0",
                 "_camera_width:=320", "_camera_height:=240")
     nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
     return nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_a{n}", f"_camera_topic:={camera_topic}",
-                       "_report_path:=/tmp/minitask5_arbiter_test.json", *explorer_args)
+                       f"_report_path:={report}")
 
 
-def test_an_obstacle_ahead_beats_a_red_object_in_view(nodes, ros_client, clean_params):
+def test_an_obstacle_ahead_beats_a_red_object_in_view(nodes, ros_client, clean_params, tmp_path):
     from geometry_msgs.msg import Twist
     from std_msgs.msg import String
 
@@ -59,7 +31,7 @@ def test_an_obstacle_ahead_beats_a_red_object_in_view(nodes, ros_client, clean_p
     n = next(NAMES)
     behaviours = Recorder(ros_client, f"/explorer_a{n}/behaviour", String, lambda m: (time.monotonic(), m.data))
     commands = Recorder(ros_client, "/cmd_vel", Twist, lambda m: (time.monotonic(), m.linear.x, m.angular.z))
-    explorer = start_room(nodes, "room_box_ahead.yaml", n)
+    explorer = start_room(nodes, "room_box_ahead.yaml", n, tmp_path / "report.json")
     assert wait_for(lambda: behaviours.snapshot(), 60), nodes.output(explorer)[-2000:]
     assert behaviours.snapshot()[0][1] == "avoid obstacle"  # the crate, before the hydrant or exploring
     assert wait_for(lambda: len(behaviours.snapshot()) > 1, 60), nodes.output(explorer)[-2000:]  # it got clear
@@ -71,7 +43,7 @@ def test_an_obstacle_ahead_beats_a_red_object_in_view(nodes, ros_client, clean_p
     commands.close()
 
 
-def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clean_params):
+def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clean_params, tmp_path):
     from actionlib_msgs.msg import GoalStatus, GoalStatusArray
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import Image
@@ -88,7 +60,7 @@ def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clea
     gate_open = threading.Event()
     ros_client.Subscriber("/camera/rgb/image_raw", Image, lambda msg: gate_open.is_set() and relay.publish(msg),
                           queue_size=2)
-    explorer = start_room(nodes, "room_tile_ahead.yaml", n, camera_topic=f"/gate_{n}/image")
+    explorer = start_room(nodes, "room_tile_ahead.yaml", n, tmp_path / "report.json", camera_topic=f"/gate_{n}/image")
     assert wait_for(lambda: goals.snapshot(), 60), nodes.output(explorer)[-2000:]
     assert wait_for(lambda: any(GoalStatus.ACTIVE in s for s in statuses.snapshot()), 20)
     assert behaviours.snapshot() == ["explore"]
@@ -101,14 +73,14 @@ def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clea
     statuses.close()
 
 
-def test_a_found_object_is_not_approached_again(nodes, ros_client, clean_params):
+def test_a_found_object_is_not_approached_again(nodes, ros_client, clean_params, tmp_path):
     from std_msgs.msg import String
 
     clean_params("/use_sim_time", True)
     n = next(NAMES)
     behaviours = Recorder(ros_client, f"/explorer_a{n}/behaviour", String, lambda m: m.data)
     found = Recorder(ros_client, f"/explorer_a{n}/found", String, lambda m: m.data)
-    explorer = start_room(nodes, "room_red_ahead.yaml", n)
+    explorer = start_room(nodes, "room_red_ahead.yaml", n, tmp_path / "report.json")
     assert wait_for(lambda: found.snapshot(), 90), nodes.output(explorer)[-3000:]
     assert found.snapshot()[0].startswith("Found red object 1 at (")
     seen_at_find = len(behaviours.snapshot())

@@ -3,20 +3,12 @@ import itertools
 import json
 import re
 import signal
-import time
 
 import pytest
 
+from helpers import wait_for
+
 NAMES = itertools.count()
-
-
-def wait_for(predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.1)
-    return False
 
 
 def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_reports_on_ctrl_c(

@@ -1,22 +1,13 @@
 """A prebuilt map: serve_map serves it (map_publisher here, where map_server is not installed) and the
 explorer starts its grid from it."""
 import itertools
-import time
 from pathlib import Path
 
 import numpy as np
+from helpers import wait_for
 
 MAP = Path(__file__).resolve().parents[2] / "config" / "maps" / "comp4034_training" / "comp4034_training.yaml"
 NAMES = itertools.count()
-
-
-def wait_for(predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.1)
-    return False
 
 
 def test_serve_map_falls_back_to_map_publisher_and_the_explorer_starts_from_the_map(
