@@ -39,7 +39,8 @@ def _edges(height: int, width: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray,
     return indptr, src, dst, length
 
 
-def _graph(price: np.ndarray, resolution: float) -> csr_matrix:
+def grid_graph(price: np.ndarray, resolution: float) -> csr_matrix:
+    """The 8-connected graph of a grid: edge weight = length (m) x the mean price of its two cells."""
     height, width = price.shape
     indptr, src, dst, length = _edges(height, width)
     flat = price.ravel()
@@ -53,7 +54,7 @@ def cost_wave(price: np.ndarray, resolution: float, start: Cell, limit: float = 
 
     Cells beyond ``limit`` are left at ``inf``. ``price`` is (H, W) with ``inf`` for blocked cells.
     """
-    graph = _graph(price, resolution)
+    graph = grid_graph(price, resolution)
     width = price.shape[1]
     costs, predecessors = dijkstra(graph, indices=start[0] * width + start[1], return_predecessors=True,
                                    limit=limit)
