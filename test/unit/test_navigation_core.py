@@ -267,3 +267,18 @@ def test_navigator_turns_the_long_way_round_when_the_short_way_is_blocked():
         t += 0.1
     assert out.status == Status.SUCCEEDED, out.message
     assert abs(yaw - -2.0) < 0.3
+
+
+def test_navigator_gives_up_a_heading_it_never_settles_on():
+    _, grid, geometry = room()
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))
+    nav.set_goal(-1.5, 0.0, 0.0, now=0.0)
+    t, out, step = 0.0, None, 0
+    while t < 60.0:
+        yaw = 3.13 - 0.011 * step  # creeping toward the heading: progress now and then, never arriving in time
+        out = nav.update(t, (-1.5, 0.0, yaw), np.zeros((0, 2)), clearance=1.0)
+        if out.status != Status.ACTIVE:
+            break
+        t, step = t + 0.1, step + 1
+    assert out.status == Status.ABORTED and "did not settle on its heading" in out.message
+    assert 19.9 <= t <= 21.0

@@ -86,6 +86,7 @@ class _Goal:
     best_yaw_error: float = math.inf
     yaw_progress_at: float = 0.0
     turn_sign: float = 0.0  # +1/-1: turning to the goal heading the long way round (the short way is blocked)
+    flip_error: float = 0.0  # rad: the heading error when the long way round was chosen (0: not chosen)
 
 
 class Navigator:
@@ -128,6 +129,8 @@ class Navigator:
             if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
                 return self._abort(f"at the goal but cannot turn to its heading (blocked for "
                                    f"{now - goal.yaw_progress_at:.0f} s)")
+            if now - goal.turning_since > 2.0 * cfg.progress_timeout:
+                return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
             return self._turn_to_heading(goal, now, yaw, points)
         if goal.recovery is not None:
             return self._recover(goal, now, pose, points)
@@ -156,13 +159,16 @@ class Navigator:
         """Turn on the spot to the goal's heading: the short way, or the long way round when the short
         way is blocked and the long one is not (kept once chosen, so it does not dither)."""
         v, w = turn_to(yaw, goal.yaw, self.config.controller)
+        error = abs(wrap(goal.yaw - yaw))
+        if goal.turn_sign and error < goal.flip_error - 0.1:
+            goal.turn_sign = 0.0  # round to the other side: the short way is now the way it was turning
         if goal.turn_sign:
             w = goal.turn_sign * max(abs(w), 0.5)
         out = self._guarded(points, v, w)
-        if out.limited and not goal.turn_sign:
+        if out.limited and not goal.flip_error:  # the long way round is tried once per goal
             other = self._guarded(points, 0.0, -math.copysign(max(abs(w), 0.5), w))
             if not other.limited:
-                goal.turn_sign = -math.copysign(1.0, w)
+                goal.turn_sign, goal.flip_error = -math.copysign(1.0, w), error
                 goal.yaw_progress_at = now + 2.0 * math.pi / max(abs(other.w), 1e-3)  # time for the way round
                 self.log("navigator: the short turn to the goal heading is blocked; turning the other way")
                 return other
