@@ -72,6 +72,8 @@ blacklist_tolerance: 0.4
 goal_reselect_period: 2.0
 # A goal active this long is cancelled and blacklisted (a hung move_base). [s]
 goal_timeout: 90.0
+# A goal during which the robot drives under 0.1 m for this long is cancelled and blacklisted (a move_base that is stuck but does not say so). [s]
+goal_stall_time: 30.0
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
 # Driving under 0.1 m and finding nothing for this long ends the mission as stuck (0: never). [s]

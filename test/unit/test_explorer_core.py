@@ -122,9 +122,14 @@ def test_a_goal_that_never_ends_is_cancelled_and_blacklisted():
     arb = arbiter()
     targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
     arb.step(context(targets=targets))
-    command, _ = arb.step(context(now=50.0, goal_state="active", targets=targets))
-    assert command.goal is None and not command.cancel
-    command, _ = arb.step(context(now=91.0, goal_state="active", targets=targets))
+    for now in range(5, 91, 5):  # the robot keeps driving (no stall) but never gets there
+        ctx = context(now=float(now), goal_state="active", targets=targets)
+        ctx.path_length = 0.2 * now
+        command, _ = arb.step(ctx)
+        assert command.goal is None and not command.cancel
+    ctx = context(now=91.0, goal_state="active", targets=targets)
+    ctx.path_length = 18.2
+    command, _ = arb.step(ctx)
     assert command.cancel  # a hung move_base does not hold the mission
     command, _ = arb.step(context(now=91.1, goal_state="idle", targets=targets))
     assert command.goal[:2] == (0.0, 3.0)
@@ -270,3 +275,18 @@ def test_no_motion_and_no_find_for_the_timeout_is_stuck():
     watch.hold()  # paused
     assert not watch.stuck(100.0, 0.2, 1) and not watch.stuck(109.0, 0.2, 1) and watch.stuck(110.0, 0.2, 1)
     assert not ProgressWatch(timeout=0.0).stuck(1e6, 0.0, 0)
+
+
+def test_a_goal_during_which_the_robot_does_not_move_is_given_up():
+    arb = arbiter()
+    first = context(now=0.0)
+    assert arb.step(first)[0].goal is not None
+    moving = context(now=20.0, goal_state="active")
+    moving.path_length = 1.0  # it drove: the clock restarts
+    assert not arb.step(moving)[0].cancel
+    still = context(now=45.0, goal_state="active")
+    still.path_length = 1.05
+    assert not arb.step(still)[0].cancel  # 25 s without motion: not yet
+    still.now = 51.0
+    command, _ = arb.step(still)
+    assert command.cancel and (2.0, 0.0) in arb.behaviours[-1].blacklist

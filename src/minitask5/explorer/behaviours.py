@@ -64,6 +64,7 @@ class BehaviourConfig:
     steer_gain: float = 1.5
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
+    goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
     goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
@@ -271,6 +272,7 @@ class Explore(Behaviour):
         self.nothing_since: Optional[float] = None
         self.goals_sent = 0
         self.last_send = -math.inf  # sim s of the latest send of the current goal
+        self.moved_at, self.moved_length = -math.inf, 0.0  # when (s) and where (path length, m) it last moved
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -291,6 +293,12 @@ class Explore(Behaviour):
             elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
                 self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) still active after "
                          f"{cfg.goal_timeout:.0f} s: cancelled and blacklisted")
+                self.blacklist.append((self.goal.x, self.goal.y))
+                self.goal, self.sent = None, False
+                return Command(cancel=True)
+            elif self._stalled(ctx):
+                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}): the robot has not moved for "
+                         f"{cfg.goal_stall_time:.0f} s: cancelled and blacklisted")
                 self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
@@ -317,8 +325,15 @@ class Explore(Behaviour):
         if not same:  # a new target starts its clock; sending an interrupted one again does not
             self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
+        self.moved_at, self.moved_length = ctx.now, ctx.path_length
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+
+    def _stalled(self, ctx: Context) -> bool:
+        """Whether the active goal has gone ``goal_stall_time`` without the robot driving 0.1 m."""
+        if ctx.path_length - self.moved_length >= 0.1:
+            self.moved_at, self.moved_length = ctx.now, ctx.path_length
+        return ctx.now - self.moved_at > self.config.goal_stall_time
 
     def suppress(self) -> Command:
         self.sent = False  # re-send (or re-choose) when resumed

@@ -65,6 +65,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
+    P("goal_stall_time", float, 30.0, "s", "A goal during which the robot drives under 0.1 m for this long is "
+      "cancelled and blacklisted (a move_base that is stuck but does not say so).", 1.0),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
     P("stuck_timeout", float, 120.0, "s", "Driving under 0.1 m and finding nothing for this long ends the mission "
       "as stuck (0: never).", 0.0),
@@ -129,5 +131,6 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
+        goal_stall_time=p["goal_stall_time"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
         goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])
