@@ -1,0 +1,197 @@
+"""Seeded random worlds in the shared world format: rooms, doors, targets, tiles and distractors.
+
+A world is a rectangular arena cut into a grid of rooms by inner walls, each with a door; red
+hydrants and green boxes are the targets; blue tiles lie on the floor; distractors are a brick
+wall (red-ish, less saturated), a blue box that stands up (a postbox, not a tile) and neutral
+obstacles. Placement is rejected and redrawn until every target can be reached and seen from a
+stopping pose (the oracle's test) with tiles kept out, and nothing overlaps. Same seed, same world.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+import yaml
+
+from minitask5.evaluation.oracle import OracleConfig, oracle_tour_length
+from minitask5.files import write_atomic
+from minitask5.world import World, parse_world
+
+WALL_COLORS = ((0.8, 0.8, 0.78), (0.6, 0.45, 0.3), (0.6, 0.6, 0.6))
+BRICK = (0.55, 0.27, 0.2)
+WALL_THICKNESS = 0.15  # m
+DOOR_WIDTH = 1.0  # m
+
+
+@dataclass(frozen=True)
+class WorldGenConfig:
+    """Ranges of the arena (m), room grid and counts of things to place."""
+
+    width: Tuple[float, float] = (7.0, 10.0)  # m, along x
+    depth: Tuple[float, float] = (6.0, 9.0)  # m, along y
+    room_columns: Tuple[int, int] = (2, 3)
+    room_rows: Tuple[int, int] = (1, 2)
+    reds: Tuple[int, int] = (1, 3)
+    greens: Tuple[int, int] = (1, 3)
+    tiles: Tuple[int, int] = (2, 4)
+    obstacles: Tuple[int, int] = (1, 3)
+    clearance: float = 0.55  # m kept between placed things (and from walls and doors)
+    attempts: int = 200  # placements tried before giving up on a layout
+
+
+def _between(rng: np.random.Generator, bounds: Tuple[float, float]) -> float:
+    return float(rng.uniform(bounds[0], bounds[1]))
+
+
+def _count(rng: np.random.Generator, bounds: Tuple[int, int]) -> int:
+    return int(rng.integers(bounds[0], bounds[1] + 1))
+
+
+def _walls(rng: np.random.Generator, width: float, depth: float, columns: int, rows: int
+           ) -> Tuple[List[Dict[str, Any]], List[Tuple[float, float]]]:
+    """The outer walls and inner walls with one door each; returns the walls and the door centres."""
+    color = list(WALL_COLORS[int(rng.integers(len(WALL_COLORS)))])
+    walls = [
+        {"center": [width / 2, 0.0], "size": [width + WALL_THICKNESS, WALL_THICKNESS], "color": color},
+        {"center": [width / 2, depth], "size": [width + WALL_THICKNESS, WALL_THICKNESS], "color": color},
+        {"center": [0.0, depth / 2], "size": [depth, WALL_THICKNESS], "yaw": math.pi / 2, "color": color},
+        {"center": [width, depth / 2], "size": [depth, WALL_THICKNESS], "yaw": math.pi / 2, "color": color},
+    ]
+    doors: List[Tuple[float, float]] = []
+    for i in range(1, columns):  # walls across x, a door in each room row
+        x = width * i / columns
+        for j in range(rows):
+            y0, y1 = depth * j / rows, depth * (j + 1) / rows
+            door = float(rng.uniform(y0 + 0.4 + DOOR_WIDTH / 2, y1 - 0.4 - DOOR_WIDTH / 2))
+            doors.append((x, door))
+            for a, b in ((y0, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, y1)):
+                if b - a > 0.05:
+                    walls.append({"center": [x, (a + b) / 2], "size": [b - a, WALL_THICKNESS], "yaw": math.pi / 2,
+                                  "color": color})
+    for j in range(1, rows):  # walls across y, a door in each room column
+        y = depth * j / rows
+        for i in range(columns):
+            x0, x1 = width * i / columns, width * (i + 1) / columns
+            door = float(rng.uniform(x0 + 0.4 + DOOR_WIDTH / 2, x1 - 0.4 - DOOR_WIDTH / 2))
+            doors.append((door, y))
+            for a, b in ((x0, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, x1)):
+                if b - a > 0.05:
+                    walls.append({"center": [(a + b) / 2, y], "size": [b - a, WALL_THICKNESS], "color": color})
+    for wall in walls:
+        wall.setdefault("yaw", 0.0)
+        wall["height"] = 2.5
+    return walls, doors
+
+
+class _Placer:
+    """Free spots in the arena, away from walls, doors and what was placed before."""
+
+    def __init__(self, rng: np.random.Generator, width: float, depth: float, columns: int, rows: int,
+                 doors: List[Tuple[float, float]], clearance: float):
+        self.rng, self.width, self.depth = rng, width, depth
+        self.columns, self.rows = columns, rows
+        self.taken: List[Tuple[float, float, float]] = [(x, y, DOOR_WIDTH) for x, y in doors]
+        self.clearance = clearance
+
+    def spot(self, radius: float) -> Optional[Tuple[float, float]]:
+        margin = radius + self.clearance
+        for _ in range(100):
+            x = float(self.rng.uniform(margin, self.width - margin))
+            y = float(self.rng.uniform(margin, self.depth - margin))
+            if self._near_inner_wall(x, y, margin):
+                continue
+            if all(math.hypot(x - tx, y - ty) > radius + r + self.clearance for tx, ty, r in self.taken):
+                self.taken.append((x, y, radius))
+                return x, y
+        return None
+
+    def _near_inner_wall(self, x: float, y: float, margin: float) -> bool:
+        for i in range(1, self.columns):
+            if abs(x - self.width * i / self.columns) < margin:
+                return True
+        for j in range(1, self.rows):
+            if abs(y - self.depth * j / self.rows) < margin:
+                return True
+        return False
+
+
+def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Optional[Dict[str, Any]]:
+    width, depth = round(_between(rng, config.width), 2), round(_between(rng, config.depth), 2)
+    columns, rows = _count(rng, config.room_columns), _count(rng, config.room_rows)
+    walls, doors = _walls(rng, width, depth, columns, rows)
+    placer = _Placer(rng, width, depth, columns, rows, doors, config.clearance)
+    spawn = placer.spot(0.35)
+    if spawn is None:
+        return None
+    pose = [spawn[0], spawn[1], float(rng.uniform(-math.pi, math.pi))]
+    data: Dict[str, Any] = {"name": name, "robot": {"pose": pose}, "walls": walls, "obstacles": [], "objects": [],
+                            "tiles": []}
+    for i in range(_count(rng, config.reds)):
+        at = placer.spot(0.15)
+        if at is None:
+            return None
+        data["objects"].append({"id": f"hydrant_{i}", "kind": "red", "shape": "cylinder", "center": list(at),
+                                "radius": 0.15, "height": 0.7})
+    for i in range(_count(rng, config.greens)):
+        at = placer.spot(0.36)
+        if at is None:
+            return None
+        data["objects"].append({"id": f"green_box_{i}", "kind": "green", "shape": "box", "center": list(at),
+                                "size": [0.5, 0.5], "yaw": float(rng.uniform(0, math.pi / 2)), "height": 1.0})
+    for i in range(_count(rng, config.tiles)):
+        at = placer.spot(0.36)
+        if at is None:
+            return None
+        data["tiles"].append({"center": list(at), "size": [0.5, 0.5], "yaw": 0.0})
+    distractors = [("postbox", "box", (0.1, 0.2, 0.6), 0.45), ("brick_pillar", "box", BRICK, 0.4)]
+    distractors += [(f"crate_{i}", "box" if rng.random() < 0.5 else "cylinder", (0.5, 0.5, 0.5), 0.3)
+                    for i in range(_count(rng, config.obstacles))]
+    for ident, shape, color, size in distractors:
+        at = placer.spot(size / math.sqrt(2) + 0.05)
+        if at is None:
+            return None
+        entry: Dict[str, Any] = {"id": ident, "shape": shape, "center": list(at), "height": 1.0, "color": list(color)}
+        if shape == "box":
+            entry.update(size=[size, size], yaw=float(rng.uniform(0, math.pi / 2)))
+        else:
+            entry["radius"] = size / 2
+        data["obstacles"].append(entry)
+    return data
+
+
+def generate_world(seed: int, name: Optional[str] = None, config: WorldGenConfig = WorldGenConfig()
+                   ) -> Tuple[World, Dict[str, Any]]:
+    """A valid random world for ``seed`` (the World and its YAML data); raises RuntimeError if none is found."""
+    rng = np.random.default_rng(seed)
+    world_name = name or f"generated_{seed}"
+    for _ in range(config.attempts):
+        data = _layout(rng, world_name, config)
+        if data is None:
+            continue
+        data = _rounded(data)
+        world = parse_world(data, f"<generated world {seed}>")
+        # every target reachable and visible, with the explorer's clearances
+        if oracle_tour_length(world, OracleConfig(body_radius=0.27)) is not None:
+            return world, data
+    raise RuntimeError(f"no valid world for seed {seed} in {config.attempts} attempts")
+
+
+def _rounded(data: Any) -> Any:
+    """Floats to millimetres, so that world files stay readable."""
+    if isinstance(data, float):
+        return round(data, 3)
+    if isinstance(data, list):
+        return [_rounded(v) for v in data]
+    if isinstance(data, dict):
+        return {k: _rounded(v) for k, v in data.items()}
+    return data
+
+
+def write_world(data: Dict[str, Any], path: Path) -> Path:
+    """Write a world's YAML data (as :func:`generate_world` returns it) atomically."""
+    header = f"# Generated by minitask5.evaluation.worldgen ({data['name']}).\n"
+    write_atomic(Path(path), (header + yaml.safe_dump(data, sort_keys=False, default_flow_style=None)).encode())
+    return Path(path)

@@ -1,0 +1,35 @@
+"""The seeded world generator: same seed, same world; valid, reachable, nothing overlapping."""
+import math
+
+import pytest
+
+from minitask5.evaluation.oracle import OracleConfig, oracle_tour_length
+from minitask5.evaluation.worldgen import generate_world, write_world
+from minitask5.world import load_world
+
+
+def footprint_radius(solid):
+    return solid.radius if solid.radius is not None else math.hypot(*solid.size) / 2
+
+
+@pytest.mark.parametrize("seed", [0, 3, 7])
+def test_generated_worlds_are_valid_reachable_and_uncluttered(seed, tmp_path):
+    world, data = generate_world(seed)
+    assert len([o for o in world.objects if o.kind == "red"]) >= 1
+    assert len([o for o in world.objects if o.kind == "green"]) >= 1
+    assert len(world.tiles) >= 2
+    assert any(o.id == "postbox" for o in world.obstacles)  # a blue thing that stands up
+    assert oracle_tour_length(world, OracleConfig(body_radius=0.27)) is not None
+    things = [(s.center, footprint_radius(s)) for s in world.obstacles + world.objects]
+    things += [(t.center, math.hypot(*t.size) / 2) for t in world.tiles]
+    things.append(((world.robot_pose.x, world.robot_pose.y), 0.3))
+    for i, (a, ra) in enumerate(things):
+        for b, rb in things[i + 1:]:
+            assert math.hypot(a[0] - b[0], a[1] - b[1]) > ra + rb, (a, b)
+    path = write_world(data, tmp_path / f"{world.name}.yaml")
+    assert load_world(path).objects == world.objects  # the file round-trips
+
+
+def test_the_same_seed_gives_the_same_world_and_another_seed_another():
+    first = generate_world(1)[1]
+    assert generate_world(1)[1] == first and generate_world(2)[1] != first
