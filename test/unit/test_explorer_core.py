@@ -290,3 +290,24 @@ def test_a_goal_during_which_the_robot_does_not_move_is_given_up():
     still.now = 51.0
     command, _ = arb.step(still)
     assert command.cancel and (2.0, 0.0) in arb.behaviours[-1].blacklist
+
+
+def test_the_report_keeps_the_path_and_the_grid_beside_it(tmp_path):
+    import json
+
+    from minitask5.explorer.report import write_report
+    from minitask5.maps import load_map
+
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    for i in range(101):
+        model.add_pose((0.01 * i * 3, 0.0, 0.0))  # 3 m in 3 cm steps
+    ranges = np.full(360, 1.5)
+    for _ in range(3):  # three scans make the floor certain
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, 0.0, math.radians(1), 0.1, 3.5))
+    write_report(model, tmp_path / "report.json", "explored", 12.0)
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["path"][0] == [0, 0] and report["path"][-1] == [3.0, 0]
+    assert 25 <= len(report["path"]) <= 32  # thinned to 0.1 m
+    saved = load_map(tmp_path / "report_map.yaml")
+    assert (saved.data == 100).sum() > 100 and (saved.data == 0).sum() > 1000  # the ring wall and the floor
+    assert (tmp_path / "report.png").exists()

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import Any, Dict, Optional
@@ -11,6 +12,7 @@ import numpy as np
 
 from minitask5.explorer.model import WorldModel
 from minitask5.files import write_atomic
+from minitask5.maps import GridMap, save_map
 
 COLORS_BGR = {"red": (40, 40, 230), "green": (40, 180, 40)}
 
@@ -34,7 +36,34 @@ def report_data(model: WorldModel, reason: Optional[str], elapsed: float,
         "objects": [{"class": o.cls, "number": o.number, "x": round(o.x, 3), "y": round(o.y, 3),
                      "found_at_s": round(o.found_at or 0.0, 2), "sightings": o.sightings}
                     for o in model.found_objects()],
+        "path": _thinned_path(model.path),
     }
+
+
+def _report_json(data: Dict[str, Any]) -> str:
+    """The report as indented JSON, with the long path on one line."""
+    head = json.dumps({k: v for k, v in data.items() if k != "path"}, indent=2)
+    return head[:-2] + ',\n  "path": ' + json.dumps(data["path"], separators=(",", ":")) + "\n}\n"
+
+
+def trinary_map(model: WorldModel) -> GridMap:
+    """The explorer's grid as a map_server map: 0 free, 100 occupied, -1 unknown or undecided."""
+    g = model.grid.geometry
+    data = np.full(g.shape, -1, dtype=np.int8)
+    data[model.grid.free()] = 0
+    data[model.grid.occupied()] = 100
+    return GridMap(data, g.resolution, (g.origin_x, g.origin_y))
+
+
+def _thinned_path(path, step: float = 0.1) -> list:
+    """The driven path (m, in the global frame) with points at least ``step`` m apart, to the centimetre."""
+    kept: list = []
+    for x, y in path:
+        if not kept or math.hypot(x - kept[-1][0], y - kept[-1][1]) >= step:
+            kept.append([round(x, 2), round(y, 2)])
+    if path and kept[-1] != [round(path[-1][0], 2), round(path[-1][1], 2)]:
+        kept.append([round(path[-1][0], 2), round(path[-1][1], 2)])
+    return kept
 
 
 def map_image(model: WorldModel, scale: int = 4) -> np.ndarray:
@@ -61,9 +90,11 @@ def map_image(model: WorldModel, scale: int = 4) -> np.ndarray:
 
 def write_report(model: WorldModel, path: Path, reason: Optional[str], elapsed: float,
                  returned_home: Optional[bool] = None) -> Dict[str, Any]:
-    """Write the JSON report and its PNG atomically; returns the report."""
+    """Write the JSON report, its PNG and the grid (map_server files ``<stem>_map.yaml/.pgm``) beside it,
+    each atomically; returns the report."""
     data = report_data(model, reason, elapsed, returned_home)
-    write_atomic(path, json.dumps(data, indent=2) + "\n")
+    write_atomic(path, _report_json(data))
+    save_map(trinary_map(model), path.parent, f"{path.stem}_map")
     ok, png = cv2.imencode(".png", map_image(model))
     if ok:
         write_atomic(path.with_suffix(".png"), png.tobytes())

@@ -68,6 +68,6 @@ class CoverageLayer:
         return new
 
     def fraction_of(self, region: np.ndarray) -> float:
-        """Share (0..1) of the cells of ``region`` (bool mask) that have been seen."""
+        """Share (0..1) of the cells of ``region`` (bool mask) that have been seen; 0 for an empty region."""
         total = int(np.count_nonzero(region))
-        return float(np.count_nonzero(self.seen & region)) / total if total else 1.0
+        return float(np.count_nonzero(self.seen & region)) / total if total else 0.0  # nothing mapped, nothing seen
