@@ -10,6 +10,7 @@ catkin_package()
 catkin_install_python(PROGRAMS
   scripts/benchmark
   scripts/demo_drive
+  scripts/evaluate
   scripts/explorer
   scripts/fake_move_base
   scripts/map_publisher

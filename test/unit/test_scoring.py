@@ -29,3 +29,11 @@ def test_match_radius_is_respected():
     far = [{"class": "red", "x": 1.026 + 0.6, "y": -0.236}]
     assert score_objects(WORLD, far).false_positives == 1
     assert score_objects(WORLD, far, match_radius=0.7).objects_found == 1
+
+
+def test_repeats_are_counted_and_matches_name_report_and_object():
+    reported = [{"class": "red", "x": 1.0, "y": -0.2}, {"class": "green", "x": 0.0, "y": 0.0},
+                {"class": "red", "x": 1.05, "y": -0.25}]
+    score = score_objects(WORLD, reported)
+    assert score.false_positives == 2 and score.repeats == 1  # the third repeats the first
+    assert [(r, WORLD.objects[o].id) for r, o, _ in score.matches] == [(0, "fire_hydrant")]

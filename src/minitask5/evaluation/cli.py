@@ -1,0 +1,110 @@
+"""``rosrun minitask5 evaluate``: run whole missions headless over worlds, seeds and policies, and score them.
+
+    rosrun minitask5 evaluate --world comp4034_training --random 10 --random-seed 1 --seeds 3 \\
+        --policy default --policy original --policy explore_lite --jobs 2 --out out/evaluation
+
+Writes ``OUT/<world>/<policy>/<seed>/`` (result.json, map.png, the report, the logs) for every
+mission, ``OUT/worlds/`` (the generated worlds), and ``OUT/summary.json`` + ``OUT/summary.md``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+from typing import Dict, List, Optional
+
+from minitask5.evaluation.oracle import oracle_time
+from minitask5.evaluation.results import succeeded
+from minitask5.evaluation.runner import MissionSpec, policy_file, policy_name, run_mission
+from minitask5.evaluation.summary import markdown, summarise
+from minitask5.evaluation.worldgen import generate_world, write_world
+from minitask5.files import write_atomic
+from minitask5.world import WorldError, open_world, resolve_world_path
+
+
+def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="evaluate", description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    parser.add_argument("--world", action="append", default=[], help="world name or path (repeatable)")
+    parser.add_argument("--random", type=int, default=0, metavar="N", help="also N generated worlds")
+    parser.add_argument("--random-seed", type=int, default=1, metavar="S", help="seed of the first generated world")
+    parser.add_argument("--seeds", type=int, default=1, metavar="K", help="missions per world and policy (seeds 1..K)")
+    parser.add_argument("--policy", action="append", default=[],
+                        help="default, original, explore_lite or an explorer parameter YAML (repeatable)")
+    parser.add_argument("--time-limit", type=float, default=600.0, help="sim seconds per mission")
+    parser.add_argument("--speed", type=float, default=0.0, help="real-time factor (0: as fast as the nodes allow)")
+    parser.add_argument("--jobs", type=int, default=1, help="missions run in parallel")
+    parser.add_argument("--wall-limit", type=float, default=1200.0, help="wall seconds before a mission is ended")
+    parser.add_argument("--sim-params", default="", help="simulator parameter file (default config/sim.yaml)")
+    parser.add_argument("--out", default="out/evaluation", help="output folder")
+    args = parser.parse_args(argv)
+    if not args.world and not args.random:
+        args.world = ["comp4034_training"]
+    args.policy = args.policy or ["default"]
+    for policy in args.policy:
+        try:
+            policy_file(policy)
+        except ValueError as err:
+            parser.error(str(err))
+    if args.seeds < 1 or args.jobs < 1 or args.random < 0:
+        parser.error("--seeds and --jobs must be at least 1, --random at least 0")
+    return args
+
+
+def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:
+    """name -> (World, file path) for the named and the generated worlds."""
+    worlds: Dict[str, tuple] = {}
+    for name in args.world:
+        world = open_world(name)
+        worlds[world.name] = (world, resolve_world_path(name))
+    for i in range(args.random):
+        world, data = generate_world(args.random_seed + i)
+        worlds[world.name] = (world, write_world(data, out / "worlds" / f"{world.name}.yaml"))
+    return worlds
+
+
+def _progress(done: int, total: int, results: List[dict], started: float) -> None:
+    width = 30
+    filled = int(width * done / total)
+    rate = sum(map(succeeded, results)) / len(results) if results else 0.0
+    elapsed = time.monotonic() - started
+    print(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} missions, success {100 * rate:.0f} %, "
+          f"{elapsed / 60:.1f} min", end="" if done < total else "\n", file=sys.stderr, flush=True)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = parse_args(argv)
+    out = Path(args.out).resolve()
+    try:
+        worlds = worlds_of(args, out)
+    except (WorldError, RuntimeError) as err:
+        print(f"evaluate: {err}", file=sys.stderr)
+        return 2
+    oracles = {name: oracle_time(world) for name, (world, _) in worlds.items()}
+    sim_params = Path(args.sim_params) if args.sim_params else None
+    specs = [MissionSpec(world, path, policy, seed, out / name / policy_name(policy) / str(seed), args.time_limit,
+                         args.speed, args.wall_limit, sim_params)
+             for name, (world, path) in worlds.items() for policy in args.policy
+             for seed in range(1, args.seeds + 1)]
+    results: List[dict] = []
+    started = time.monotonic()
+    _progress(0, len(specs), results, started)
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
+        for future in as_completed(futures):
+            results.append(future.result())
+            _progress(len(results), len(specs), results, started)
+    order = {(s.world.name, policy_name(s.policy), s.seed): i for i, s in enumerate(specs)}
+    results.sort(key=lambda r: order[(r["world"], r["policy"], r["seed"])])
+    summary = summarise(results)
+    summary["command"] = "rosrun minitask5 evaluate " + " ".join(shlex.quote(a) for a in (argv or sys.argv[1:]))
+    summary["missions"] = results
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    write_atomic(out / "summary.md", markdown(summary, summary["command"]) + "\n")
+    print(markdown(summary, summary["command"]))
+    print(f"evaluate: {len(results)} missions; results in {out}")
+    return 0

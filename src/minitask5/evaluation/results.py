@@ -1,0 +1,99 @@
+"""One mission's result: the explorer's report and the simulator's statistics scored against the world.
+
+Inputs are what a mission leaves on disk (report.json, report_map.yaml, stats.json); nothing
+here runs ROS. Distances in m, times in sim seconds unless named ``wall``.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from minitask5.evaluation.scoring import score_objects
+from minitask5.gridgeom import GridGeometry, resample_nearest
+from minitask5.maps import FREE, UNKNOWN, GridMap, MapFileError, load_map, rasterize_world
+from minitask5.world import World
+
+MATCH_RADIUS = 0.5  # m: a report farther than this from every true object of its class is false
+
+
+def laser_coverage(world: World, explored: Optional[GridMap]) -> float:
+    """Share (0..1) of the world's reachable free area that the explored grid holds as observed."""
+    truth = rasterize_world(world, 0.05)
+    reachable = truth.data == FREE
+    if explored is None or not reachable.any():
+        return 0.0
+    source = GridGeometry(explored.resolution, explored.origin[0], explored.origin[1], explored.width,
+                          explored.height)
+    target = GridGeometry(truth.resolution, truth.origin[0], truth.origin[1], truth.width, truth.height)
+    observed = resample_nearest(explored.data, source, target, UNKNOWN) != UNKNOWN
+    return float((observed & reachable).sum()) / float(reachable.sum())
+
+
+def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: float,
+                   oracle_s: Optional[float], error: Optional[str] = None) -> Dict[str, Any]:
+    """Score the mission whose files are in ``folder``; a missing or broken file makes it an ``error``."""
+    report, stats, problem = _read(folder / "report.json"), _read(folder / "stats.json"), error
+    if report is None and problem is None:
+        problem = f"no readable report in {folder}"
+    if stats is None and problem is None:
+        problem = f"no readable simulator statistics in {folder}"
+    report, stats = report or {}, stats or {}
+    try:
+        explored: Optional[GridMap] = load_map(folder / "report_map.yaml")
+    except (MapFileError, OSError):
+        explored = None
+    reported = report.get("objects", [])
+    score = score_objects(world, reported, MATCH_RADIUS)
+    found_times = [reported[r]["found_at_s"] for r, _, _ in score.matches]
+    all_found = score.all_found and bool(found_times)
+    time_to_all = max(found_times) if all_found else None
+    return {
+        "world": world.name, "policy": policy, "seed": seed,
+        "finished": "error" if problem else report.get("finished"), "error": problem,
+        "sim_time_s": report.get("elapsed_s"), "wall_time_s": round(wall_s, 1),
+        "path_length_m": report.get("path_length_m"),
+        "collisions": stats.get("collisions"), "tile_entries": stats.get("tile_entries"),
+        "coverage": round(laser_coverage(world, explored), 4),
+        "camera_coverage": report.get("camera_coverage"),
+        "objects_total": score.objects_total, "objects_found": score.objects_found,
+        "false_positives": score.false_positives, "repeats": score.repeats,
+        "localisation_errors_m": [round(e, 3) for e in score.localisation_errors],
+        "max_localisation_error_m": None if not score.localisation_errors else round(score.max_error, 3),
+        "time_to_all_objects_s": time_to_all,
+        "oracle_time_s": None if oracle_s is None else round(oracle_s, 1),
+    }
+
+
+def succeeded(result: Dict[str, Any]) -> bool:
+    """All objects found, no collision, no tile entry, no false report, no error."""
+    return (result["finished"] != "error" and result["objects_found"] == result["objects_total"]
+            and result["collisions"] == 0 and result["tile_entries"] == 0 and result["false_positives"] == 0)
+
+
+def _read(path: Path) -> Optional[Dict[str, Any]]:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def finite_or_none(value: Any) -> Optional[float]:
+    """``value`` as a float, or None when missing or not finite."""
+    if value is None:
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def mean_std(values) -> Dict[str, Optional[float]]:
+    """Mean and sample standard deviation of the finite values (None when there are none)."""
+    kept = np.array([v for v in (finite_or_none(x) for x in values) if v is not None])
+    if kept.size == 0:
+        return {"mean": None, "std": None, "n": 0}
+    return {"mean": round(float(kept.mean()), 3), "std": round(float(kept.std(ddof=1)) if kept.size > 1 else 0.0, 3),
+            "n": int(kept.size)}

@@ -1,0 +1,149 @@
+"""Run one whole mission headless (simulator + navigator + explorer via mission.launch) and score it.
+
+Each mission gets its own roscore on a free port, its own log folder, a wall-time bound, and is
+ended by PID: roslaunch's process group first (SIGINT, as Ctrl-C), then every process left that
+talks to that master. Subprocesses only: nothing here imports rospy.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Optional
+
+import cv2
+
+from minitask5.evaluation.picture import mission_picture
+from minitask5.evaluation.results import mission_result
+from minitask5.files import write_atomic
+from minitask5.maps import MapFileError, load_map
+from minitask5.world import World
+
+CONFIG_DIR = Path(__file__).resolve().parents[3] / "config"  # <repo>/src/minitask5/evaluation/runner.py
+POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml",
+                "explore_lite": CONFIG_DIR / "explore_lite.yaml"}
+
+
+def policy_file(policy: str) -> Optional[Path]:
+    """The explorer overrides of a named policy, or the policy itself when it is a YAML path."""
+    if policy in POLICY_FILES:
+        return POLICY_FILES[policy]
+    path = Path(policy)
+    if not path.is_file():
+        raise ValueError(f"--policy {policy}: not one of {', '.join(POLICY_FILES)} and not a file")
+    return path.resolve()
+
+
+def policy_name(policy: str) -> str:
+    return policy if policy in POLICY_FILES else Path(policy).stem
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    """What to run: a world file, a policy, a seed, limits (sim s, wall s), speed and where to write."""
+
+    world: World
+    world_path: Path
+    policy: str
+    seed: int
+    folder: Path
+    time_limit: float = 600.0
+    speed: float = 0.0
+    wall_limit: float = 1200.0
+    sim_params: Optional[Path] = None
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
+
+
+def launch_command(spec: MissionSpec, port: int) -> List[str]:
+    folder = spec.folder.resolve()  # nodes run in $ROS_HOME: relative paths would land there
+    command = ["roslaunch", "-p", str(port), "minitask5", "mission.launch", f"world:={spec.world_path.resolve()}",
+               f"seed:={spec.seed}", f"speed:={spec.speed}", f"time_limit:={spec.time_limit}",
+               f"report_path:={folder / 'report.json'}", f"stats_path:={folder / 'stats.json'}"]
+    overrides = policy_file(spec.policy)
+    if overrides is not None:
+        command.append(f"explorer_overrides:={overrides}")
+    if spec.sim_params is not None:
+        command.append(f"sim_params:={spec.sim_params.resolve()}")
+    return command
+
+
+def _processes_of_master(port: int) -> List[int]:
+    """PIDs of this user's processes whose environment points at the master on ``port``."""
+    marker = f"ROS_MASTER_URI=http://127.0.0.1:{port}".encode()
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            if marker in (entry / "environ").read_bytes().split(b"\0"):
+                found.append(int(entry.name))
+        except OSError:
+            continue
+    return found
+
+
+def _end(proc: subprocess.Popen, port: int) -> None:
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(30)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(10)
+    for pid in _processes_of_master(port):  # anything roslaunch left behind
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+
+
+def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
+    """Run, score and picture one mission; ``result.json`` and ``map.png`` go to ``spec.folder``."""
+    spec.folder.mkdir(parents=True, exist_ok=True)
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_LOG_DIR=str(spec.folder.resolve() / "log"))
+    started = time.monotonic()
+    error = None
+    with open(spec.folder / "mission.log", "wb") as log:
+        proc = subprocess.Popen(launch_command(spec, port), stdout=log, stderr=subprocess.STDOUT, env=env,
+                                start_new_session=True)
+        try:
+            proc.wait(timeout=spec.wall_limit)
+        except subprocess.TimeoutExpired:
+            error = f"still running after {spec.wall_limit:.0f} s of wall time: ended"
+        finally:
+            _end(proc, port)
+    wall = time.monotonic() - started
+    if error is None and not (spec.folder / "report.json").exists():
+        tail = (spec.folder / "mission.log").read_text(errors="replace").strip().splitlines()[-5:]
+        error = f"roslaunch exited with {proc.returncode} and no report: " + " / ".join(tail)
+    result = mission_result(spec.world, policy_name(spec.policy), spec.seed, spec.folder, wall, oracle_s, error)
+    write_atomic(spec.folder / "result.json", json.dumps(result, indent=2) + "\n")
+    _write_picture(spec)
+    return result
+
+
+def _write_picture(spec: MissionSpec) -> None:
+    def read(name: str) -> Dict[str, Any]:
+        try:
+            return json.loads((spec.folder / name).read_text())
+        except (OSError, ValueError):
+            return {}
+
+    try:
+        explored = load_map(spec.folder / "report_map.yaml")
+    except (MapFileError, OSError):
+        explored = None
+    ok, png = cv2.imencode(".png", mission_picture(spec.world, explored, read("report.json"), read("stats.json")))
+    if ok:
+        write_atomic(spec.folder / "map.png", png.tobytes())

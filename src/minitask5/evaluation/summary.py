@@ -1,0 +1,115 @@
+"""Summaries of many mission results: per world and policy, and per policy over all worlds.
+
+Success means all objects found, no collision, no tile entry and no false report. Figures are
+means with sample standard deviations; time-to-all-objects is compared with the ``original``
+policy's on the same worlds, and with the oracle's bound.
+"""
+from __future__ import annotations
+
+from collections import OrderedDict
+from typing import Any, Dict, List, Optional, Sequence
+
+from minitask5.evaluation.results import mean_std, succeeded
+
+FIGURES = ("sim_time_s", "wall_time_s", "path_length_m", "coverage", "camera_coverage", "false_positives",
+           "collisions", "tile_entries", "max_localisation_error_m", "time_to_all_objects_s", "oracle_time_s")
+
+
+def _group(results: Sequence[Dict[str, Any]], policy: str, worlds: Optional[Sequence[str]] = None
+           ) -> Dict[str, Any]:
+    chosen = [r for r in results if r["policy"] == policy and (worlds is None or r["world"] in worlds)]
+    summary: Dict[str, Any] = {"policy": policy, "missions": len(chosen),
+                               "success_rate": round(sum(map(succeeded, chosen)) / len(chosen), 3) if chosen else None,
+                               "finished": dict(sorted(_count(r["finished"] for r in chosen).items())),
+                               "objects_found": sum(r["objects_found"] for r in chosen),
+                               "objects_total": sum(r["objects_total"] for r in chosen)}
+    for name in FIGURES:
+        summary[name] = mean_std(r.get(name) for r in chosen)
+    summary["time_vs_oracle"] = _ratio(chosen, lambda r: r.get("oracle_time_s"))
+    return summary
+
+
+def _count(values) -> Dict[str, int]:
+    counts: Dict[str, int] = {}
+    for value in values:
+        counts[str(value)] = counts.get(str(value), 0) + 1
+    return counts
+
+
+def _ratio(chosen: Sequence[Dict[str, Any]], baseline) -> Optional[float]:
+    """Mean over missions with all objects found of time-to-all / baseline(mission)."""
+    ratios = [r["time_to_all_objects_s"] / baseline(r) for r in chosen
+              if r.get("time_to_all_objects_s") is not None and baseline(r)]
+    return round(sum(ratios) / len(ratios), 3) if ratios else None
+
+
+def _vs_original(results: Sequence[Dict[str, Any]], group: Dict[str, Any], worlds: Sequence[str]) -> Optional[float]:
+    """Mean time-to-all of a policy over the mean of the original policy, world by world, averaged."""
+    ratios = []
+    for world in worlds:
+        ours = mean_std(r["time_to_all_objects_s"] for r in results
+                        if r["world"] == world and r["policy"] == group["policy"])["mean"]
+        original = mean_std(r["time_to_all_objects_s"] for r in results
+                            if r["world"] == world and r["policy"] == "original")["mean"]
+        if ours is not None and original:
+            ratios.append(ours / original)
+    return round(sum(ratios) / len(ratios), 3) if ratios else None
+
+
+def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
+    """summary.json content: per world and policy, and per policy over all worlds and over generated ones."""
+    worlds = list(OrderedDict.fromkeys(r["world"] for r in results))
+    policies = list(OrderedDict.fromkeys(r["policy"] for r in results))
+    generated = [w for w in worlds if w.startswith("generated_")]
+    out: Dict[str, Any] = {"per_world": [], "per_policy": [], "generated_worlds": generated}
+    for world in worlds:
+        for policy in policies:
+            group = _group(results, policy, [world])
+            if group["missions"]:
+                group["world"] = world
+                group["time_vs_original"] = _vs_original(results, group, [world])
+                out["per_world"].append(group)
+    for scope, chosen in (("all", worlds), ("generated", generated)):
+        if not chosen:
+            continue
+        for policy in policies:
+            group = _group(results, policy, chosen)
+            if group["missions"]:
+                group["scope"] = scope
+                group["time_vs_original"] = _vs_original(results, group, chosen)
+                out["per_policy"].append(group)
+    return out
+
+
+def _cell(figure: Dict[str, Any], digits: int = 1) -> str:
+    if figure["mean"] is None:
+        return "-"
+    return f"{figure['mean']:.{digits}f} ± {figure['std']:.{digits}f}"
+
+
+def _plain(value: Optional[float], digits: int = 2) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def markdown(summary: Dict[str, Any], command: str = "") -> str:
+    """summary.md: a table per scope, one row per world (or scope) and policy."""
+    header = ("| {first} | policy | missions | success | found | time to all objects (s) | vs original | vs oracle "
+              "| sim time (s) | coverage | false | collisions | tile entries | finished |")
+    rule = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    lines: List[str] = ["# Mission evaluation", ""]
+    if command:
+        lines += [f"Made by `{command}`.", ""]
+    for title, rows, first in (("Per policy", summary["per_policy"], "scope"),
+                               ("Per world", summary["per_world"], "world")):
+        if not rows:
+            continue
+        lines += [f"## {title}", "", header.format(first=first), rule]
+        for row in rows:
+            lines.append(
+                f"| {row.get(first)} | {row['policy']} | {row['missions']} | {100 * row['success_rate']:.0f} % "
+                f"| {row['objects_found']}/{row['objects_total']} | {_cell(row['time_to_all_objects_s'])} "
+                f"| {_plain(row['time_vs_original'])} | {_plain(row['time_vs_oracle'])} | {_cell(row['sim_time_s'])} "
+                f"| {_cell(row['coverage'], 2)} | {_cell(row['false_positives'])} | {_cell(row['collisions'])} "
+                f"| {_cell(row['tile_entries'])} | {', '.join(f'{k} {v}' for k, v in row['finished'].items())} |")
+        lines.append("")
+    return "\n".join(lines)

@@ -1,0 +1,102 @@
+"""Mission results and summaries from hand-made mission folders (no ROS)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.evaluation.cli import parse_args
+from minitask5.evaluation.picture import mission_picture
+from minitask5.evaluation.results import laser_coverage, mission_result, succeeded
+from minitask5.evaluation.summary import markdown, summarise
+from minitask5.maps import rasterize_world, save_map
+from minitask5.world import open_world
+
+WORLD = open_world("comp4034_training")
+
+
+def mission_folder(tmp_path, objects, finished="explored", collisions=0, explored=True):
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    report = {"finished": finished, "elapsed_s": 300.0, "path_length_m": 40.0, "camera_coverage": 0.9,
+              "objects": objects, "path": [[-1.5, 4.2], [0.0, 0.0]]}
+    (tmp_path / "report.json").write_text(json.dumps(report))
+    stats = {"collisions": collisions, "tile_entries": 0,
+             "contacts": [{"time": 1.0, "x": 0.0, "y": 0.0, "what": "wall"}] * collisions, "entries": []}
+    (tmp_path / "stats.json").write_text(json.dumps(stats))
+    if explored:
+        save_map(rasterize_world(WORLD, 0.05), tmp_path, "report_map")
+    return tmp_path
+
+
+def true_reports(times=(50.0, 60.0, 70.0, 80.0)):
+    return [{"class": o.kind, "number": 1, "x": o.center[0] + 0.1, "y": o.center[1], "found_at_s": t}
+            for o, t in zip(WORLD.objects, times)]
+
+
+def test_a_perfect_mission_scores_every_figure(tmp_path):
+    result = mission_result(WORLD, "default", 3, mission_folder(tmp_path, true_reports()), 120.0, 50.0)
+    assert result["finished"] == "explored" and result["error"] is None
+    assert result["objects_found"] == 4 and result["false_positives"] == 0
+    assert result["time_to_all_objects_s"] == 80.0 and result["oracle_time_s"] == 50.0
+    assert result["coverage"] > 0.99  # the true map itself was "explored"
+    assert result["max_localisation_error_m"] == pytest.approx(0.1)
+    assert succeeded(result)
+
+
+def test_a_missing_object_a_repeat_and_a_collision_fail_the_mission(tmp_path):
+    reports = true_reports()[:3] + [dict(true_reports()[0], found_at_s=90.0)]  # the first one twice, one missed
+    result = mission_result(WORLD, "default", 1, mission_folder(tmp_path, reports, collisions=1), 100.0, 50.0)
+    assert result["objects_found"] == 3 and result["false_positives"] == 1 and result["repeats"] == 1
+    assert result["time_to_all_objects_s"] is None and result["collisions"] == 1
+    assert not succeeded(result)
+
+
+def test_a_mission_without_files_is_an_error_with_the_reason(tmp_path):
+    result = mission_result(WORLD, "default", 1, tmp_path, 5.0, None)
+    assert result["finished"] == "error" and "no readable report" in result["error"]
+    assert not succeeded(result)
+    given = mission_result(WORLD, "default", 1, tmp_path, 5.0, None, error="still running after 1200 s")
+    assert given["error"] == "still running after 1200 s"
+
+
+def test_laser_coverage_counts_the_reachable_free_area_seen():
+    truth = rasterize_world(WORLD, 0.05)
+    half = truth.data.copy()
+    half[:, : half.shape[1] // 2] = -1
+    from minitask5.maps import GridMap
+    share = laser_coverage(WORLD, GridMap(half, truth.resolution, truth.origin))
+    assert 0.2 < share < 0.8
+    assert laser_coverage(WORLD, None) == 0.0
+
+
+def test_summary_compares_policies_with_the_original_and_the_oracle(tmp_path):
+    results = []
+    for policy, times in (("default", (40.0, 50.0, 60.0, 70.0)), ("original", (60.0, 80.0, 100.0, 140.0))):
+        for seed in (1, 2):
+            folder = mission_folder(tmp_path / policy / str(seed), true_reports(times))
+            results.append(mission_result(WORLD, policy, seed, folder, 100.0, 50.0))
+    summary = summarise(results)
+    default = next(g for g in summary["per_world"] if g["policy"] == "default")
+    assert default["success_rate"] == 1.0 and default["time_to_all_objects_s"]["mean"] == 70.0
+    assert default["time_vs_original"] == pytest.approx(0.5) and default["time_vs_oracle"] == pytest.approx(1.4)
+    assert {g["scope"] for g in summary["per_policy"]} == {"all"}
+    text = markdown(summary, "evaluate --seeds 2")
+    assert "| comp4034_training | default | 2 | 100 % | 8/8 | 70.0 ± 0.0 | 0.50 | 1.40 |" in text
+
+
+def test_the_picture_shows_world_path_objects_and_collisions(tmp_path):
+    folder = mission_folder(tmp_path, true_reports(), collisions=1)
+    report = json.loads((folder / "report.json").read_text())
+    stats = json.loads((folder / "stats.json").read_text())
+    image = mission_picture(WORLD, None, report, stats)
+    assert image.ndim == 3 and image.shape[2] == 3
+    assert (np.all(image == (200, 60, 200), axis=2)).any()  # the path
+    assert (np.all(image == (40, 40, 220), axis=2)).any() and (np.all(image == (40, 170, 40), axis=2)).any()
+
+
+def test_command_line_checks_policies_and_defaults_to_the_training_world():
+    args = parse_args(["--policy", "original", "--policy", "explore_lite"])
+    assert args.world == ["comp4034_training"] and args.policy == ["original", "explore_lite"]
+    with pytest.raises(SystemExit):
+        parse_args(["--policy", "no_such_policy"])
+    assert math.isclose(parse_args([]).time_limit, 600.0)
