@@ -36,6 +36,8 @@ camera_range: 2.5
 robot_radius: 0.18
 # Clearance the planner keeps from tiles (keep equal to move_base's). [m]
 keepout_radius: 0.27
+# Goals keep this far from obstacles where the area allows, so that the body can turn on the spot there (the waffle's corners swing out to 0.26 m). [m]
+turn_clearance: 0.28
 # Height of the ~keepout_cloud points (inside an obstacle layer's min/max_obstacle_height). [m]
 keepout_cloud_height: 0.1
 # Front sector range (from the laser) that triggers avoid-obstacle. [m]

@@ -311,3 +311,32 @@ def test_the_report_keeps_the_path_and_the_grid_beside_it(tmp_path):
     saved = load_map(tmp_path / "report_map.yaml")
     assert (saved.data == 100).sum() > 100 and (saved.data == 0).sum() > 1000  # the ring wall and the floor
     assert (tmp_path / "report.png").exists()
+
+
+def test_goals_keep_room_to_turn_where_the_area_allows():
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import parse_world
+
+    room = parse_world({"name": "square", "robot": {"pose": [0, 0, 0]}, "walls": [
+        {"center": [0, 1.55], "size": [3.2, 0.1]}, {"center": [0, -1.55], "size": [3.2, 0.1]},
+        {"center": [1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2},
+        {"center": [-1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2}]})  # inner faces at +-1.5 m
+    laser = Laser(build_scene(room), LaserConfig(beams=360))
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2)), min_unseen_area=0.05))
+    for _ in range(3):
+        ranges = laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0))
+        cfg = laser.config
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                                      cfg.range_max))
+    g = model.grid.geometry
+    rows, cols = np.indices(g.shape)
+    xs, ys = g.origin_x + (cols + 0.5) * g.resolution, g.origin_y + (rows + 0.5) * g.resolution
+    # the camera has seen all but a strip along the north wall (next to the robot, but hugging the wall)
+    # that opens into a block in the north-east corner (far, but roomy)
+    model.coverage.seen[:] = True
+    model.coverage.seen[(ys > 1.2) | ((xs > 0.6) & (ys > 0.5))] = False
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    assert unseen
+    goal = unseen[0]
+    assert 1.5 - abs(goal.x) >= 0.28 and 1.5 - abs(goal.y) >= 0.28, (goal.x, goal.y)  # room to turn there

@@ -42,6 +42,7 @@ class ModelConfig:
     min_unseen_area: float = 0.3  # m^2
     robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
     keepout_radius: float = 0.27  # m: kept off tiles, as the planner's
+    turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
     known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
@@ -235,10 +236,14 @@ class WorldModel:
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
         tiles by keepout_radius (bool grid)."""
+        return self._clear_of_obstacles(self.config.robot_radius)
+
+    def _clear_of_obstacles(self, obstacle_radius: float) -> np.ndarray:
+        """Free cells at least ``obstacle_radius`` (m) from obstacles and keepout_radius from tiles."""
         res = self.grid.geometry.resolution
         drivable = self.grid.free()
-        for mask, radius in ((self.grid.occupied(), self.config.robot_radius),
-                             (self.keepout.mask(), self.config.keepout_radius)):
+        tiles = self.keepout.mask()
+        for mask, radius in ((self.grid.occupied(), obstacle_radius), (tiles, self.config.keepout_radius)):
             if mask.any():
                 distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
                 drivable &= distance * res - res / 2.0 > radius
@@ -254,15 +259,17 @@ class WorldModel:
         price = np.where(drivable, 1.0, np.inf)
         self._open_escape(price, start)
         costs, _ = cost_wave(price, geometry.resolution, start)
+        # goals where the body can turn round: cells that hug a wall only where nothing roomier is near
+        goal_costs = np.where(self._clear_of_obstacles(self.config.turn_clearance), costs, np.inf)
         free, unknown = self.grid.free(), self.grid.unknown()
         found: List[Target] = []
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers,
                                 path_costs=self._reach(costs, drivable), blacklist=blacklist):
-            gx, gy = self._drivable_near(f.goal_cell, costs)  # the frontier cell itself may hug a wall
+            gx, gy = self._drivable_near(f.goal_cell, costs, goal_costs)  # the frontier cell may hug a wall
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score))
-        found += self._unseen_targets(drivable, costs, blacklist)
+        found += self._unseen_targets(drivable, costs, goal_costs, blacklist)
         found.sort(key=lambda t: t.score)
         self.last_targets = found
         return found
@@ -281,13 +288,17 @@ class WorldModel:
         window[passable & ~np.isfinite(window)] = 20.0
         price[start] = 1.0
 
-    def _drivable_near(self, cell: Tuple[int, int], costs: np.ndarray) -> Tuple[float, float]:
-        """Centre of the cheapest reachable cell within robot_radius (+ a cell) of ``cell``."""
+    def _drivable_near(self, cell: Tuple[int, int], costs: np.ndarray, goal_costs: np.ndarray
+                       ) -> Tuple[float, float]:
+        """Centre of the cheapest reachable cell within turn_clearance (+ a cell) of ``cell``: a roomy one
+        (``goal_costs`` finite) if there is one, else any."""
         geometry = self.grid.geometry
-        reach = int(np.ceil(self.config.robot_radius / geometry.resolution)) + 1
+        reach = int(np.ceil(self.config.turn_clearance / geometry.resolution)) + 1
         r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
         c0, c1 = max(0, cell[1] - reach), min(geometry.width, cell[1] + reach + 1)
-        window = costs[r0:r1, c0:c1]
+        window = goal_costs[r0:r1, c0:c1]
+        if not np.isfinite(window).any():
+            window = costs[r0:r1, c0:c1]
         if not np.isfinite(window).any():
             return geometry.center_of(*cell)
         row, col = np.unravel_index(int(np.argmin(window)), window.shape)
@@ -304,7 +315,8 @@ class WorldModel:
             reach[reach >= 1e9] = np.inf
         return reach
 
-    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, blacklist) -> List[Target]:
+    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray, blacklist
+                        ) -> List[Target]:
         """Reachable clusters of drivable cells the camera has not seen, as targets facing into them."""
         geometry = self.grid.geometry
         res = geometry.resolution
@@ -317,7 +329,8 @@ class WorldModel:
             if cells < min_cells:
                 continue
             rows, cols = np.nonzero(labels == label)
-            pick = int(np.argmin(costs[rows, cols]))
+            roomy = goal_costs[rows, cols]
+            pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows, cols]))
             gx, gy = geometry.center_of(int(rows[pick]), int(cols[pick]))
             if any(math.hypot(gx - bx, gy - by) <= self.config.frontiers.blacklist_tolerance for bx, by in blacklist):
                 continue

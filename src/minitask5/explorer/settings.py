@@ -39,6 +39,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       0.05),
     P("keepout_radius", float, 0.27, "m", "Clearance the planner keeps from tiles (keep equal to move_base's).",
       0.05),
+    P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
+      "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),
     P("keepout_cloud_height", float, 0.1, "m", "Height of the ~keepout_cloud points (inside an obstacle layer's "
       "min/max_obstacle_height).", 0.0),
     # behaviours
@@ -120,7 +122,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
-        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"])
+        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"],
+        turn_clearance=p["turn_clearance"])
 
 
 def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
