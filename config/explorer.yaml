@@ -4,6 +4,8 @@
 camera_topic: camera/rgb/image_raw
 # CameraInfo topic of the camera. [-]
 camera_info_topic: camera/rgb/camera_info
+# Horizontal field of view assumed while no CameraInfo has arrived (the waffle's RealSense R200). [rad]
+camera_fov: 1.085
 # Frame of the map; falls back to odom_frame (with a warning) when absent. [-]
 global_frame: map
 # Fallback global frame without a localiser. [-]

@@ -6,7 +6,9 @@ and other out-of-range values carry no information. Points are in the laser's fr
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -19,6 +21,31 @@ class ScanPoints:
     hit_ranges: np.ndarray
     hit_angles: np.ndarray
     no_return_angles: np.ndarray
+
+
+def scan_problem(count: int, angle_min: float, angle_max: float, angle_increment: float, range_min: float,
+                 range_max: float) -> Optional[str]:
+    """What is wrong with a LaserScan's layout (naming the fields), or None when it can be used.
+
+    ``count`` is len(ranges). The spec says the beams run from angle_min to angle_max in steps of
+    angle_increment; one beam more or less is allowed (drivers differ on the end beam).
+    """
+    numbers = {"angle_min": angle_min, "angle_max": angle_max, "angle_increment": angle_increment,
+               "range_min": range_min, "range_max": range_max}
+    bad = [name for name, value in numbers.items() if not math.isfinite(value)]
+    if bad:
+        return f"{', '.join(bad)} not finite"
+    if count == 0:
+        return "no ranges"
+    if angle_increment == 0.0:
+        return "angle_increment is 0"
+    if not 0.0 <= range_min < range_max:
+        return f"range_min {range_min} and range_max {range_max} are not 0 <= range_min < range_max"
+    expected = (angle_max - angle_min) / angle_increment + 1.0
+    if expected < 1.0 or abs(count - expected) > 1.5:
+        return (f"{count} ranges, but angle_min {angle_min:.4f}, angle_max {angle_max:.4f} and angle_increment "
+                f"{angle_increment:.5f} make {expected:.0f}")
+    return None
 
 
 def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_min: float,

@@ -150,3 +150,32 @@ def test_a_mission_that_gets_nowhere_ends_as_stuck(nodes, ros_client, tmp_path, 
     assert explorer.wait(90) == 0, nodes.output(explorer)[-3000:]
     assert "no motion and no find for 8 s" in nodes.output(explorer)
     assert json.loads(report.read_text())["finished"] == "stuck"
+
+
+def test_a_malformed_scan_is_named_and_the_explorer_waits_without_driving(nodes, ros_client, tmp_path, clean_params):
+    import math
+
+    from geometry_msgs.msg import Twist
+    from sensor_msgs.msg import LaserScan
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_b{n}", "_speed:=1.0", "_camera_rate:=0.0")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_b{n}", f"scan:=/bad_scan_{n}",
+                           f"cmd_vel:=/cmd_b{n}", f"_report_path:={tmp_path / 'r.json'}")
+    drives = []
+    ros_client.Subscriber(f"/cmd_b{n}", Twist, lambda m: drives.append((m.linear.x, m.angular.z)))
+    publisher = ros_client.Publisher(f"/bad_scan_{n}", LaserScan, queue_size=1)
+
+    def send_bad_scan():
+        scan = LaserScan()
+        scan.header.frame_id, scan.header.stamp = "base_scan", ros_client.Time.now()
+        scan.angle_min, scan.angle_max, scan.angle_increment = 0.0, 2 * math.pi * 359 / 360, 2 * math.pi / 360
+        scan.range_min, scan.range_max = 0.12, 3.5
+        scan.ranges = [1.0] * 100  # 100 beams where the angles say 360
+        publisher.publish(scan)
+        return "unusable scan (100 ranges, but" in nodes.output(explorer)
+
+    assert wait_for(send_bad_scan, 60, period=0.5), nodes.output(explorer)[-2000:]
+    assert explorer.poll() is None and "mission started" not in nodes.output(explorer)
+    assert all(d == (0.0, 0.0) for d in drives)

@@ -205,3 +205,19 @@ def test_camera_coverage_stops_at_walls_and_respects_range_and_view():
     assert not seen[geometry.cell_of(0.3, 0.9)]  # outside the 62-degree view
     assert layer.update(occupied, known, (0.0, 0.0, 0.0)) == 0  # nothing new the second time
     assert 0.0 < layer.fraction_of(known & ~occupied) < 0.3
+
+
+def test_malformed_scans_are_named_and_good_ones_pass():
+    from minitask5.scan import scan_problem
+
+    lds = dict(angle_min=0.0, angle_max=2 * math.pi * 359 / 360, angle_increment=2 * math.pi / 360, range_min=0.12,
+               range_max=3.5)
+    assert scan_problem(360, **lds) is None
+    assert scan_problem(361, **lds) is None  # one beam more: some drivers repeat the first angle
+    assert "100 ranges" in scan_problem(100, **lds) and "make 360" in scan_problem(100, **lds)
+    assert scan_problem(0, **lds) == "no ranges"
+    assert "angle_increment is 0" in scan_problem(360, **dict(lds, angle_increment=0.0))
+    assert "angle_max not finite" in scan_problem(360, **dict(lds, angle_max=float("nan")))
+    assert "range_min" in scan_problem(360, **dict(lds, range_min=4.0))
+    hokuyo = dict(angle_min=-2.2252, angle_max=2.2252, angle_increment=0.006136, range_min=0.02, range_max=5.6)
+    assert scan_problem(726, **hokuyo) is None

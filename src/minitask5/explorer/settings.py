@@ -17,6 +17,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     # topics and frames
     P("camera_topic", str, "camera/rgb/image_raw", "-", "Image topic (camera/color/image_raw on a real TurtleBot3)."),
     P("camera_info_topic", str, "camera/rgb/camera_info", "-", "CameraInfo topic of the camera."),
+    P("camera_fov", float, 1.085, "rad", "Horizontal field of view assumed while no CameraInfo has arrived "
+      "(the waffle's RealSense R200).", 0.1, 3.1),
     P("global_frame", str, "map", "-", "Frame of the map; falls back to odom_frame (with a warning) when absent."),
     P("odom_frame", str, "odom", "-", "Fallback global frame without a localiser."),
     P("robot_base_frame", str, "base_footprint", "-", "The robot's base frame."),

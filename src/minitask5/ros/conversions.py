@@ -1,6 +1,8 @@
 """Conversions between core types and ROS messages."""
 from __future__ import annotations
 
+from typing import Optional
+
 import numpy as np
 import rospy
 from nav_msgs.msg import OccupancyGrid
@@ -8,6 +10,7 @@ from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
+from minitask5.scan import scan_problem
 
 
 def grid_to_occupancy_grid(grid: GridMap, frame_id: str, stamp: rospy.Time) -> OccupancyGrid:
@@ -50,6 +53,12 @@ def cloud_xyz(points: np.ndarray, z: float, frame_id: str, stamp: rospy.Time) ->
     msg.is_dense = True
     msg.data = xyz.tobytes()
     return msg
+
+
+def laser_scan_problem(msg) -> Optional[str]:
+    """What makes a sensor_msgs/LaserScan unusable (naming its fields), or None."""
+    return scan_problem(len(msg.ranges), msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min,
+                        msg.range_max)
 
 
 def store_latest(owner, lock, name: str):

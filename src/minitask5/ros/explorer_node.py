@@ -38,8 +38,8 @@ from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_
 from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
-from minitask5.robot import WAFFLE
-from minitask5.ros.conversions import cloud_xyz, occupancy_grid_to_grid, occupancy_msg, store_latest
+from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
+                                       store_latest)
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
@@ -154,6 +154,12 @@ class ExplorerNode:
             self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
+        problem = laser_scan_problem(scan) if scan is not None else None
+        if problem is not None:
+            rospy.logerr_throttle(5.0, f"explorer: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
+                                       f"waiting for a good one")
+            self._apply(Command(drive=(0.0, 0.0)))  # never drive blind
+            return
         if pose is None or scan is None:
             rospy.logwarn_throttle(5.0, "explorer: waiting for " + ("the robot's pose" if pose is None else
                                                                     f"a scan on {rospy.resolve_name('scan')}"))
@@ -230,7 +236,10 @@ class ExplorerNode:
         if info is not None and info.K[0] > 0:
             intrinsics = Intrinsics.from_k(info.K, info.width, info.height).scaled_to(image.width, image.height)
         else:
-            intrinsics = Intrinsics.from_fov(image.width, image.height, WAFFLE.camera_hfov)
+            topic = rospy.resolve_name(self.p["camera_info_topic"])
+            rospy.logwarn_throttle(30.0, f"explorer: no CameraInfo on {topic}; assuming a "
+                                         f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
+            intrinsics = Intrinsics.from_fov(image.width, image.height, self.p["camera_fov"])
         camera = self._camera_pose(image.header.frame_id, image.header.stamp)
         if camera is not None:
             self.model.add_image(pixels, intrinsics, camera, now, image.encoding)

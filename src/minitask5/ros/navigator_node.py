@@ -29,7 +29,7 @@ from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.settings import NAV_PARAMS, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import occupancy_msg, store_latest
+from minitask5.ros.conversions import laser_scan_problem, occupancy_msg, store_latest
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
 
@@ -175,6 +175,11 @@ class NavigatorNode:
         """Mark the costmap with a new scan; obstacle and tile points near the robot (base frame)."""
         empty = np.zeros((0, 2))
         if scan is None:
+            return empty, 0.0, False
+        problem = laser_scan_problem(scan)
+        if problem is not None:
+            rospy.logerr_throttle(5.0, f"navigator: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
+                                       f"stopped until a good one")
             return empty, 0.0, False
         fresh = (now - scan.header.stamp).to_sec() <= self.p["scan_timeout"]
         if self._scan_in_base is None:
