@@ -1,6 +1,7 @@
 """Seeded random worlds in the shared world format: rooms, doors, targets, tiles and distractors.
 
-A world is a rectangular arena cut into a grid of rooms by inner walls, each with a door; red
+A world is a rectangular arena cut into a grid of rooms by inner walls, each with a door, sometimes
+with a corridor along one side that the rooms open onto; red
 hydrants and green boxes are the targets; blue tiles lie on the floor; distractors are a brick
 wall (red-ish, less saturated), a blue box that stands up (a postbox, not a tile) and neutral
 obstacles. Placement is rejected and redrawn until every target can be reached and seen from a
@@ -33,7 +34,9 @@ class WorldGenConfig:
     width: Tuple[float, float] = (7.0, 10.0)  # m, along x
     depth: Tuple[float, float] = (6.0, 9.0)  # m, along y
     room_columns: Tuple[int, int] = (2, 3)
-    room_rows: Tuple[int, int] = (1, 2)
+    room_rows: Tuple[int, int] = (1, 2)  # counting a corridor as a row
+    corridor_chance: float = 0.5  # with two rows or more, the first is a corridor across the arena
+    corridor_width: float = 1.6  # m
     reds: Tuple[int, int] = (1, 3)
     greens: Tuple[int, int] = (1, 3)
     tiles: Tuple[int, int] = (2, 4)
@@ -50,10 +53,15 @@ def _count(rng: np.random.Generator, bounds: Tuple[int, int]) -> int:
     return int(rng.integers(bounds[0], bounds[1] + 1))
 
 
-def _walls(rng: np.random.Generator, width: float, depth: float, columns: int, rows: int
-           ) -> Tuple[List[Dict[str, Any]], List[Tuple[float, float]]]:
-    """The outer walls and inner walls with one door each; returns the walls and the door centres."""
+def _walls(rng: np.random.Generator, width: float, x_splits: List[float], y_splits: List[float],
+           corridor: bool) -> Tuple[List[Dict[str, Any]], List[Tuple[float, float]]]:
+    """The outer walls and inner walls with one door per room side; returns the walls and the door centres.
+
+    ``x_splits`` and ``y_splits`` are the room boundaries including the outer ones; with ``corridor``
+    the first row is one corridor across the whole width (no walls across it).
+    """
     color = list(WALL_COLORS[int(rng.integers(len(WALL_COLORS)))])
+    depth = y_splits[-1]
     walls = [
         {"center": [width / 2, 0.0], "size": [width + WALL_THICKNESS, WALL_THICKNESS], "color": color},
         {"center": [width / 2, depth], "size": [width + WALL_THICKNESS, WALL_THICKNESS], "color": color},
@@ -61,25 +69,23 @@ def _walls(rng: np.random.Generator, width: float, depth: float, columns: int, r
         {"center": [width, depth / 2], "size": [depth, WALL_THICKNESS], "yaw": math.pi / 2, "color": color},
     ]
     doors: List[Tuple[float, float]] = []
-    for i in range(1, columns):  # walls across x, a door in each room row
-        x = width * i / columns
-        for j in range(rows):
-            y0, y1 = depth * j / rows, depth * (j + 1) / rows
-            door = float(rng.uniform(y0 + 0.4 + DOOR_WIDTH / 2, y1 - 0.4 - DOOR_WIDTH / 2))
-            doors.append((x, door))
-            for a, b in ((y0, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, y1)):
-                if b - a > 0.05:
-                    walls.append({"center": [x, (a + b) / 2], "size": [b - a, WALL_THICKNESS], "yaw": math.pi / 2,
-                                  "color": color})
-    for j in range(1, rows):  # walls across y, a door in each room column
-        y = depth * j / rows
-        for i in range(columns):
-            x0, x1 = width * i / columns, width * (i + 1) / columns
-            door = float(rng.uniform(x0 + 0.4 + DOOR_WIDTH / 2, x1 - 0.4 - DOOR_WIDTH / 2))
-            doors.append((door, y))
-            for a, b in ((x0, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, x1)):
-                if b - a > 0.05:
-                    walls.append({"center": [(a + b) / 2, y], "size": [b - a, WALL_THICKNESS], "color": color})
+
+    def wall_with_door(fixed: float, low: float, high: float, across_x: bool) -> None:
+        door = float(rng.uniform(low + 0.4 + DOOR_WIDTH / 2, high - 0.4 - DOOR_WIDTH / 2))
+        doors.append((fixed, door) if across_x else (door, fixed))
+        for a, b in ((low, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, high)):
+            if b - a > 0.05:
+                middle = (a + b) / 2
+                walls.append({"center": [fixed, middle] if across_x else [middle, fixed],
+                              "size": [b - a, WALL_THICKNESS], "yaw": math.pi / 2 if across_x else 0.0,
+                              "color": color})
+
+    for x in x_splits[1:-1]:  # walls across x, a door into each room row (none across the corridor)
+        for j in range(1 if corridor else 0, len(y_splits) - 1):
+            wall_with_door(x, y_splits[j], y_splits[j + 1], across_x=True)
+    for y in y_splits[1:-1]:  # walls across y, a door in each room column
+        for i in range(len(x_splits) - 1):
+            wall_with_door(y, x_splits[i], x_splits[i + 1], across_x=False)
     for wall in walls:
         wall.setdefault("yaw", 0.0)
         wall["height"] = 2.5
@@ -89,10 +95,10 @@ def _walls(rng: np.random.Generator, width: float, depth: float, columns: int, r
 class _Placer:
     """Free spots in the arena, away from walls, doors and what was placed before."""
 
-    def __init__(self, rng: np.random.Generator, width: float, depth: float, columns: int, rows: int,
+    def __init__(self, rng: np.random.Generator, x_splits: List[float], y_splits: List[float],
                  doors: List[Tuple[float, float]], clearance: float):
-        self.rng, self.width, self.depth = rng, width, depth
-        self.columns, self.rows = columns, rows
+        self.rng, self.width, self.depth = rng, x_splits[-1], y_splits[-1]
+        self.x_walls, self.y_walls = x_splits[1:-1], y_splits[1:-1]
         self.taken: List[Tuple[float, float, float]] = [(x, y, DOOR_WIDTH) for x, y in doors]
         self.clearance = clearance
 
@@ -109,20 +115,21 @@ class _Placer:
         return None
 
     def _near_inner_wall(self, x: float, y: float, margin: float) -> bool:
-        for i in range(1, self.columns):
-            if abs(x - self.width * i / self.columns) < margin:
-                return True
-        for j in range(1, self.rows):
-            if abs(y - self.depth * j / self.rows) < margin:
-                return True
-        return False
+        return any(abs(x - wx) < margin for wx in self.x_walls) or any(abs(y - wy) < margin for wy in self.y_walls)
 
 
 def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Optional[Dict[str, Any]]:
     width, depth = round(_between(rng, config.width), 2), round(_between(rng, config.depth), 2)
     columns, rows = _count(rng, config.room_columns), _count(rng, config.room_rows)
-    walls, doors = _walls(rng, width, depth, columns, rows)
-    placer = _Placer(rng, width, depth, columns, rows, doors, config.clearance)
+    corridor = rows > 1 and rng.random() < config.corridor_chance
+    x_splits = [width * i / columns for i in range(columns + 1)]
+    if corridor:  # a corridor along the south wall, rooms above it
+        y_splits = [0.0] + [config.corridor_width + (depth - config.corridor_width) * j / (rows - 1)
+                            for j in range(rows)]
+    else:
+        y_splits = [depth * j / rows for j in range(rows + 1)]
+    walls, doors = _walls(rng, width, x_splits, y_splits, corridor)
+    placer = _Placer(rng, x_splits, y_splits, doors, config.clearance)
     spawn = placer.spot(0.35)
     if spawn is None:
         return None
