@@ -340,3 +340,19 @@ def test_goals_keep_room_to_turn_where_the_area_allows():
     assert unseen
     goal = unseen[0]
     assert 1.5 - abs(goal.x) >= 0.28 and 1.5 - abs(goal.y) >= 0.28, (goal.x, goal.y)  # room to turn there
+
+
+def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():
+    arb = arbiter()
+    stubborn = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+
+    def ctx(now, state):
+        c = context(now=now, goal_state=state)
+        c.targets = lambda blacklist: list(stubborn)  # a search that ignores the blacklist
+        c.path_length = now  # driving all along: only the goal timeout ends the goal
+        return c
+
+    assert arb.step(ctx(0.0, "idle"))[0].goal[:2] == (2.0, 0.0)
+    assert arb.step(ctx(91.0, "active"))[0].cancel
+    sent = [arb.step(ctx(91.0 + 0.1 * i, "idle" if i == 0 else "active"))[0].goal for i in range(20)]
+    assert [g[:2] for g in sent if g is not None] == [(0.0, 3.0)]  # the other one, once

@@ -308,7 +308,8 @@ class Explore(Behaviour):
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
-        targets = ctx.targets(self.blacklist)
+        targets = [t for t in ctx.targets(self.blacklist)  # never a target it has given up, whatever the source
+                   if all(math.hypot(t.x - x, t.y - y) > cfg.blacklist_tolerance for x, y in self.blacklist)]
         if not targets:
             self.goal = None
             if self.nothing_since is None:

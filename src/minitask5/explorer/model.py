@@ -266,6 +266,8 @@ class WorldModel:
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers,
                                 path_costs=self._reach(costs, drivable), blacklist=blacklist):
             gx, gy = self._drivable_near(f.goal_cell, costs, goal_costs)  # the frontier cell may hug a wall
+            if self._blacklisted(gx, gy, blacklist):  # the blacklist holds goals as sent, not frontier cells
+                continue
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score))
@@ -273,6 +275,10 @@ class WorldModel:
         found.sort(key=lambda t: t.score)
         self.last_targets = found
         return found
+
+    def _blacklisted(self, x: float, y: float, blacklist: List[Tuple[float, float]]) -> bool:
+        tolerance = self.config.frontiers.blacklist_tolerance
+        return any(math.hypot(x - bx, y - by) <= tolerance for bx, by in blacklist)
 
     def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.4) -> None:
         """Let the wave leave the robot's surroundings when the robot stands in the planner's margin
@@ -332,7 +338,7 @@ class WorldModel:
             roomy = goal_costs[rows, cols]
             pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows, cols]))
             gx, gy = geometry.center_of(int(rows[pick]), int(cols[pick]))
-            if any(math.hypot(gx - bx, gy - by) <= self.config.frontiers.blacklist_tolerance for bx, by in blacklist):
+            if self._blacklisted(gx, gy, blacklist):
                 continue
             cx = geometry.origin_x + (centroids[label][0] + 0.5) * res
             cy = geometry.origin_y + (centroids[label][1] + 0.5) * res
