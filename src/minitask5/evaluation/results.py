@@ -10,19 +10,48 @@ import math
 from pathlib import Path
 from typing import Any, Dict, Optional
 
+import cv2
 import numpy as np
 
 from minitask5.evaluation.scoring import score_objects
 from minitask5.gridgeom import GridGeometry, resample_nearest
-from minitask5.maps import FREE, UNKNOWN, GridMap, MapFileError, load_map, rasterize_world
+from minitask5.maps import FREE, OCCUPIED, UNKNOWN, GridMap, MapFileError, load_map, rasterize_tiles, rasterize_world
+from minitask5.robot import WAFFLE
 from minitask5.world import World
 
 MATCH_RADIUS = 0.5  # m: a report farther than this from every true object of its class is false
 
 
+def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
+    """The floor the robot can cover, as a map (0 = reachable): every cell its footprint can reach from
+    the spawn, its centre kept half the body's width from solids and tiles (it may not drive onto a
+    tile, but the laser sees across one)."""
+    truth = rasterize_world(world, resolution)
+    tiles = rasterize_tiles(world, resolution).data == OCCUPIED
+    half_width = WAFFLE.width / 2.0
+    free = truth.data == FREE
+    blocked = (truth.data == OCCUPIED) | tiles
+    clearance = cv2.distanceTransform((~blocked).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    centres = (free & (clearance * resolution > half_width)).astype(np.uint8)
+    _, labels = cv2.connectedComponents(centres, connectivity=8)
+    rows, cols = np.nonzero(centres)
+    if rows.size == 0:
+        return GridMap(np.full(truth.data.shape, UNKNOWN, dtype=np.int8), truth.resolution, truth.origin)
+    row, col = truth.cell_of(world.robot_pose.x, world.robot_pose.y)
+    nearest = int(np.argmin(np.hypot(rows - row, cols - col)))  # the spawn may hug a wall
+    spawn_label = labels[rows[nearest], cols[nearest]]
+    side = 2 * int(np.ceil(half_width / resolution)) + 1
+    body = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (side, side))
+    swept = cv2.dilate((labels == spawn_label).astype(np.uint8), body) > 0
+    data = np.full(truth.data.shape, UNKNOWN, dtype=np.int8)
+    data[swept & free] = FREE
+    return GridMap(data, truth.resolution, truth.origin)
+
+
 def laser_coverage(world: World, explored: Optional[GridMap]) -> float:
-    """Share (0..1) of the world's reachable free area that the explored grid holds as observed."""
-    truth = rasterize_world(world, 0.05)
+    """Share (0..1) of the floor the robot can reach (:func:`reachable_floor`) that the explored grid
+    holds as observed."""
+    truth = reachable_floor(world)
     reachable = truth.data == FREE
     if explored is None or not reachable.any():
         return 0.0
