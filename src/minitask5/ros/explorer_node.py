@@ -28,7 +28,7 @@ from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2
 from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger, TriggerResponse
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
 from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
 from minitask5.explorer.model import WorldModel
@@ -40,6 +40,7 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
                                        store_latest)
+from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import classify_scan
@@ -73,7 +74,6 @@ class ExplorerNode:
         self.returning_since: Optional[float] = None  # sim s when the drive back to the start began
         self.returned_home: Optional[bool] = None
         self.paused = False
-        self.goal_handle_state = "idle"
         self._goal_active = False
         self._last_map_pub = -math.inf
         self._last_progress = -math.inf
@@ -333,42 +333,10 @@ class ExplorerNode:
             self.keepout_pub.publish(self._grid_msg(self.model.keepout.to_int8()))
 
     def _publish_objects(self) -> None:
-        markers = MarkerArray()
-        for i, obj in enumerate(self.model.found_objects()):
-            color = (0.9, 0.1, 0.1) if obj.cls == "red" else (0.1, 0.8, 0.1)
-            for kind, offset in ((Marker.CYLINDER, 0), (Marker.TEXT_VIEW_FACING, 1000)):
-                m = Marker()
-                m.header.frame_id, m.header.stamp = self.frame, rospy.Time.now()
-                m.ns, m.id, m.type, m.action = "objects", i + offset, kind, Marker.ADD
-                m.pose.position.x, m.pose.position.y = obj.x, obj.y
-                m.pose.position.z = 0.25 if kind == Marker.CYLINDER else 0.8
-                m.pose.orientation.w = 1.0
-                m.scale.x = m.scale.y = 0.3
-                m.scale.z = 0.5 if kind == Marker.CYLINDER else 0.25
-                m.color.r, m.color.g, m.color.b, m.color.a = (*color, 1.0)
-                m.text = f"{obj.cls} {obj.number}"
-                markers.markers.append(m)
-        self.objects_pub.publish(markers)
+        self.objects_pub.publish(object_markers(self.model.found_objects(), self.frame))
 
     def _publish_targets(self) -> None:
-        """Every current target as an arrow at its goal pose: laser frontiers orange, unseen areas blue;
-        the best one larger."""
-        markers = MarkerArray()
-        clear = Marker()
-        clear.action = Marker.DELETEALL
-        markers.markers.append(clear)
-        for i, target in enumerate(self.model.last_targets[:50]):
-            m = Marker()
-            m.header.frame_id, m.header.stamp = self.frame, rospy.Time.now()
-            m.ns, m.id, m.type, m.action = "targets", i, Marker.ARROW, Marker.ADD
-            m.pose.position.x, m.pose.position.y = target.x, target.y
-            m.pose.orientation = quaternion_of(target.yaw)
-            size = 0.4 if i == 0 else 0.25
-            m.scale.x, m.scale.y, m.scale.z = size, 0.05, 0.05
-            m.color.r, m.color.g, m.color.b = (1.0, 0.55, 0.0) if target.kind == "frontier" else (0.2, 0.5, 1.0)
-            m.color.a = 1.0
-            markers.markers.append(m)
-        self.frontiers_pub.publish(markers)
+        self.frontiers_pub.publish(target_markers(self.model.last_targets, self.frame))
 
     def _progress(self, t: float, behaviour: str) -> None:
         if t - self._last_progress < self.p["progress_log_period"]:
