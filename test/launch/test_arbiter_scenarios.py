@@ -83,6 +83,10 @@ def test_a_found_object_is_not_approached_again(nodes, ros_client, clean_params,
     explorer = start_room(nodes, "room_red_ahead.yaml", n, tmp_path / "report.json")
     assert wait_for(lambda: found.snapshot(), 90), nodes.output(explorer)[-3000:]
     assert found.snapshot()[0].startswith("Found red object 1 at (")
+    from visualization_msgs.msg import MarkerArray
+
+    marked = ros_client.wait_for_message(f"/explorer_a{n}/objects", MarkerArray, timeout=10)  # latched
+    assert [m.text for m in marked.markers if m.ns == "objects"] == ["red 1", "red 1"]  # cylinder and label
     seen_at_find = len(behaviours.snapshot())
     assert "red object" in behaviours.snapshot()
     # the hydrant stays in view (the goal hangs, nothing moves the robot away): no second approach
