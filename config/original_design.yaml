@@ -1,12 +1,14 @@
 # The coursework design (../shared/original-design.md) as far as the explorer reproduces it, for
 # comparison: load it on top of config/explorer.yaml, e.g.
 #   roslaunch minitask5 mission.launch explorer_overrides:=$(rospack find minitask5)/config/original_design.yaml
-# Not reproduced: its 16-beam, once-a-second grid update (ours takes every beam of every scan), its
-# one centroid per colour mask (ours finds every blob) and its tile test by image row (ours
-# projects blue pixels onto the floor).
+# `rosrun minitask5 evaluate --policy original` also gives the navigator the world's prebuilt map,
+# as the original design gave move_base one (with AMCL). Not reproduced: its 16-beam, once-a-second
+# grid update (ours takes every beam of every scan), its one centroid per colour mask (ours finds
+# every blob) and its tile test by image row (ours projects blue pixels onto the floor).
 resolution: 0.5                 # m: a 0.5 m grid
 frontier_scoring: nearest       # the nearest frontier in a straight line
 goal_hold_time: 1.0             # s: move_base runs for 1 s, then the goal is cancelled and chosen again
 spin_every_distance: 5.0        # m: a full turn on the spot after every 5 m
 known_object_rule: cardinal     # an object in the same cardinal direction as a found one is that one
 min_sightings: 1                # announced on first sight
+reachable_targets_only: false   # the nearest frontier goes to move_base, reachable or not (it plans on a prebuilt map)

@@ -8,6 +8,7 @@
   <arg name="report_path" default=""/>
   <arg name="stats_path" default=""/>
   <arg name="rviz" default="false"/>
+  <arg name="navigator_map" default="" doc="a map_server YAML for the navigator to plan on (served on /map); '' = the explorer's own grid"/>
   <arg name="explorer_overrides" default="" doc="explorer parameters on top of config/explorer.yaml (config/original_design.yaml)"/>
   <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on)"/>
   <include file="$(find minitask5)/launch/sim.launch">
@@ -19,8 +20,10 @@
     <arg name="sim_params" value="$(arg sim_params)"/>
     <arg name="sync_topics" value="[/explorer/heartbeat, /navigator/heartbeat]"/>
   </include>
+  <node pkg="minitask5" type="serve_map" name="map_server" args="$(arg navigator_map)" output="screen"
+        required="true" if="$(eval arg('navigator_map') != '')"/>
   <include file="$(find minitask5)/launch/navigator.launch">
-    <arg name="map_topic" value="/explorer/map"/>
+    <arg name="map_topic" value="$(eval '/map' if arg('navigator_map') else '/explorer/map')"/>
     <arg name="keepout_topic" value="/explorer/keepout"/>
   </include>
   <include file="$(find minitask5)/launch/explorer.launch">

@@ -356,3 +356,26 @@ def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():
     assert arb.step(ctx(91.0, "active"))[0].cancel
     sent = [arb.step(ctx(91.0 + 0.1 * i, "idle" if i == 0 else "active"))[0].goal for i in range(20)]
     assert [g[:2] for g in sent if g is not None] == [(0.0, 3.0)]  # the other one, once
+
+
+def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a_target():
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import parse_world
+
+    # a room whose east wall has a 0.3 m slit: too narrow for the robot, but the laser sees through it
+    walls = [{"center": [0, 1.55], "size": [3.2, 0.1]}, {"center": [0, -1.55], "size": [3.2, 0.1]},
+             {"center": [-1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2},
+             {"center": [1.55, 0.875], "size": [1.45, 0.1], "yaw": math.pi / 2},
+             {"center": [1.55, -0.875], "size": [1.45, 0.1], "yaw": math.pi / 2}]
+    room = parse_world({"name": "slit", "robot": {"pose": [0, 0, 0]}, "walls": walls})
+    laser = Laser(build_scene(room), LaserConfig(beams=360))
+    for rule, expect_beyond in ((True, False), (False, True)):
+        model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 4, 2)), reachable_targets_only=rule))
+        cfg = laser.config
+        for _ in range(3):
+            model.add_scan((0.0, 0.0, 0.0), classify_scan(laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0)),
+                                                          cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                                          cfg.range_max))
+        frontiers = [t for t in model.targets((0.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
+        assert any(t.x > 1.6 for t in frontiers) is expect_beyond, (rule, [(t.x, t.y) for t in frontiers])

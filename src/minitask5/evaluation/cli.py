@@ -19,7 +19,7 @@ from typing import Dict, List, Optional
 
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import succeeded
-from minitask5.evaluation.runner import MissionSpec, policy_file, policy_name, run_mission
+from minitask5.evaluation.runner import MissionSpec, end_all_running, policy_file, policy_name, run_mission
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.evaluation.worldgen import generate_world, write_world
 from minitask5.files import write_atomic
@@ -93,11 +93,20 @@ def main(argv: Optional[List[str]] = None) -> int:
     results: List[dict] = []
     started = time.monotonic()
     _progress(0, len(specs), results, started)
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
+    pool = ThreadPoolExecutor(max_workers=args.jobs)
+    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
+    try:
         for future in as_completed(futures):
             results.append(future.result())
             _progress(len(results), len(specs), results, started)
+    except KeyboardInterrupt:  # Ctrl-C: end the running missions now, keep what finished
+        for future in futures:
+            future.cancel()
+        print(f"\nevaluate: interrupted; ended {end_all_running()} running missions", file=sys.stderr)
+        results += [f.result() for f in futures if f.done() and not f.cancelled() and f.result() not in results]
+    pool.shutdown(wait=True)
+    if not results:
+        return 130
     order = {(s.world.name, policy_name(s.policy), s.seed): i for i, s in enumerate(specs)}
     results.sort(key=lambda r: order[(r["world"], r["policy"], r["seed"])])
     summary = summarise(results)

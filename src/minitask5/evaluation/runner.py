@@ -11,6 +11,7 @@ import os
 import signal
 import socket
 import subprocess
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,12 +22,15 @@ import cv2
 from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import mission_result
 from minitask5.files import write_atomic
-from minitask5.maps import MapFileError, load_map
+from minitask5.maps import MapFileError, load_map, rasterize_world, save_map
 from minitask5.world import World
 
 CONFIG_DIR = Path(__file__).resolve().parents[3] / "config"  # <repo>/src/minitask5/evaluation/runner.py
 POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml",
                 "explore_lite": CONFIG_DIR / "explore_lite.yaml"}
+PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map: the navigator gets the world's
+_running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
+_running_lock = threading.Lock()
 
 
 def policy_file(policy: str) -> Optional[Path]:
@@ -72,6 +76,8 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
     overrides = policy_file(spec.policy)
     if overrides is not None:
         command.append(f"explorer_overrides:={overrides}")
+    if spec.policy in PREBUILT_MAP_POLICIES:
+        command.append(f"navigator_map:={save_map(rasterize_world(spec.world, 0.05), folder, 'navigator_map')}")
     if spec.sim_params is not None:
         command.append(f"sim_params:={spec.sim_params.resolve()}")
     return command
@@ -107,6 +113,15 @@ def _end(proc: subprocess.Popen, port: int) -> None:
             pass
 
 
+def end_all_running() -> int:
+    """End every mission still running (Ctrl-C on the evaluator); returns how many there were."""
+    with _running_lock:
+        running = list(_running.items())
+    for port, proc in running:
+        _end(proc, port)
+    return len(running)
+
+
 def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     """Run, score and picture one mission; ``result.json`` and ``map.png`` go to ``spec.folder``."""
     spec.folder.mkdir(parents=True, exist_ok=True)
@@ -117,12 +132,16 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     with open(spec.folder / "mission.log", "wb") as log:
         proc = subprocess.Popen(launch_command(spec, port), stdout=log, stderr=subprocess.STDOUT, env=env,
                                 start_new_session=True)
+        with _running_lock:
+            _running[port] = proc
         try:
             proc.wait(timeout=spec.wall_limit)
         except subprocess.TimeoutExpired:
             error = f"still running after {spec.wall_limit:.0f} s of wall time: ended"
         finally:
             _end(proc, port)
+            with _running_lock:
+                _running.pop(port, None)
     wall = time.monotonic() - started
     if error is None and not (spec.folder / "report.json").exists():
         tail = (spec.folder / "mission.log").read_text(errors="replace").strip().splitlines()[-5:]

@@ -46,6 +46,7 @@ class ModelConfig:
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
     known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
+    reachable_targets_only: bool = True  # False: frontiers need no way on this grid (the planner finds one or fails)
 
 
 @dataclass
@@ -263,8 +264,9 @@ class WorldModel:
         goal_costs = np.where(self._clear_of_obstacles(self.config.turn_clearance), costs, np.inf)
         free, unknown = self.grid.free(), self.grid.unknown()
         found: List[Target] = []
-        for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers,
-                                path_costs=self._reach(costs, drivable), blacklist=blacklist):
+        path_costs = self._reach(costs, drivable) if self.config.reachable_targets_only else None
+        for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers, path_costs=path_costs,
+                                blacklist=blacklist):
             gx, gy = self._drivable_near(f.goal_cell, costs, goal_costs)  # the frontier cell may hug a wall
             if self._blacklisted(gx, gy, blacklist):  # the blacklist holds goals as sent, not frontier cells
                 continue

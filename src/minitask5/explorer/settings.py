@@ -79,6 +79,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "again (the original design ran move_base for 1 s at a time).", 0.0),
     P("spin_every_distance", float, 0.0, "m", "> 0: turn a full circle on the spot after driving this far "
       "(the original design spun every 5 m).", 0.0),
+    P("reachable_targets_only", bool, True, "-", "Only frontiers the explorer's own grid shows a way to; false "
+      "sends the nearest ones regardless and lets move_base fail on them (the original design, whose coarse "
+      "grid closed doorways)."),
     P("known_object_rule", str, "distance", "-", "When a blob is an object already found: distance (near a found "
       "one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the "
       "original design did).", choices=("distance", "cardinal")),
@@ -125,7 +128,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"],
-        turn_clearance=p["turn_clearance"])
+        turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"])
 
 
 def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
