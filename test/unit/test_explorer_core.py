@@ -226,11 +226,20 @@ def test_a_prebuilt_map_leaves_only_camera_targets():
 
 def test_original_design_goal_loop_cancels_each_goal_after_the_hold_time_and_sends_again():
     arb = Arbiter(default_behaviours(BehaviourConfig(goal_hold_time=1.0), lambda text: None))
-    assert arb.step(context(now=0.0))[0].goal is not None
-    assert arb.step(context(now=0.5, goal_state="active"))[0].goal is None  # held
-    command, _ = arb.step(context(now=1.0, goal_state="active"))
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+
+    def ctx(now, state, driven):
+        c = context(now=now, goal_state=state, targets=targets)
+        c.path_length = driven
+        return c
+
+    assert arb.step(ctx(0.0, "idle", 0.0))[0].goal is not None
+    assert arb.step(ctx(0.5, "active", 0.1))[0].goal is None  # held
+    command, _ = arb.step(ctx(1.0, "active", 0.2))
     assert command.cancel and command.goal is None  # run for 1 s, then cancelled
-    assert arb.step(context(now=1.1))[0].goal == (2.0, 0.0, 0.0)  # and chosen again
+    assert arb.step(ctx(1.1, "idle", 0.2))[0].goal == (2.0, 0.0, 0.0)  # and chosen again
+    assert arb.step(ctx(2.1, "active", 0.22))[0].cancel  # a second in which it did not move:
+    assert arb.step(ctx(2.2, "idle", 0.22))[0].goal == (0.0, 3.0, 1.57)  # that frontier is unreachable
 
 
 def test_original_design_spins_a_full_circle_after_every_five_metres():

@@ -16,6 +16,7 @@ from minitask5.explorer.model import ObjectInView, Target
 
 Pose = Tuple[float, float, float]
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
+HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold is unreachable
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 
 
@@ -273,6 +274,7 @@ class Explore(Behaviour):
         self.goals_sent = 0
         self.last_send = -math.inf  # sim s of the latest send of the current goal
         self.moved_at, self.moved_length = -math.inf, 0.0  # when (s) and where (path length, m) it last moved
+        self.length_at_send = 0.0  # path length (m) at the latest send
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -303,6 +305,10 @@ class Explore(Behaviour):
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
+                if ctx.path_length - self.length_at_send < HOLD_MIN_MOTION:  # as the original: unreachable
+                    self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}): no movement in "
+                             f"{cfg.goal_hold_time:.1f} s: marked unreachable")
+                    self.blacklist.append((self.goal.x, self.goal.y))
                 self.goal, self.sent = None, False  # run for a while, cancel, choose again
                 return Command(cancel=True)
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
@@ -326,7 +332,7 @@ class Explore(Behaviour):
         if not same:  # a new target starts its clock; sending an interrupted one again does not
             self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
-        self.moved_at, self.moved_length = ctx.now, ctx.path_length
+        self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
 
