@@ -16,7 +16,8 @@ from minitask5.explorer.model import ObjectInView, Target
 
 Pose = Tuple[float, float, float]
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
-HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold is unreachable
+HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold
+HOLD_MIN_TURN = 0.2  # rad: and turned it less, is unreachable
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 
 
@@ -275,6 +276,7 @@ class Explore(Behaviour):
         self.last_send = -math.inf  # sim s of the latest send of the current goal
         self.moved_at, self.moved_length = -math.inf, 0.0  # when (s) and where (path length, m) it last moved
         self.length_at_send = 0.0  # path length (m) at the latest send
+        self.yaw_at_send = 0.0  # heading (rad) at the latest send
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -305,7 +307,7 @@ class Explore(Behaviour):
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
-                if ctx.path_length - self.length_at_send < HOLD_MIN_MOTION:  # as the original: unreachable
+                if not self._moved_since_send(ctx):  # as the original did: unreachable
                     self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}): no movement in "
                              f"{cfg.goal_hold_time:.1f} s: marked unreachable")
                     self.blacklist.append((self.goal.x, self.goal.y))
@@ -333,8 +335,15 @@ class Explore(Behaviour):
             self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
         self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
+        self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+
+    def _moved_since_send(self, ctx: Context) -> bool:
+        """Whether the robot drove HOLD_MIN_MOTION or turned HOLD_MIN_TURN since the latest send."""
+        turned = 0.0 if ctx.pose is None else abs(math.atan2(math.sin(ctx.pose[2] - self.yaw_at_send),
+                                                              math.cos(ctx.pose[2] - self.yaw_at_send)))
+        return ctx.path_length - self.length_at_send >= HOLD_MIN_MOTION or turned >= HOLD_MIN_TURN
 
     def _stalled(self, ctx: Context) -> bool:
         """Whether the active goal has gone ``goal_stall_time`` without the robot driving 0.1 m."""
