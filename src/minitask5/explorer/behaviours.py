@@ -341,8 +341,8 @@ class Explore(Behaviour):
 
     def _moved_since_send(self, ctx: Context) -> bool:
         """Whether the robot drove HOLD_MIN_MOTION or turned HOLD_MIN_TURN since the latest send."""
-        turned = 0.0 if ctx.pose is None else abs(math.atan2(math.sin(ctx.pose[2] - self.yaw_at_send),
-                                                              math.cos(ctx.pose[2] - self.yaw_at_send)))
+        change = 0.0 if ctx.pose is None else ctx.pose[2] - self.yaw_at_send
+        turned = abs(math.atan2(math.sin(change), math.cos(change)))
         return ctx.path_length - self.length_at_send >= HOLD_MIN_MOTION or turned >= HOLD_MIN_TURN
 
     def _stalled(self, ctx: Context) -> bool:
