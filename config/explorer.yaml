@@ -16,6 +16,8 @@ robot_base_frame: base_footprint
 move_base_action: move_base
 # A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid from; '' explores from scratch. [-]
 prebuilt_map_topic: ''
+# A scan older than this is stale: direct driving stops and the goal is cancelled until a fresh one arrives (never driving blind). [s]
+scan_timeout: 0.6
 # Decision cycles per second. [Hz]
 rate: 10.0
 # Sim time after which the mission ends (0: no limit). [s]

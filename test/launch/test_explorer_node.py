@@ -179,3 +179,32 @@ def test_a_malformed_scan_is_named_and_the_explorer_waits_without_driving(nodes,
     assert wait_for(send_bad_scan, 60, period=0.5), nodes.output(explorer)[-2000:]
     assert explorer.poll() is None and "mission started" not in nodes.output(explorer)
     assert all(d == (0.0, 0.0) for d in drives)
+
+
+def test_a_stale_laser_stops_the_robot_and_the_goal_comes_back_with_the_laser(nodes, ros_client, tmp_path,
+                                                                              clean_params):
+    import threading
+
+    from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import LaserScan
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    goals = []
+    ros_client.Subscriber("/move_base/received", PoseStamped, lambda m: goals.append(m.pose.position.x))
+    relay = ros_client.Publisher(f"/relay_scan_{n}", LaserScan, queue_size=2)
+    laser_on = threading.Event()
+    laser_on.set()
+    ros_client.Subscriber("/scan", LaserScan, lambda m: laser_on.is_set() and relay.publish(m), queue_size=2)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_l{n}", "_speed:=1.0", "_camera_rate:=0.0")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_l{n}", f"scan:=/relay_scan_{n}",
+                           f"_report_path:={tmp_path / 'r.json'}")
+    assert wait_for(lambda: goals, 60), nodes.output(explorer)[-2000:]
+    laser_on.clear()  # the laser goes quiet
+    assert wait_for(lambda: "old: stopped until a fresh one" in nodes.output(explorer), 20), \
+        nodes.output(explorer)[-2000:]
+    sent_before = len(goals)
+    laser_on.set()
+    assert wait_for(lambda: len(goals) > sent_before, 20), nodes.output(explorer)[-2000:]  # the goal is re-sent
+    assert explorer.poll() is None

@@ -388,3 +388,12 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
                                                           cfg.range_max))
         frontiers = [t for t in model.targets((0.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
         assert any(t.x > 1.6 for t in frontiers) is expect_beyond, (rule, [(t.x, t.y) for t in frontiers])
+
+
+def test_a_goal_dropped_from_outside_is_sent_again_on_its_old_clock():
+    arb = arbiter()
+    assert arb.step(context(now=0.0))[0].goal == (2.0, 0.0, 0.0)
+    assert arb.step(context(now=1.0, goal_state="active"))[0].goal is None
+    command, _ = arb.step(context(now=5.0, goal_state="idle"))  # e.g. the node cancelled it while paused
+    assert command.goal == (2.0, 0.0, 0.0)
+    assert arb.behaviours[-1].sent_at == 0.0  # the same target keeps its goal_timeout clock

@@ -285,6 +285,8 @@ class Explore(Behaviour):
         cfg = self.config
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
+        if self.goal is not None and self.sent and ctx.goal_state == "idle":
+            self.sent = False  # dropped from outside (a pause, a stale scan, another client): send it again
         if self.goal is not None and self.sent:
             if ctx.goal_state == "succeeded":
                 # been there and looked: what is still unseen or unknown there cannot be seen from there

@@ -26,6 +26,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("prebuilt_map_topic", str, "", "-", "A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid "
       "from; '' explores from scratch."),
     # timing
+    P("scan_timeout", float, 0.6, "s", "A scan older than this is stale: direct driving stops and the goal is "
+      "cancelled until a fresh one arrives (never driving blind).", 0.05),
     P("rate", float, 10.0, "Hz", "Decision cycles per second.", 1.0, 50.0),
     P("time_limit", float, 600.0, "s", "Sim time after which the mission ends (0: no limit).", 0.0),
     P("progress_log_period", float, 10.0, "s", "Period of the progress line on the console.", 0.5),

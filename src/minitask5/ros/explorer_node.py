@@ -164,6 +164,13 @@ class ExplorerNode:
             rospy.logwarn_throttle(5.0, "explorer: waiting for " + ("the robot's pose" if pose is None else
                                                                     f"a scan on {rospy.resolve_name('scan')}"))
             return
+        age = (now - scan.header.stamp).to_sec()
+        if age > self.p["scan_timeout"]:
+            rospy.logwarn_throttle(5.0, f"explorer: the latest scan on {rospy.resolve_name('scan')} is {age:.1f} s "
+                                        f"old: stopped until a fresh one (never driving blind)")
+            self._apply(Command(drive=(0.0, 0.0), cancel=True))
+            self.progress.hold()
+            return
         if self.started is None:
             self.started, self.start_pose = t, pose
             rospy.loginfo(f"explorer: mission started in frame {self.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
