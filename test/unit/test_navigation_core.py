@@ -282,3 +282,20 @@ def test_navigator_gives_up_a_heading_it_never_settles_on():
         t, step = t + 0.1, step + 1
     assert out.status == Status.ABORTED and "did not settle on its heading" in out.message
     assert 19.9 <= t <= 21.0
+
+
+def test_recovery_creeps_forward_where_the_way_back_is_blocked():
+    _, grid, geometry = room()
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0), log=messages.append)
+    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    behind = np.array([[-0.25, y] for y in np.linspace(-0.15, 0.15, 7)])  # something right behind the body
+    t, pose, outputs = 0.0, (-1.5, 0.0, 0.0), []
+    while t < 30.0:
+        out = nav.update(t, pose, behind, clearance=3.0)  # the wheels slip: the robot never moves
+        outputs.append(out)
+        if out.status != Status.ACTIVE:
+            break
+        t += 0.1
+    recovering = [o for o in outputs if o.message.startswith("recovery: ") and o.message != "recovery: rotating"]
+    assert recovering and all(o.message == "recovery: creeping forward" and o.v > 0 for o in recovering)

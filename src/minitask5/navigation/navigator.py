@@ -80,6 +80,7 @@ class _Goal:
     recovery_started: float = 0.0
     recovery_start_pose: Optional[Pose] = None
     recovery_turned: float = 0.0
+    recovery_direction: float = 0.0  # -1 backing off, +1 creeping forward, 0 not chosen yet
     last_yaw: Optional[float] = None
     goal_used: Optional[Tuple[float, float]] = None
     turning_since: Optional[float] = None
@@ -248,8 +249,15 @@ class Navigator:
         else:
             moved = math.hypot(pose[0] - goal.recovery_start_pose[0], pose[1] - goal.recovery_start_pose[1])
             if moved < cfg.backoff_distance and elapsed < 3.0 * cfg.backoff_distance / cfg.backoff_speed:
-                if is_safe(points, -cfg.backoff_speed, 0.0, cfg.safety):
-                    return Output(-cfg.backoff_speed, 0.0, Status.ACTIVE, "recovery: backing off")
+                # back off; where the way back is blocked, creep forward instead (half of a three-point turn);
+                # the way is chosen once, so that it does not rock back and forth
+                if goal.recovery_direction == 0.0:
+                    goal.recovery_direction = next((d for d in (-1.0, 1.0)
+                                                    if is_safe(points, d * cfg.backoff_speed, 0.0, cfg.safety)), 0.0)
+                v = goal.recovery_direction * cfg.backoff_speed
+                if v and is_safe(points, v, 0.0, cfg.safety):
+                    what = "backing off" if v < 0 else "creeping forward"
+                    return Output(v, 0.0, Status.ACTIVE, f"recovery: {what}")
         goal.recovery = None
         goal.plan = None  # plan afresh after a recovery
         # the recovery's own time does not count: follow the new plan a quarter timeout before the next
