@@ -6,6 +6,7 @@ import signal
 import time
 
 import pytest
+from helpers import wait_for
 
 NAMES = itertools.count()
 
@@ -67,10 +68,13 @@ def test_sim_time_never_outruns_a_synced_heartbeat(nodes, ros_client):
     try:
         start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/pacing_test/heartbeat]",
                   "_sync_lag:=0.25", "_sync_timeout:=30.0")
-        time.sleep(4.0)  # as fast as possible, yet held by the heartbeat at 0 s
-        assert seen and max(seen) == pytest.approx(0.25, abs=0.011)
-        beat.publish(Header(stamp=ros_client.Time.from_sec(3.0)))
+        # as fast as possible, yet held by the heartbeat at 0 s: it gets to 0.25 s and stays there
+        assert wait_for(lambda: seen and max(seen) >= 0.24, 60)  # however slowly the machine starts it
         time.sleep(2.0)
+        assert max(seen) == pytest.approx(0.25, abs=0.011)
+        beat.publish(Header(stamp=ros_client.Time.from_sec(3.0)))
+        assert wait_for(lambda: max(seen) >= 3.24, 30)
+        time.sleep(1.0)
         assert max(seen) == pytest.approx(3.25, abs=0.011)
     finally:
         clock_sub.unregister()
