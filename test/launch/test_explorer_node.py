@@ -208,3 +208,27 @@ def test_a_stale_laser_stops_the_robot_and_the_goal_comes_back_with_the_laser(no
     laser_on.set()
     assert wait_for(lambda: len(goals) > sent_before, 20), nodes.output(explorer)[-2000:]  # the goal is re-sent
     assert explorer.poll() is None
+
+
+def test_unsupported_images_are_named_and_the_explorer_keeps_running(nodes, ros_client, tmp_path, clean_params):
+    from sensor_msgs.msg import Image
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_i{n}", "_speed:=1.0", "_camera_rate:=0.0")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_i{n}",
+                           f"_camera_topic:=/odd_camera_{n}", f"_report_path:={tmp_path / 'r.json'}")
+    publisher = ros_client.Publisher(f"/odd_camera_{n}", Image, queue_size=1)
+
+    def send(encoding, width, height, step):
+        image = Image(encoding=encoding, width=width, height=height, step=step, data=bytes(step * height))
+        image.header.frame_id, image.header.stamp = "camera_rgb_optical_frame", ros_client.Time.now()
+        publisher.publish(image)
+
+    for encoding, width, height, step, text in (("mono16", 64, 48, 128, "unsupported image (mono16, 64x48)"),
+                                                ("bayer_rggb8", 64, 48, 64, "unsupported image (bayer_rggb8"),
+                                                ("rgb8", 0, 0, 0, "unsupported image (rgb8, 0x0)")):
+        assert wait_for(lambda: send(encoding, width, height, step) or text in nodes.output(explorer), 60,
+                        period=0.5), nodes.output(explorer)[-2000:]
+    assert explorer.poll() is None and "mission started" in nodes.output(explorer)
