@@ -64,12 +64,14 @@ def config_type(specs: Sequence[ParamSpec], values: Dict[str, Any]) -> ConfigTyp
                    "parameters": parameters, "groups": [], "srcline": 0, "srcfile": "", "class": "DEFAULT",
                    "parentclass": "", "parentname": "Default", "field": "default", "upper": "DEFAULT",
                    "lower": "groups"}
-    out = ConfigType(description)
-    for param in parameters:
-        name = param["name"]
-        out.defaults[name], out.min[name], out.max[name] = param["default"], param["min"], param["max"]
-        out.level[name], out.type[name] = param["level"], param["type"]
-    return ConfigType(description, out.defaults, out.min, out.max, out.level, out.type, 1 if parameters else 0)
+    by_name = {param["name"]: param for param in parameters}
+    return ConfigType(description,
+                      defaults={n: p["default"] for n, p in by_name.items()},
+                      min={n: p["min"] for n, p in by_name.items()},
+                      max={n: p["max"] for n, p in by_name.items()},
+                      level={n: p["level"] for n, p in by_name.items()},
+                      type={n: p["type"] for n, p in by_name.items()},
+                      all_level=1 if parameters else 0)
 
 
 def changed_values(specs: Sequence[ParamSpec], current: Dict[str, Any], requested: Dict[str, Any]

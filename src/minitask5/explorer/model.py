@@ -237,23 +237,30 @@ class WorldModel:
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
         tiles by keepout_radius (bool grid)."""
-        return self._clear_of_obstacles(self.config.robot_radius)
+        return self._clear_of_obstacles(self.config.robot_radius)[0]
 
-    def _clear_of_obstacles(self, obstacle_radius: float) -> np.ndarray:
-        """Free cells at least ``obstacle_radius`` (m) from obstacles and keepout_radius from tiles."""
+    def _clear_of_obstacles(self, *obstacle_radii: float) -> List[np.ndarray]:
+        """For each radius (m): free cells at least that far from obstacles and keepout_radius from tiles.
+
+        The two distance transforms (obstacles, tiles) are computed once for all the radii.
+        """
         res = self.grid.geometry.resolution
-        drivable = self.grid.free()
+        free = self.grid.free()
         tiles = self.keepout.mask()
-        for mask, radius in ((self.grid.occupied(), obstacle_radius), (tiles, self.config.keepout_radius)):
-            if mask.any():
-                distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-                drivable &= distance * res - res / 2.0 > radius
-        return drivable
+        if tiles.any():
+            tile_distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+            free = free & (tile_distance * res - res / 2.0 > self.config.keepout_radius)
+        occupied = self.grid.occupied()
+        if not occupied.any():
+            return [free.copy() for _ in obstacle_radii]
+        distance = cv2.distanceTransform((~occupied).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        clearance = distance * res - res / 2.0
+        return [free & (clearance > radius) for radius in obstacle_radii]
 
     def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
         geometry = self.grid.geometry
-        drivable = self._drivable()
+        drivable, roomy = self._clear_of_obstacles(self.config.robot_radius, self.config.turn_clearance)
         start = geometry.cell_of(pose[0], pose[1])
         if not geometry.inside(np.array(start[0]), np.array(start[1])):
             return []
@@ -261,7 +268,7 @@ class WorldModel:
         self._open_escape(price, start)
         costs, _ = cost_wave(price, geometry.resolution, start)
         # goals where the body can turn round: cells that hug a wall only where nothing roomier is near
-        goal_costs = np.where(self._clear_of_obstacles(self.config.turn_clearance), costs, np.inf)
+        goal_costs = np.where(roomy, costs, np.inf)
         free, unknown = self.grid.free(), self.grid.unknown()
         found: List[Target] = []
         path_costs = self._reach(costs, drivable) if self.config.reachable_targets_only else None
