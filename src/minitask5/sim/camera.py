@@ -162,16 +162,24 @@ class Camera:
         visible = np.isfinite(layer_depth) & (np.arange(layers)[None, :] <= first_full[:, None])
         colors = self._shaded_colors(origin, directions, distances[cols, order], order)  # (W, L, 3)
         layer_of_pixel = np.full((cfg.height, cfg.width), -1, dtype=np.int16)
-        for layer in range(layers - 1, -1, -1):
-            columns = visible[:, layer]
-            if not columns.any():
+        # Pixel centres (row + 0.5) within [top, bottom] are covered; as integer rows that is
+        # ceil(top - 0.5) .. floor(bottom - 0.5). Each covered run is drawn as a vertical line.
+        first_rows = np.clip(np.ceil(np.nan_to_num(tops, nan=np.inf) - 0.5), 0, cfg.height).astype(np.int32)
+        last_rows = np.clip(np.floor(np.nan_to_num(bottoms, nan=-np.inf) - 0.5), -1, cfg.height - 1).astype(np.int32)
+        drawn = visible & (first_rows <= last_rows)
+        for layer in range(layers - 1, -1, -1):  # far to near: nearer layers overwrite
+            columns = np.flatnonzero(drawn[:, layer])
+            if columns.size == 0:
                 continue
-            covered = (self.rows >= tops[:, layer][None, :]) & (self.rows <= bottoms[:, layer][None, :])
-            covered &= columns[None, :]
-            layer_of_pixel[covered] = layer
-        painted_rows, painted_cols = np.nonzero(layer_of_pixel >= 0)
-        layer_colors = np.clip(colors[painted_cols, layer_of_pixel[painted_rows, painted_cols]], 0, 255)
-        image[painted_rows, painted_cols] = layer_colors.astype(np.uint8)
+            runs = np.empty((columns.size, 2, 2), dtype=np.int32)
+            runs[:, :, 0] = columns[:, None]
+            runs[:, 0, 1] = first_rows[columns, layer]
+            runs[:, 1, 1] = last_rows[columns, layer]
+            cv2.polylines(layer_of_pixel, runs, False, layer, lineType=cv2.LINE_8)
+        painted = (layer_of_pixel >= 0).view(np.uint8)
+        lookup = np.clip(colors, 0, 255).astype(np.uint8).reshape(-1, 3)  # index = column * L + layer
+        index = np.arange(cfg.width, dtype=np.int32)[None, :] * layers + np.maximum(layer_of_pixel, 0)
+        cv2.copyTo(np.take(lookup, index, axis=0), painted, image)
 
     def _shaded_colors(self, origin: np.ndarray, directions: np.ndarray, distances: np.ndarray,
                        order: np.ndarray) -> np.ndarray:
