@@ -60,6 +60,8 @@ approach_slow_distance: 0.75
 stop_distance: 0.5
 # Give up an approach after this long. [s]
 approach_timeout: 25.0
+# Drive on to stop_distance after an object is announced (the original design); false ends the approach at the announcement and exploring resumes. [-]
+approach_found_objects: false
 # Objects estimated farther than this are not approached yet. [m]
 detection_range: 3.5
 # Sightings before an object counts as found. [-]

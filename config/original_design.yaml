@@ -11,4 +11,5 @@ goal_hold_time: 1.0             # s: move_base runs for 1 s, then the goal is ca
 spin_every_distance: 5.0        # m: a full turn on the spot after every 5 m
 known_object_rule: cardinal     # an object in the same cardinal direction as a found one is that one
 min_sightings: 1                # announced on first sight
+approach_found_objects: true    # drives on to stop at 0.5 m in front of each object
 reachable_targets_only: false   # the nearest frontier goes to move_base, reachable or not (it plans on a prebuilt map)

@@ -63,7 +63,7 @@ def test_repeated_tile_triggers_turn_all_the_way_round():
 
 
 def test_red_beats_green_and_an_object_is_approached_once():
-    arb = arbiter()
+    arb = Arbiter(default_behaviours(BehaviourConfig(approach_found_objects=True), lambda text: None))
     green = ObjectInView("green", -0.3, 2.5, 2.0, -0.8, known=False)
     command, behaviour = arb.step(context(objects=[green, RED]))
     assert behaviour.name == "red object" and command.drive[0] > 0 and command.drive[1] > 0
@@ -72,6 +72,18 @@ def test_red_beats_green_and_an_object_is_approached_once():
     assert command.drive == (0.0, 0.0)  # stopped at stop_distance
     _, behaviour = arb.step(context(now=0.2, objects=[near], front=0.45))
     assert behaviour.name == "explore"  # the same object is not approached again
+
+
+def test_the_approach_ends_when_the_object_is_announced_and_exploring_resumes():
+    arb = arbiter()
+    far = ObjectInView("red", 0.3, 2.5, 2.0, 0.8, known=False)
+    command, behaviour = arb.step(context(objects=[far]))
+    assert behaviour.name == "red object" and command.drive[0] > 0  # steering onto it while it is new
+    announced = ObjectInView("red", 0.25, 2.4, 2.05, 0.78, known=True)
+    _, behaviour = arb.step(context(now=0.1, objects=[announced]))
+    assert behaviour.name == "explore"  # found 2.4 m away: no need to drive on to stop_distance
+    _, behaviour = arb.step(context(now=0.2, objects=[ObjectInView("red", 0.2, 2.3, 2.0, 0.8, known=False)]))
+    assert behaviour.name == "explore"  # blobs where an approach ended are not approached again
 
 
 def test_aborted_goals_are_blacklisted_and_the_mission_ends_when_nothing_is_left():
@@ -397,3 +409,29 @@ def test_a_goal_dropped_from_outside_is_sent_again_on_its_old_clock():
     command, _ = arb.step(context(now=5.0, goal_state="idle"))  # e.g. the node cancelled it while paused
     assert command.goal == (2.0, 0.0, 0.0)
     assert arb.behaviours[-1].sent_at == 0.0  # the same target keeps its goal_timeout clock
+
+
+def test_a_frontier_survives_behind_the_band_a_moving_laser_crossed_only_once():
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import parse_world
+
+    # open floor: walls 8 m away, beyond the laser's 3.5 m, so every beam clears to its range
+    walls = [{"center": [0, 8], "size": [16, 0.1]}, {"center": [0, -8], "size": [16, 0.1]},
+             {"center": [-8, 0], "size": [16, 0.1], "yaw": math.pi / 2},
+             {"center": [8, 0], "size": [16, 0.1], "yaw": math.pi / 2}]
+    floor = parse_world({"name": "open", "robot": {"pose": [0, 0, 0]}, "walls": walls})
+    laser = Laser(build_scene(floor), LaserConfig(beams=360))
+    cfg = laser.config
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-5, -5, 6, 5))))
+
+    def scan_from(x):
+        ranges = laser.scan(x, 0.0, 0.0, np.random.default_rng(0))
+        model.add_scan((x, 0.0, 0.0), classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                                    cfg.range_max))
+
+    for _ in range(3):
+        scan_from(0.0)
+    scan_from(1.0)  # one scan 1 m on: the floor 3.5..4.5 m east is observed once, undecided
+    frontiers = [t for t in model.targets((1.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
+    assert any(t.x > 3.0 and abs(t.y) < 1.0 for t in frontiers), [(t.x, t.y) for t in frontiers]

@@ -63,6 +63,7 @@ class BehaviourConfig:
     approach_slow_distance: float = 0.75
     stop_distance: float = 0.5
     approach_timeout: float = 25.0
+    approach_found_objects: bool = False  # True: approach on to stop_distance after the announcement (original design)
     steer_gain: float = 1.5
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
@@ -160,8 +161,10 @@ class AvoidTile(Behaviour):
 class ApproachObject(Behaviour):
     """Steer onto an object of one class not approached yet, slow down near it, stop at stop_distance.
 
-    Each object is approached once: where an approach ended is remembered, and blobs there are
-    not approached again (the object memory has them).
+    The approach keeps a new object in view until it has been seen often enough to be found; it
+    ends there unless ``approach_found_objects`` (the original design drove on to stop_distance,
+    which adds nothing once the position is estimated). Each object is approached once: where an
+    approach ended is remembered, and blobs there are not approached again (the memory has them).
     """
 
     def __init__(self, cls: str, config: BehaviourConfig):
@@ -174,7 +177,7 @@ class ApproachObject(Behaviour):
         self.target: Optional[ObjectInView] = None
 
     def _candidate(self, ctx: Context) -> Optional[ObjectInView]:
-        new = [o for o in ctx.objects if o.cls == self.cls
+        new = [o for o in ctx.objects if o.cls == self.cls and (self.config.approach_found_objects or not o.known)
                and all(math.hypot(o.x - x, o.y - y) > 0.8 for x, y in self.done_near)]
         return min(new, key=lambda o: o.range) if new else None
 
@@ -185,10 +188,19 @@ class ApproachObject(Behaviour):
             if self.started is None:
                 self.started = ctx.now
             return True
+        if self.started is not None and self._target_found(ctx):
+            self._finish()  # announced: its position is estimated, exploring goes on
+            return False
         if self.started is not None and ctx.now - self.last_seen < 1.5:
             return True  # lost it for a moment: keep turning toward where it was
         self._finish()
         return False
+
+    def _target_found(self, ctx: Context) -> bool:
+        target = self.target
+        return (not self.config.approach_found_objects and target is not None
+                and any(o.cls == self.cls and o.known and math.hypot(o.x - target.x, o.y - target.y) <= 0.8
+                        for o in ctx.objects))
 
     def act(self, ctx: Context) -> Command:
         cfg = self.config

@@ -269,7 +269,7 @@ class WorldModel:
         costs, _ = cost_wave(price, geometry.resolution, start)
         # goals where the body can turn round: cells that hug a wall only where nothing roomier is near
         goal_costs = np.where(roomy, costs, np.inf)
-        free, unknown = self.grid.free(), self.grid.unknown()
+        free, unknown = self.grid.frontier_free(), self.grid.unknown()
         found: List[Target] = []
         path_costs = self._reach(costs, drivable) if self.config.reachable_targets_only else None
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers, path_costs=path_costs,

@@ -59,6 +59,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       5.0, live=True),
     P("stop_distance", float, 0.5, "m", "Distance to the object at which the approach stops.", 0.2, 3.0, live=True),
     P("approach_timeout", float, 25.0, "s", "Give up an approach after this long.", 1.0),
+    P("approach_found_objects", bool, False, "-", "Drive on to stop_distance after an object is announced (the "
+      "original design); false ends the approach at the announcement and exploring resumes.", live=True),
     P("detection_range", float, 3.5, "m", "Objects estimated farther than this are not approached yet.", 0.5,
       10.0, live=True),
     P("min_sightings", int, 3, "-", "Sightings before an object counts as found.", 1),
@@ -140,6 +142,7 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
         approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
+        approach_found_objects=p["approach_found_objects"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
         goal_stall_time=p["goal_stall_time"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],

@@ -38,6 +38,9 @@ class GridConfig:
     max_free_range: float = 3.5  # m cleared along a beam with no return
     occupied_probability: float = 0.65
     free_probability: float = 0.35
+    # Frontier search reads a cell crossed once (and never hit) as open: the band a moving laser
+    # crosses only once at the end of its range would otherwise hide the frontier behind it.
+    frontier_free_probability: float = 0.45
 
 
 def _geometry_for(extent: Extent, resolution: float) -> GridGeometry:
@@ -192,6 +195,10 @@ class OccupancyGrid:
 
     def free(self) -> np.ndarray:
         return self.observed & (self.log_odds < _logit(self.config.free_probability))
+
+    def frontier_free(self) -> np.ndarray:
+        """Observed cells open enough to stand on a frontier (threshold ``frontier_free_probability``)."""
+        return self.observed & (self.log_odds < _logit(self.config.frontier_free_probability))
 
     def unknown(self) -> np.ndarray:
         return ~self.observed
