@@ -81,7 +81,18 @@ def test_summary_compares_policies_with_the_original_and_the_oracle(tmp_path):
     assert default["time_vs_original"] == pytest.approx(0.5) and default["time_vs_oracle"] == pytest.approx(1.4)
     assert {g["scope"] for g in summary["per_policy"]} == {"all"}
     text = markdown(summary, "evaluate --seeds 2")
-    assert "| comp4034_training | default | 2 | 100 % | 8/8 | 70.0 ± 0.0 | 0.50 | 1.40 |" in text
+    assert "| comp4034_training | default | 2 | 100 % | 8/8 | 70.0 ± 0.0 | 0.50 | 0.50 | 1.40 |" in text
+
+
+def test_a_mission_that_misses_an_object_counts_at_its_time_limit_in_the_second_comparison(tmp_path):
+    ours = mission_folder(tmp_path / "d", true_reports((40.0, 50.0, 60.0, 70.0)))
+    results = [mission_result(WORLD, "default", 1, ours, 100.0, 50.0, time_limit_s=600.0)]
+    for seed, times in ((1, (60.0, 80.0, 100.0, 140.0)), (2, (60.0, 80.0, 100.0))):  # seed 2 misses one object
+        folder = mission_folder(tmp_path / "o" / str(seed), true_reports(times))
+        results.append(mission_result(WORLD, "original", seed, folder, 100.0, 50.0, time_limit_s=600.0))
+    default = next(g for g in summarise(results)["per_world"] if g["policy"] == "default")
+    assert default["time_vs_original"] == pytest.approx(0.5)  # 70 / 140: only the mission that found all
+    assert default["time_vs_original_at_limit"] == pytest.approx(70.0 / 370.0, abs=1e-3)  # 70 / mean(140, 600)
 
 
 def test_the_picture_shows_world_path_objects_and_collisions(tmp_path):

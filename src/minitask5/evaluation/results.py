@@ -63,8 +63,13 @@ def laser_coverage(world: World, explored: Optional[GridMap]) -> float:
 
 
 def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: float,
-                   oracle_s: Optional[float], error: Optional[str] = None) -> Dict[str, Any]:
-    """Score the mission whose files are in ``folder``; a missing or broken file makes it an ``error``."""
+                   oracle_s: Optional[float], error: Optional[str] = None,
+                   time_limit_s: Optional[float] = None) -> Dict[str, Any]:
+    """Score the mission whose files are in ``folder``; a missing or broken file makes it an ``error``.
+
+    ``time_limit_s`` (sim s) is the mission's bound, kept so that summaries can count a mission that
+    did not find every object at the limit.
+    """
     report, stats, problem = _read(folder / "report.json"), _read(folder / "stats.json"), error
     if report is None and problem is None:
         problem = f"no readable report in {folder}"
@@ -83,7 +88,7 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
     return {
         "world": world.name, "policy": policy, "seed": seed,
         "finished": "error" if problem else report.get("finished"), "error": problem,
-        "sim_time_s": report.get("elapsed_s"), "wall_time_s": round(wall_s, 1),
+        "sim_time_s": report.get("elapsed_s"), "wall_time_s": round(wall_s, 1), "time_limit_s": time_limit_s,
         "path_length_m": report.get("path_length_m"),
         "collisions": stats.get("collisions"), "tile_entries": stats.get("tile_entries"),
         "coverage": round(laser_coverage(world, explored), 4),
@@ -95,6 +100,14 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
         "time_to_all_objects_s": time_to_all,
         "oracle_time_s": None if oracle_s is None else round(oracle_s, 1),
     }
+
+
+def time_or_limit(result: Dict[str, Any]) -> Optional[float]:
+    """Time to all objects (sim s), or the mission's time limit when not all were found (a lower bound
+    of the time it would have needed); None when neither is known."""
+    if result.get("time_to_all_objects_s") is not None:
+        return result["time_to_all_objects_s"]
+    return result.get("time_limit_s")
 
 
 def succeeded(result: Dict[str, Any]) -> bool:

@@ -146,7 +146,8 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     if error is None and not (spec.folder / "report.json").exists():
         tail = (spec.folder / "mission.log").read_text(errors="replace").strip().splitlines()[-5:]
         error = f"roslaunch exited with {proc.returncode} and no report: " + " / ".join(tail)
-    result = mission_result(spec.world, policy_name(spec.policy), spec.seed, spec.folder, wall, oracle_s, error)
+    result = mission_result(spec.world, policy_name(spec.policy), spec.seed, spec.folder, wall, oracle_s, error,
+                            spec.time_limit)
     write_atomic(spec.folder / "result.json", json.dumps(result, indent=2) + "\n")
     _write_picture(spec)
     return result

@@ -2,14 +2,15 @@
 
 Success means all objects found, no collision, no tile entry and no false report. Figures are
 means with sample standard deviations; time-to-all-objects is compared with the ``original``
-policy's on the same worlds, and with the oracle's bound.
+policy's on the same worlds (over the missions that found all, and with every mission that did
+not counted at its time limit), and with the oracle's bound.
 """
 from __future__ import annotations
 
 from collections import OrderedDict
 from typing import Any, Dict, List, Optional, Sequence
 
-from minitask5.evaluation.results import mean_std, succeeded
+from minitask5.evaluation.results import mean_std, succeeded, time_or_limit
 
 FIGURES = ("sim_time_s", "wall_time_s", "path_length_m", "coverage", "camera_coverage", "false_positives",
            "collisions", "tile_entries", "max_localisation_error_m", "time_to_all_objects_s", "oracle_time_s")
@@ -43,17 +44,26 @@ def _ratio(chosen: Sequence[Dict[str, Any]], baseline) -> Optional[float]:
     return round(sum(ratios) / len(ratios), 3) if ratios else None
 
 
-def _vs_original(results: Sequence[Dict[str, Any]], group: Dict[str, Any], worlds: Sequence[str]) -> Optional[float]:
-    """Mean time-to-all of a policy over the mean of the original policy, world by world, averaged."""
+def _vs_original(results: Sequence[Dict[str, Any]], group: Dict[str, Any], worlds: Sequence[str],
+                 time_of=lambda r: r["time_to_all_objects_s"]) -> Optional[float]:
+    """Mean time-to-all of a policy over the mean of the original policy, world by world, averaged.
+
+    ``time_of`` reads a mission's time: by default only missions that found all objects count.
+    """
     ratios = []
     for world in worlds:
-        ours = mean_std(r["time_to_all_objects_s"] for r in results
+        ours = mean_std(time_of(r) for r in results
                         if r["world"] == world and r["policy"] == group["policy"])["mean"]
-        original = mean_std(r["time_to_all_objects_s"] for r in results
+        original = mean_std(time_of(r) for r in results
                             if r["world"] == world and r["policy"] == "original")["mean"]
         if ours is not None and original:
             ratios.append(ours / original)
     return round(sum(ratios) / len(ratios), 3) if ratios else None
+
+
+def _compare(results: Sequence[Dict[str, Any]], group: Dict[str, Any], worlds: Sequence[str]) -> None:
+    group["time_vs_original"] = _vs_original(results, group, worlds)
+    group["time_vs_original_at_limit"] = _vs_original(results, group, worlds, time_or_limit)
 
 
 def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
@@ -67,7 +77,7 @@ def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
             group = _group(results, policy, [world])
             if group["missions"]:
                 group["world"] = world
-                group["time_vs_original"] = _vs_original(results, group, [world])
+                _compare(results, group, [world])
                 out["per_world"].append(group)
     for scope, chosen in (("all", worlds), ("generated", generated)):
         if not chosen:
@@ -76,7 +86,7 @@ def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
             group = _group(results, policy, chosen)
             if group["missions"]:
                 group["scope"] = scope
-                group["time_vs_original"] = _vs_original(results, group, chosen)
+                _compare(results, group, chosen)
                 out["per_policy"].append(group)
     return out
 
@@ -93,12 +103,15 @@ def _plain(value: Optional[float], digits: int = 2) -> str:
 
 def markdown(summary: Dict[str, Any], command: str = "") -> str:
     """summary.md: a table per scope, one row per world (or scope) and policy."""
-    header = ("| {first} | policy | missions | success | found | time to all objects (s) | vs original | vs oracle "
-              "| sim time (s) | coverage | false | collisions | tile entries | finished |")
-    rule = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    header = ("| {first} | policy | missions | success | found | time to all objects (s) | vs original "
+              "| vs original, misses at limit | vs oracle | sim time (s) | coverage | false | collisions "
+              "| tile entries | finished |")
+    rule = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     lines: List[str] = ["# Mission evaluation", ""]
     if command:
         lines += [f"Made by `{command}`.", ""]
+    lines += ["Time ratios are per world, then averaged: `vs original` over the missions that found every object, "
+              "`misses at limit` with each mission that did not counted at its time limit.", ""]
     for title, rows, first in (("Per policy", summary["per_policy"], "scope"),
                                ("Per world", summary["per_world"], "world")):
         if not rows:
@@ -108,7 +121,8 @@ def markdown(summary: Dict[str, Any], command: str = "") -> str:
             lines.append(
                 f"| {row.get(first)} | {row['policy']} | {row['missions']} | {100 * row['success_rate']:.0f} % "
                 f"| {row['objects_found']}/{row['objects_total']} | {_cell(row['time_to_all_objects_s'])} "
-                f"| {_plain(row['time_vs_original'])} | {_plain(row['time_vs_oracle'])} | {_cell(row['sim_time_s'])} "
+                f"| {_plain(row['time_vs_original'])} | {_plain(row.get('time_vs_original_at_limit'))} "
+                f"| {_plain(row['time_vs_oracle'])} | {_cell(row['sim_time_s'])} "
                 f"| {_cell(row['coverage'], 2)} | {_cell(row['false_positives'])} | {_cell(row['collisions'])} "
                 f"| {_cell(row['tile_entries'])} | {', '.join(f'{k} {v}' for k, v in row['finished'].items())} |")
         lines.append("")
