@@ -299,3 +299,24 @@ def test_recovery_creeps_forward_where_the_way_back_is_blocked():
         t += 0.1
     recovering = [o for o in outputs if o.message.startswith("recovery: ") and o.message != "recovery: rotating"]
     assert recovering and all(o.message == "recovery: creeping forward" and o.v > 0 for o in recovering)
+
+
+def test_navigator_backs_along_the_path_where_there_is_no_room_to_turn():
+    # a 0.5 m wide corridor from x = -1 to 1: the waffle (turning circle 0.26 m) cannot turn round in it
+    _, grid, geometry = room(walls=[(0.0, 0.3, 2.0, 0.0), (0.0, -0.3, 2.0, 0.0)])
+    faces = np.array([[x, y] for x in np.arange(-1.0, 1.0, 0.02) for y in (0.25, -0.25)])
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(), log=messages.append)
+    nav.set_goal(-1.5, 0.0, math.pi, now=0.0)
+    t, pose, status, reversed_ = 0.0, (0.5, 0.0, 0.0), Status.ACTIVE, 0
+    while t < 60.0 and status == Status.ACTIVE:
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        rel = faces - np.array(pose[:2])
+        body = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+        out = nav.update(t, pose, body, clearance=3.0)
+        status, reversed_ = out.status, reversed_ + (out.v < 0)
+        pose = integrate_pose(*pose, out.v, out.w, 0.1)
+        assert abs(pose[1]) < 0.25 - 0.14 or pose[0] < -1.0  # the body never touches a corridor wall
+        t += 0.1
+    assert status == Status.SUCCEEDED, (status, pose, messages[-3:])
+    assert reversed_ > 10 and any("reversing" in m for m in messages)

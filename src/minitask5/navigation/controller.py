@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -26,6 +26,7 @@ class ControllerConfig:
     slow_clearance: float = 0.45  # m: below this clearance ahead, speed falls linearly
     stop_clearance: float = 0.2  # m: clearance at which speed reaches min_linear
     goal_slowdown: float = 0.5  # m: speed falls linearly within this distance of the goal
+    reverse_linear: float = 0.1  # m/s when backing along the path where there is no room to turn
     decel: float = 0.8  # m/s^2 assumed for braking
 
 
@@ -47,6 +48,14 @@ def lookahead_point(path: np.ndarray, x: float, y: float, index: int, distance: 
     return rest[far[0]] if far.size else path[-1]
 
 
+def path_heading_error(path: np.ndarray, pose: Tuple[float, float, float], index: int,
+                       config: ControllerConfig = ControllerConfig()) -> float:
+    """Angle (rad, -pi..pi) from the robot's heading to its lookahead point on ``path``."""
+    x, y, yaw = pose
+    target = lookahead_point(path, x, y, index, config.lookahead)
+    return wrap(math.atan2(target[1] - y, target[0] - x) - yaw)
+
+
 def follow(path: np.ndarray, pose: Tuple[float, float, float], index: int, clearance: float,
            remaining: float, config: ControllerConfig = ControllerConfig()) -> Tuple[float, float]:
     """Command (v, w) toward the lookahead point of ``path`` from ``pose``.
@@ -56,7 +65,7 @@ def follow(path: np.ndarray, pose: Tuple[float, float, float], index: int, clear
     """
     x, y, yaw = pose
     target = lookahead_point(path, x, y, index, config.lookahead)
-    heading_error = wrap(math.atan2(target[1] - y, target[0] - x) - yaw)
+    heading_error = path_heading_error(path, pose, index, config)
     if abs(heading_error) > config.rotate_in_place_angle:
         return 0.0, float(np.clip(config.heading_gain * heading_error, -config.max_angular, config.max_angular))
     span = max(config.slow_clearance - config.stop_clearance, 1e-6)
@@ -71,6 +80,21 @@ def follow(path: np.ndarray, pose: Tuple[float, float, float], index: int, clear
         v *= config.max_angular / abs(w)
         w = math.copysign(config.max_angular, w)
     return float(min(v, WAFFLE.max_linear_speed)), float(w)
+
+
+def follow_reverse(path: np.ndarray, pose: Tuple[float, float, float], index: int,
+                   config: ControllerConfig = ControllerConfig()) -> Optional[Tuple[float, float]]:
+    """Command (v < 0, w) that backs along ``path`` (pure pursuit with the rear as the front), or None
+    when the path does not lie behind the robot closely enough for backing to follow it."""
+    x, y, yaw = pose
+    target = lookahead_point(path, x, y, index, config.lookahead)
+    heading_error = wrap(math.atan2(target[1] - y, target[0] - x) - (yaw + math.pi))
+    if abs(heading_error) > config.rotate_in_place_angle:
+        return None
+    speed = config.reverse_linear * max(0.0, math.cos(heading_error))
+    distance = max(math.hypot(target[0] - x, target[1] - y), 1e-6)
+    w = float(np.clip(speed * 2.0 * math.sin(heading_error) / distance, -config.max_angular, config.max_angular))
+    return -speed, w
 
 
 def turn_to(yaw: float, target_yaw: float, config: ControllerConfig = ControllerConfig()) -> Tuple[float, float]:

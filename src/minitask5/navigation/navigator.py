@@ -12,13 +12,14 @@ timeout of path following. A logger (any callable taking a string) is handed in 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 
-from minitask5.navigation.controller import ControllerConfig, closest_index, follow, turn_to, wrap
+from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
+                                             path_heading_error, turn_to, wrap)
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
@@ -88,6 +89,7 @@ class _Goal:
     yaw_progress_at: float = 0.0
     turn_sign: float = 0.0  # +1/-1: turning to the goal heading the long way round (the short way is blocked)
     flip_error: float = 0.0  # rad: the heading error when the long way round was chosen (0: not chosen)
+    reversing: bool = False  # has backed along the path (logged once per goal)
 
 
 class Navigator:
@@ -152,8 +154,32 @@ class Navigator:
         if stalled > cfg.progress_timeout / 2.0 and self._start_recovery(goal, now, pose):
             return self._recover(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
-        out = self._guarded(points, v, w)
+        turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
+        if v == 0.0 and w != 0.0 and not self._turn_clear(points, w, turn):
+            out = self._back_along(goal, pose, points) or self._guarded(points, v, w)
+        else:
+            out = self._guarded(points, v, w)
         out.new_plan = new_plan
+        return out
+
+    def _turn_clear(self, points: np.ndarray, w: float, angle: float) -> bool:
+        """Whether turning on the spot at ``w`` rad/s through ``angle`` rad keeps the body off every point."""
+        duration = abs(angle) / max(abs(w), 1e-3)
+        return is_safe(points, 0.0, w, replace(self.config.safety, horizon=max(duration, self.config.safety.step)))
+
+    def _back_along(self, goal: _Goal, pose: Pose, points: np.ndarray) -> Optional[Output]:
+        """Back along the path when it lies behind and turning round is blocked (a narrow passage)."""
+        assert goal.plan is not None
+        command = follow_reverse(goal.plan, pose, goal.path_index, self.config.controller)
+        if command is None:
+            return None
+        out = self._guarded(points, *command)
+        if out.v >= 0.0:
+            return None
+        if not goal.reversing:
+            goal.reversing = True
+            self.log("navigator: no room to turn round; reversing along the path")
+        out.message = "reversing along the path: no room to turn"
         return out
 
     def _turn_to_heading(self, goal: _Goal, now: float, yaw: float, points: np.ndarray) -> Output:
