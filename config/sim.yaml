@@ -46,8 +46,34 @@ odom_linear_noise: 0.01
 odom_angular_noise: 0.02
 # Random-walk yaw drift of odometry while moving. [rad/sqrt(s)]
 odom_yaw_drift: 0.001
-# perfect: map -> odom corrects drift (as AMCL would); odometry: map -> odom stays at the spawn. [-]
+# perfect: map -> odom corrects drift (as AMCL would); odometry: map -> odom stays at the spawn; none: no map frame (a robot without a localiser). [-]
 localization: perfect
+# Share of scans never published. [-]
+fault_scan_drop: 0.0
+# Share of beams in a published scan replaced by NaN or +inf. [-]
+fault_scan_bad_beams: 0.0
+# Mean time between laser blackouts (no scans at all; 0: never). [s]
+fault_scan_blackout_every: 0.0
+# Length of a laser blackout. [s]
+fault_scan_blackout_duration: 2.0
+# Share of camera frames never published. [-]
+fault_camera_drop: 0.0
+# Mean time between camera freezes (the last frame repeated; 0: never). [s]
+fault_camera_freeze_every: 0.0
+# Length of a camera freeze. [s]
+fault_camera_freeze_duration: 3.0
+# Mean time between dark camera spells (0: never). [s]
+fault_camera_dark_every: 0.0
+# Length of a dark spell. [s]
+fault_camera_dark_duration: 3.0
+# Brightness multiplier during a dark spell. [-]
+fault_camera_dark_factor: 0.15
+# Mean time between wheel slips (the body lags, odometry does not; 0: never). [s]
+fault_slip_every: 0.0
+# Length of a wheel slip. [s]
+fault_slip_duration: 1.0
+# Share of the commanded motion the body makes while slipping. [-]
+fault_slip_factor: 0.3
 # Where to write the final statistics JSON on shutdown ('' for nowhere). [-]
 stats_path: ''
 # std_msgs/Header heartbeat topics of the nodes that sim time must not outrun (each node's decision cycle). [-]

@@ -240,3 +240,54 @@ def test_same_seed_same_run_other_seed_other_noise():
     a, b, c = run(7), run(7), run(8)
     assert np.array_equal(a[0], b[0]) and a[1] == b[1] and a[2] == b[2]
     assert not np.array_equal(a[0], c[0])
+
+
+# ----------------------------------------------------------------------------- fault injection
+
+def test_scan_faults_drop_blackout_and_corrupt_beams_from_the_seed():
+    from minitask5.sim.faults import FaultConfig, Faults
+
+    ranges = np.full(360, 2.0, dtype=np.float32)
+    faults = Faults(FaultConfig(scan_drop=0.2, scan_bad_beams=0.05), np.random.default_rng(3))
+    published = [faults.scan(ranges, 0.2 * i) for i in range(500)]
+    lost = sum(p is None for p in published)
+    assert 70 < lost < 130  # about a fifth
+    bad = np.concatenate([~np.isfinite(p) for p in published if p is not None])
+    assert 0.04 < bad.mean() < 0.06 and np.isnan(np.concatenate([p for p in published if p is not None])).any()
+    assert np.all(ranges == 2.0)  # the input is not changed
+    again = Faults(FaultConfig(scan_drop=0.2, scan_bad_beams=0.05), np.random.default_rng(3))
+    assert [p is None for p in published] == [again.scan(ranges, 0.2 * i) is None for i in range(500)]
+    blackout = Faults(FaultConfig(scan_blackout_every=10.0, scan_blackout_duration=2.0), np.random.default_rng(1))
+    lost_times = [0.2 * i for i in range(1500) if blackout.scan(ranges, 0.2 * i) is None]
+    assert blackout.blackout.count >= 10 and len(lost_times) >= 10 * 9  # spells of 2 s at 5 Hz
+
+
+def test_camera_faults_freeze_darken_and_drop_frames():
+    from minitask5.sim.faults import FaultConfig, Faults
+
+    frames = [np.full((4, 4, 3), i, dtype=np.uint8) for i in range(1, 201)]
+    frozen = Faults(FaultConfig(camera_freeze_every=5.0, camera_freeze_duration=1.0), np.random.default_rng(0))
+    out = [frozen.image(f, 0.1 * i) for i, f in enumerate(frames)]
+    repeats = sum(out[i] is out[i - 1] for i in range(1, len(out)))
+    assert frozen.freeze.count >= 2 and repeats >= 8 * frozen.freeze.count - 2
+    dark = Faults(FaultConfig(camera_dark_every=5.0, camera_dark_factor=0.1), np.random.default_rng(0))
+    bright = np.full((4, 4, 3), 200, dtype=np.uint8)
+    levels = {int(dark.image(bright, 0.1 * i)[0, 0, 0]) for i in range(200)}
+    assert levels == {200, 20}
+    dropped = Faults(FaultConfig(camera_drop=0.5), np.random.default_rng(0))
+    assert 70 < sum(dropped.image(bright, 0.1 * i) is None for i in range(200)) < 130
+
+
+def test_wheel_slip_moves_the_body_less_than_odometry_says():
+    from minitask5.sim.faults import FaultConfig
+
+    def run(faults):
+        sim = Simulator(world(), SimConfig(seed=2, faults=faults))
+        drive(sim, 0.2, 0.0, 10.0)
+        return sim
+
+    steady, slipping = run(FaultConfig()), run(FaultConfig(slip_every=2.0, slip_duration=1.0, slip_factor=0.2))
+    assert slipping.faults.slip.count >= 2
+    assert slipping.body.x < steady.body.x - 0.2  # the body lagged during the slips
+    assert slipping.odom.x == pytest.approx(steady.odom.x, abs=0.05)  # the wheels turned in full
+    assert slipping.stats()["faults"]["wheel_slips"] == slipping.faults.slip.count

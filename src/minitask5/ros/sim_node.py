@@ -207,13 +207,18 @@ class SimNode:
         msg.time_increment = 0.0
         msg.scan_time = 1.0 / self.settings.laser_rate
         msg.range_min, msg.range_max = cfg.range_min, cfg.range_max
-        msg.ranges = self.sim.scan().tolist()
+        ranges = self.sim.published_scan()
+        if ranges is None:
+            return  # a dropped scan or a blackout (fault injection)
+        msg.ranges = ranges.tolist()
         self.scan_pub.publish(msg)
 
     def _publish_camera(self) -> None:
         if self.image_pub.get_num_connections() == 0 and self.info_pub.get_num_connections() == 0:
             return  # nobody looks: skip the render, as Gazebo's camera does
-        pixels = self.sim.image()
+        pixels = self.sim.published_image()
+        if pixels is None:
+            return  # a dropped frame (fault injection)
         stamp = self._stamp()
         msg = Image()
         msg.header.stamp = stamp

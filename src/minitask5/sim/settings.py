@@ -7,6 +7,7 @@ from typing import Any, Dict, List, Tuple
 from minitask5.params import ParamSpec
 from minitask5.sim.camera import CameraConfig
 from minitask5.sim.drive import DriveLimits
+from minitask5.sim.faults import FaultConfig
 from minitask5.sim.laser import LaserConfig
 from minitask5.sim.simulator import OdometryNoise, SimConfig
 
@@ -40,6 +41,23 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift (as AMCL would); "
       "odometry: map -> odom stays at the spawn; none: no map frame (a robot without a localiser).",
       choices=("perfect", "odometry", "none")),
+    # faults (all off by default; drawn from ~seed)
+    P("fault_scan_drop", float, 0.0, "-", "Share of scans never published.", 0.0, 1.0),
+    P("fault_scan_bad_beams", float, 0.0, "-", "Share of beams in a published scan replaced by NaN or +inf.", 0.0, 1.0),
+    P("fault_scan_blackout_every", float, 0.0, "s", "Mean time between laser blackouts (no scans at all; 0: never).",
+      0.0),
+    P("fault_scan_blackout_duration", float, 2.0, "s", "Length of a laser blackout.", 0.0),
+    P("fault_camera_drop", float, 0.0, "-", "Share of camera frames never published.", 0.0, 1.0),
+    P("fault_camera_freeze_every", float, 0.0, "s", "Mean time between camera freezes (the last frame repeated; "
+      "0: never).", 0.0),
+    P("fault_camera_freeze_duration", float, 3.0, "s", "Length of a camera freeze.", 0.0),
+    P("fault_camera_dark_every", float, 0.0, "s", "Mean time between dark camera spells (0: never).", 0.0),
+    P("fault_camera_dark_duration", float, 3.0, "s", "Length of a dark spell.", 0.0),
+    P("fault_camera_dark_factor", float, 0.15, "-", "Brightness multiplier during a dark spell.", 0.0, 1.0),
+    P("fault_slip_every", float, 0.0, "s", "Mean time between wheel slips (the body lags, odometry does not; "
+      "0: never).", 0.0),
+    P("fault_slip_duration", float, 1.0, "s", "Length of a wheel slip.", 0.0),
+    P("fault_slip_factor", float, 0.3, "-", "Share of the commanded motion the body makes while slipping.", 0.0, 1.0),
     P("stats_path", str, "", "-", "Where to write the final statistics JSON on shutdown ('' for nowhere)."),
     P("sync_topics", list, [], "-", "std_msgs/Header heartbeat topics of the nodes that sim time must not "
       "outrun (each node's decision cycle)."),
@@ -82,8 +100,9 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
     drive = DriveLimits(linear_accel=values["max_linear_accel"], angular_accel=values["max_angular_accel"],
                         cmd_timeout=values["cmd_vel_timeout"])
     noise = OdometryNoise(values["odom_linear_noise"], values["odom_angular_noise"], values["odom_yaw_drift"])
+    faults = FaultConfig(**{name[len("fault_"):]: values[name] for name in values if name.startswith("fault_")})
     config = SimConfig(physics_dt=1.0 / values["physics_rate"], laser=laser, camera=camera, drive=drive,
-                       odometry_noise=noise, seed=values["seed"])
+                       odometry_noise=noise, faults=faults, seed=values["seed"])
     settings = NodeSettings(
         world=values["world"], speed=values["speed"], time_limit=values["time_limit"],
         odom_rate=values["odom_rate"], laser_rate=values["laser_rate"], camera_rate=values["camera_rate"],

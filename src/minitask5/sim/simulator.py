@@ -16,6 +16,7 @@ from minitask5.robot import WAFFLE
 from minitask5.sim.camera import Camera, CameraConfig
 from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes, rectangle_overlaps_circles
 from minitask5.sim.drive import BodyState, DriveLimits, integrate_pose, ramp_velocities
+from minitask5.sim.faults import FaultConfig, Faults
 from minitask5.sim.laser import Laser, LaserConfig
 from minitask5.sim.scene import build_scene
 from minitask5.world import World
@@ -42,6 +43,7 @@ class SimConfig:
     camera: CameraConfig = field(default_factory=CameraConfig)
     drive: DriveLimits = field(default_factory=DriveLimits)
     odometry_noise: OdometryNoise = field(default_factory=OdometryNoise)
+    faults: FaultConfig = field(default_factory=FaultConfig)
     seed: int = 0
 
 
@@ -70,8 +72,9 @@ class Simulator:
         self._half = np.array([WAFFLE.length / 2.0, WAFFLE.width / 2.0])
         self.laser = Laser(self.scene, config.laser)
         self.camera = Camera(self.scene, config.camera)
-        streams = np.random.SeedSequence(config.seed).spawn(3)
-        self.laser_rng, self.camera_rng, self.odom_rng = (np.random.default_rng(s) for s in streams)
+        streams = np.random.SeedSequence(config.seed).spawn(4)  # a fourth stream leaves the first three as they were
+        self.laser_rng, self.camera_rng, self.odom_rng, fault_rng = (np.random.default_rng(s) for s in streams)
+        self.faults = Faults(config.faults, fault_rng)
         spawn = world.robot_pose
         self.body = BodyState(spawn.x, spawn.y, spawn.yaw)
         self.odom = BodyState(0.0, 0.0, 0.0)  # odometry starts at the odom origin
@@ -104,8 +107,9 @@ class Simulator:
             cmd_v, cmd_w = 0.0, 0.0
         ramp_velocities(self.body, cmd_v, cmd_w, dt, limits)
         start = (self.body.x, self.body.y, self.body.yaw)
-        fraction, hit, near = self._free_fraction(start, self.body.v, self.body.w, dt)
-        x, y, yaw = integrate_pose(*start, self.body.v, self.body.w, fraction * dt)
+        slip = self.faults.motion_factor(self.time)  # < 1: the wheels turn in full, the body lags
+        fraction, hit, near = self._free_fraction(start, self.body.v * slip, self.body.w * slip, dt)
+        x, y, yaw = integrate_pose(*start, self.body.v * slip, self.body.w * slip, fraction * dt)
         self.path_length += math.hypot(x - start[0], y - start[1])
         self._integrate_odometry(self.body.v * fraction, self.body.w * fraction, dt)
         self.body.x, self.body.y, self.body.yaw = x, y, yaw
@@ -193,6 +197,14 @@ class Simulator:
         x, y, yaw = self.sensor_pose(WAFFLE.camera_xyz)
         return self.camera.render(x, y, WAFFLE.camera_height, yaw, self.camera_rng)
 
+    def published_scan(self) -> Optional[np.ndarray]:
+        """The scan as the faults let it out: None when it is lost, else ranges with any bad beams."""
+        return self.faults.scan(self.scan(), self.time)
+
+    def published_image(self) -> Optional[np.ndarray]:
+        """The image as the faults let it out: None when it is lost, else a fresh, frozen or dark frame."""
+        return self.faults.image(self.image(), self.time)
+
     def map_to_odom(self) -> Tuple[float, float, float]:
         """The transform map -> odom (x, y, yaw) that makes map -> base_footprint the true pose."""
         yaw = self.body.yaw - self.odom.yaw
@@ -215,4 +227,5 @@ class Simulator:
             "pose": [round(self.body.x, 3), round(self.body.y, 3), round(self.body.yaw, 4)],
             "contacts": [e.as_dict() for e in self.collisions],
             "entries": [e.as_dict() for e in self.tile_entries],
+            "faults": self.faults.stats(),
         }
