@@ -50,3 +50,13 @@ safety_margin: 0.03
 scan_timeout: 0.5
 # Rate of ~costmap for RViz (0 disables it). [Hz]
 costmap_publish_frequency: 1.0
+# Seed of the injected faults. [-]
+fault_seed: 0
+# Share of accepted goals aborted on purpose, fault_abort_after later. [-]
+fault_abort_share: 0.0
+# When a goal picked for an injected abort is aborted. [s]
+fault_abort_after: 2.0
+# Sim time before the action server starts (a move_base that is late). [s]
+fault_start_delay: 0.0
+# > 0: the node exits with an error at this sim time, once (roslaunch respawn brings it back; the restarted node does not exit again). [s]
+fault_exit_after: 0.0

@@ -130,3 +130,17 @@ def test_the_postbox_cut_by_the_image_edge_where_the_laser_has_a_gap_is_not_a_ti
     mask = blue_mask(image)
     assert mask[:, :30].sum() > 1000
     assert len(tile_points(mask, intrinsics, camera, ranges_by_bearing(hits, camera))) == 0
+
+
+def test_a_candidate_that_ends_up_beside_a_found_object_of_its_class_is_merged_not_announced():
+    announced = []
+    memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=3), on_found=announced.append)
+    for _ in range(3):
+        memory.add(Sighting("green", 6.0, 5.15, 1.0, 0.0, "laser"), 0.0)  # seen near: green 1
+    for x in (6.75, 6.55, 6.5):  # from afar and another side: estimates drift toward it, 0.5-0.75 m off
+        memory.add(Sighting("green", x, 4.9, 3.2, 0.0, "laser"), 10.0)
+    assert [o.label for o in announced] == ["green object 1"] and len(memory.objects) == 1
+    assert memory.objects[0].x == pytest.approx(6.0, abs=0.1)  # the near sightings still dominate
+    for _ in range(3):
+        memory.add(Sighting("green", 8.0, 5.0, 1.0, 0.0, "laser"), 20.0)  # a second box 2 m away
+    assert [o.label for o in announced] == ["green object 1", "green object 2"]

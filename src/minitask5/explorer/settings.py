@@ -129,7 +129,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
                                  blacklist_tolerance=p["blacklist_tolerance"]),
         blobs=blob_config(p),
-        memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"]),
+        memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
+                            merge_radius=p["association_radius"] + ModelConfig.found_margin),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"],
         turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"])

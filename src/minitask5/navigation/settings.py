@@ -4,6 +4,7 @@ from __future__ import annotations
 from typing import Any, Dict, Tuple
 
 from minitask5.navigation.controller import ControllerConfig
+from minitask5.navigation.faults import NavFaultConfig
 from minitask5.navigation.costmap import CostmapConfig
 from minitask5.navigation.navigator import NavigatorConfig
 from minitask5.navigation.planner import PlannerConfig
@@ -40,6 +41,15 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("scan_timeout", float, 0.5, "s", "A scan older than this is stale: the robot stops (never drives blind).",
       0.05),
     P("costmap_publish_frequency", float, 1.0, "Hz", "Rate of ~costmap for RViz (0 disables it).", 0.0),
+    # injected faults, for testing what drives through this navigator (all off by default)
+    P("fault_seed", int, 0, "-", "Seed of the injected faults.", 0),
+    P("fault_abort_share", float, 0.0, "-", "Share of accepted goals aborted on purpose, fault_abort_after later.",
+      0.0, 1.0),
+    P("fault_abort_after", float, 2.0, "s", "When a goal picked for an injected abort is aborted.", 0.0),
+    P("fault_start_delay", float, 0.0, "s", "Sim time before the action server starts (a move_base that is late).",
+      0.0),
+    P("fault_exit_after", float, 0.0, "s", "> 0: the node exits with an error at this sim time, once (roslaunch "
+      "respawn brings it back; the restarted node does not exit again).", 0.0),
 )
 
 
@@ -60,3 +70,9 @@ def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapCo
                           progress_timeout=values["progress_timeout"], controller=controller, planner=planner,
                           safety=safety)
     return nav, costmap
+
+
+def nav_fault_config(values: Dict[str, Any]) -> NavFaultConfig:
+    """The injected faults from validated parameter ``values``."""
+    return NavFaultConfig(abort_share=values["fault_abort_share"], abort_after=values["fault_abort_after"],
+                          start_delay=values["fault_start_delay"], exit_after=values["fault_exit_after"])

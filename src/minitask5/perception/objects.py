@@ -3,7 +3,9 @@
 A sighting within ``association_radius`` of a remembered object of the same class refines
 its position (a running mean, nearer sightings weighing more); otherwise it starts a new
 candidate. A candidate becomes a found object after ``min_sightings``, numbered per class in
-the order found (green 1, green 2, red 1 ...). Positions in map (m), times in s.
+the order found (green 1, green 2, red 1 ...), unless by then it lies within ``merge_radius``
+of a found object of its class: then it was that one, seen from afar or from another side, and
+its sightings refine it instead. Positions in map (m), times in s.
 """
 from __future__ import annotations
 
@@ -34,6 +36,7 @@ class TrackedObject:
 class MemoryConfig:
     association_radius: float = 0.6  # m
     min_sightings: int = 3
+    merge_radius: float = 1.0  # m: a candidate this near a found object of its class is that object
 
 
 @dataclass
@@ -55,10 +58,26 @@ class ObjectMemory:
             match.y = (match.y * match.weight + sighting.y * weight) / total
             match.weight, match.sightings = total, match.sightings + 1
         if match.number is None and match.sightings >= self.config.min_sightings:
+            same = self._found_near(match)
+            if same is not None:
+                return self._merge(match, into=same)
             match.number = 1 + sum(1 for o in self.objects if o.cls == match.cls and o.number is not None)
             match.found_at = now
             self.on_found(match)
         return match
+
+    def _found_near(self, candidate: TrackedObject) -> Optional[TrackedObject]:
+        found = [o for o in self.objects if o.cls == candidate.cls and o.number is not None]
+        near = [o for o in found if math.hypot(o.x - candidate.x, o.y - candidate.y) <= self.config.merge_radius]
+        return min(near, key=lambda o: math.hypot(o.x - candidate.x, o.y - candidate.y)) if near else None
+
+    def _merge(self, candidate: TrackedObject, into: TrackedObject) -> TrackedObject:
+        total = into.weight + candidate.weight
+        into.x = (into.x * into.weight + candidate.x * candidate.weight) / total
+        into.y = (into.y * into.weight + candidate.y * candidate.weight) / total
+        into.weight, into.sightings = total, into.sightings + candidate.sightings
+        self.objects.remove(candidate)
+        return into
 
     def nearest(self, cls: str, x: float, y: float, radius: float) -> Optional[TrackedObject]:
         """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any."""

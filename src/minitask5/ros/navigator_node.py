@@ -27,7 +27,8 @@ from std_msgs.msg import Header
 from minitask5.gridgeom import GridGeometry
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
-from minitask5.navigation.settings import NAV_PARAMS, navigator_config
+from minitask5.navigation.faults import NavFaults
+from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
 from minitask5.ros.conversions import laser_scan_problem, occupancy_msg, store_latest
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
@@ -79,8 +80,37 @@ class NavigatorNode:
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
         self.server.register_goal_callback(self._on_goal)
         self.server.register_preempt_callback(self._on_preempt)
-        self.server.start()
+        self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
+                                exited_before=bool(rospy.get_param("~fault_exited", False)))
+        self.exit_code = 0
+        self._serving = False
+        self._start_server(rospy.Time.now())
         self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
+
+    def _start_server(self, now: rospy.Time) -> None:
+        if self._serving or not self.faults.server_may_start(now.to_sec()):
+            return
+        if self.faults.config.start_delay > 0:
+            rospy.logwarn(f"navigator: injected fault: the move_base action server starts only now, "
+                          f"at {now.to_sec():.1f} s")
+        self.server.start()
+        self._serving = True
+
+    def _inject_faults(self, now: rospy.Time) -> bool:
+        """Apply the injected faults due at ``now``; False when the node is to die."""
+        t = now.to_sec()
+        self._start_server(now)
+        if self._active and self.faults.abort_due(t):
+            self.core.cancel()
+            self._finish(Status.ABORTED, "injected fault: goal aborted on purpose")
+        if self.faults.exit_due(t):
+            rospy.set_param("~fault_exited", True)
+            rospy.logerr(f"navigator: injected fault: exiting at {t:.1f} s")
+            self._publish_command(0.0, 0.0)
+            self.exit_code = 1
+            rospy.signal_shutdown("injected fault")
+            return False
+        return True
 
     # ----------------------------------------------------------------- callbacks: store only
 
@@ -101,6 +131,8 @@ class NavigatorNode:
 
     def _cycle(self, event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()
+        if not self._inject_faults(now):
+            return
         with self._lock:
             map_msg, self._map = self._map, None
             keepout_msg, self._keepout = self._keepout, None
@@ -153,11 +185,13 @@ class NavigatorNode:
             goal = compose(frame_pose, goal)
         self.core.set_goal(goal[0], goal[1], goal[2], now.to_sec())
         self._active = True
+        self.faults.goal_accepted(now.to_sec())
         rospy.loginfo(f"navigator: new goal ({goal[0]:.2f}, {goal[1]:.2f}, {goal[2]:.2f}) in {self.p['global_frame']}")
 
     def _finish(self, status: Status, message: str) -> None:
         self._publish_command(0.0, 0.0)
         self._active = False
+        self.faults.goal_ended()
         if not self.server.is_active():
             return
         if status == Status.SUCCEEDED:
@@ -269,7 +303,8 @@ def main() -> None:
     except ParamError as err:
         rospy.logfatal(f"navigator: {err}")
         sys.exit(1)
-    NavigatorNode(values)
+    node = NavigatorNode(values)
     rospy.loginfo(f"navigator: serving move_base; planning on {values['map_topic']}, keepout from "
                   f"{values['keepout_topic']}, frames {values['global_frame']} -> {values['robot_base_frame']}")
     rospy.spin()
+    sys.exit(node.exit_code)
