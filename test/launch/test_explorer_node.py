@@ -232,3 +232,52 @@ def test_unsupported_images_are_named_and_the_explorer_keeps_running(nodes, ros_
         assert wait_for(lambda: send(encoding, width, height, step) or text in nodes.output(explorer), 60,
                         period=0.5), nodes.output(explorer)[-2000:]
     assert explorer.poll() is None and "mission started" in nodes.output(explorer)
+
+
+def test_a_frozen_or_dark_camera_stops_the_robot_until_usable_images_return(
+        nodes, ros_client, tmp_path, clean_params):
+    import numpy as np
+    from move_base_msgs.msg import MoveBaseActionGoal
+    from sensor_msgs.msg import Image
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    from actionlib_msgs.msg import GoalID
+
+    goals, cancels = [], []
+    ros_client.Subscriber("/move_base/goal", MoveBaseActionGoal, lambda m: goals.append(m.goal_id.id))
+    ros_client.Subscriber("/move_base/cancel", GoalID, lambda m: cancels.append(m.id))
+    relay = ros_client.Publisher(f"/relay_camera_{n}", Image, queue_size=2)
+    mode, last = ["live"], []
+
+    def forward(msg):  # the camera as a lab might see it: live, stuck on its last picture, or dark
+        if mode[0] == "live":
+            last[:] = [msg]
+            relay.publish(msg)
+        elif mode[0] == "freeze" and last:
+            frozen = last[0]
+            frozen.header.stamp = msg.header.stamp
+            relay.publish(frozen)
+        elif mode[0] == "dark":
+            msg.data = (np.frombuffer(msg.data, np.uint8) // 10).tobytes()
+            relay.publish(msg)
+
+    ros_client.Subscriber("/camera/rgb/image_raw", Image, forward, queue_size=2)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_c{n}", "_speed:=1.0", "_camera_width:=160",
+                "_camera_height:=120")
+    nodes.start("rosrun", "minitask5", "navigator", "__name:=navigator", f"_map_topic:=/explorer_c{n}/map",
+                f"_keepout_topic:=/explorer_c{n}/keepout")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_c{n}",
+                           f"_camera_topic:=/relay_camera_{n}", f"_report_path:={tmp_path / 'r.json'}")
+    assert wait_for(lambda: goals, 60), nodes.output(explorer)[-2000:]
+    for fault, text in (("freeze", "frozen image ignored"), ("dark", "dark image ignored")):
+        cancels_before = len(cancels)
+        mode[0] = fault
+        assert wait_for(lambda: text in nodes.output(explorer), 30), nodes.output(explorer)[-2000:]
+        assert wait_for(lambda: len(cancels) > cancels_before, 30)  # the goal is cancelled: the robot stops
+        assert wait_for(lambda: nodes.output(explorer).count("no usable image on /relay_camera") >= 1, 30), \
+            nodes.output(explorer)[-2000:]
+        sent_before = len(goals)
+        mode[0] = "live"
+        assert wait_for(lambda: len(goals) > sent_before, 30), nodes.output(explorer)[-2000:]  # driving again
+    assert explorer.poll() is None

@@ -144,3 +144,19 @@ def test_a_candidate_that_ends_up_beside_a_found_object_of_its_class_is_merged_n
     for _ in range(3):
         memory.add(Sighting("green", 8.0, 5.0, 1.0, 0.0, "laser"), 20.0)  # a second box 2 m away
     assert [o.label for o in announced] == ["green object 1", "green object 2"]
+
+
+def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
+    from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck
+    from minitask5.perception.camera_model import CameraPose
+
+    rng = np.random.default_rng(0)
+    first, second = (rng.integers(60, 200, (48, 64, 3), dtype=np.uint8) for _ in range(2))
+    check = FrameCheck()
+    here, there, turned = CameraPose(0, 0, 0, 0.1), CameraPose(0.1, 0, 0, 0.1), CameraPose(0, 0, 0.3, 0.1)
+    assert check.check(first, here) == FRESH
+    assert check.check(first.copy(), here) == FRESH  # a still robot may see the same picture
+    assert check.check(first.copy(), there) == FROZEN  # moved, same picture: the camera is stuck
+    assert check.check(second, there) == FRESH
+    assert check.check(second.copy(), turned) == FROZEN
+    assert check.check((first * 0.1).astype(np.uint8), turned) == DARK

@@ -37,6 +37,7 @@ from minitask5.explorer.report import default_report_path, write_report
 from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_config, model_config
 from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.frames import FRESH, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
                                        store_latest)
@@ -67,6 +68,8 @@ class ExplorerNode:
         self._image: Optional[Image] = None
         self._info: Optional[CameraInfo] = None
         self._scan_used = None
+        self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
+        self._image_ok_at: Optional[float] = None  # sim s of the latest usable image (None: none yet)
         self.frame = p["global_frame"]
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
@@ -178,6 +181,10 @@ class ExplorerNode:
         classified = self._use_scan(scan)
         if image is not None:
             self._use_image(image, info, t)
+        if self._camera_blind(t):
+            self._apply(Command(drive=(0.0, 0.0), cancel=True))
+            self.progress.hold()
+            return
         if self.paused:
             self._apply(Command(drive=(0.0, 0.0), cancel=True))
             self.progress.hold()
@@ -248,8 +255,25 @@ class ExplorerNode:
                                          f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
             intrinsics = Intrinsics.from_fov(image.width, image.height, self.p["camera_fov"])
         camera = self._camera_pose(image.header.frame_id, image.header.stamp)
-        if camera is not None:
-            self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
+        if camera is None:
+            return
+        verdict = self.frame_check.check(pixels, camera)
+        if verdict != FRESH:
+            rospy.logwarn_throttle(5.0, f"explorer: {rospy.resolve_name(self.p['camera_topic'])}: {verdict} image "
+                                        f"ignored")
+            return
+        self._image_ok_at = now
+        self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
+
+    def _camera_blind(self, now: float) -> bool:
+        """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
+        timeout = self.p["camera_timeout"]
+        if self._image_ok_at is None or timeout <= 0 or now - self._image_ok_at <= timeout:
+            return False
+        rospy.logwarn_throttle(5.0, f"explorer: no usable image on {rospy.resolve_name(self.p['camera_topic'])} "
+                                    f"for {now - self._image_ok_at:.1f} s: stopped until one comes (tiles are "
+                                    f"seen only by the camera)")
+        return True
 
     def _camera_pose(self, frame: str, stamp) -> Optional[CameraPose]:
         try:

@@ -1,0 +1,55 @@
+"""Is a camera frame worth using? Frozen and dark frames are told apart from fresh ones.
+
+A frozen camera keeps sending its last picture with new stamps: blobs in it would be placed
+from the wrong pose (false reports, repeats). A frame is frozen when its content is the same as
+the previous one's although the camera has moved since that content first came (a still robot
+legitimately sees the same picture). A frame is dark when its mean brightness (0-255) is below
+``min_brightness``: nothing, tiles included, can be seen in it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from minitask5.perception.camera_model import CameraPose
+
+FRESH, FROZEN, DARK = "fresh", "frozen", "dark"
+
+
+@dataclass(frozen=True)
+class FrameCheckConfig:
+    min_brightness: float = 30.0  # mean pixel value 0-255 below which a frame is dark
+    moved_distance: float = 0.02  # m the camera must move for a repeated picture to count as frozen
+    moved_angle: float = 0.02  # rad, likewise for turning
+
+
+class FrameCheck:
+    """Remembers the latest picture's fingerprint and where it was first seen from."""
+
+    def __init__(self, config: FrameCheckConfig = FrameCheckConfig()):
+        self.config = config
+        self._fingerprint: Optional[int] = None
+        self._seen_from: Optional[CameraPose] = None
+
+    def check(self, pixels: np.ndarray, camera: CameraPose) -> str:
+        """FRESH, FROZEN or DARK for an (H, W, 3) uint8 frame taken (so the stamp says) from ``camera``."""
+        sample = pixels[::7, ::7]
+        fingerprint = hash(sample.tobytes())
+        if fingerprint != self._fingerprint:
+            self._fingerprint, self._seen_from = fingerprint, camera
+        elif self._moved(camera):
+            return FROZEN
+        if float(sample.mean()) < self.config.min_brightness:
+            return DARK
+        return FRESH
+
+    def _moved(self, camera: CameraPose) -> bool:
+        seen = self._seen_from
+        if seen is None:
+            return False
+        turned = abs(math.atan2(math.sin(camera.yaw - seen.yaw), math.cos(camera.yaw - seen.yaw)))
+        return math.hypot(camera.x - seen.x, camera.y - seen.y) > self.config.moved_distance or \
+            turned > self.config.moved_angle
