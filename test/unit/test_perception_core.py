@@ -147,7 +147,7 @@ def test_a_candidate_that_ends_up_beside_a_found_object_of_its_class_is_merged_n
 
 
 def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
-    from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck
+    from minitask5.perception.frames import DARK, FRESH, FROZEN, REPEAT, FrameCheck
     from minitask5.perception.camera_model import CameraPose
 
     rng = np.random.default_rng(0)
@@ -155,8 +155,10 @@ def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
     check = FrameCheck()
     here, there, turned = CameraPose(0, 0, 0, 0.1), CameraPose(0.1, 0, 0, 0.1), CameraPose(0, 0, 0.3, 0.1)
     assert check.check(first, here) == FRESH
-    assert check.check(first.copy(), here) == FRESH  # a still robot may see the same picture
+    assert check.check(first.copy(), here) == REPEAT  # a still robot may see the same picture: nothing new
     assert check.check(first.copy(), there) == FROZEN  # moved, same picture: the camera is stuck
+    check.reanchor(there)
+    assert check.check(first.copy(), there) == REPEAT  # taken as seen from here (a plain view must not hold it)
     assert check.check(second, there) == FRESH
     assert check.check(second.copy(), turned) == FROZEN
     assert check.check((first * 0.1).astype(np.uint8), turned) == DARK

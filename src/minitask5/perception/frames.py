@@ -1,9 +1,10 @@
-"""Is a camera frame worth using? Frozen and dark frames are told apart from fresh ones.
+"""Is a camera frame worth using? Fresh, repeated, frozen and dark frames are told apart.
 
 A frozen camera keeps sending its last picture with new stamps: blobs in it would be placed
-from the wrong pose (false reports, repeats). A frame is frozen when its content is the same as
-the previous one's although the camera has moved since that content first came (a still robot
-legitimately sees the same picture). A frame is dark when its mean brightness (0-255) is below
+from the wrong pose (false reports, repeats). A frame whose content is the same as the previous
+one's is a repeat while the camera has not moved since that content first came (a still robot
+legitimately sees the same picture; it holds nothing new, so it is not used for sightings) and
+frozen once it has moved. A frame is dark when its mean brightness (0-255) is below
 ``min_brightness``: nothing, tiles included, can be seen in it.
 """
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 
 from minitask5.perception.camera_model import CameraPose
 
-FRESH, FROZEN, DARK = "fresh", "frozen", "dark"
+FRESH, REPEAT, FROZEN, DARK = "fresh", "repeat", "frozen", "dark"
 
 
 @dataclass(frozen=True)
@@ -35,16 +36,22 @@ class FrameCheck:
         self._seen_from: Optional[CameraPose] = None
 
     def check(self, pixels: np.ndarray, camera: CameraPose) -> str:
-        """FRESH, FROZEN or DARK for an (H, W, 3) uint8 frame taken (so the stamp says) from ``camera``."""
+        """FRESH, REPEAT, FROZEN or DARK for an (H, W, 3) uint8 frame taken (so the stamp says) from ``camera``."""
         sample = pixels[::7, ::7]
         fingerprint = hash(sample.tobytes())
-        if fingerprint != self._fingerprint:
+        repeated = fingerprint == self._fingerprint
+        if not repeated:
             self._fingerprint, self._seen_from = fingerprint, camera
         elif self._moved(camera):
             return FROZEN
         if float(sample.mean()) < self.config.min_brightness:
             return DARK
-        return FRESH
+        return REPEAT if repeated else FRESH
+
+    def reanchor(self, camera: CameraPose) -> None:
+        """Take the current picture as seen from ``camera``: a plain view (a bare wall, the floor) can stay
+        the same while the camera moves, and must not hold the robot for ever."""
+        self._seen_from = camera
 
     def _moved(self, camera: CameraPose) -> bool:
         seen = self._seen_from

@@ -37,7 +37,7 @@ from minitask5.explorer.report import default_report_path, write_report
 from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_config, model_config
 from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
-from minitask5.perception.frames import FRESH, FrameCheck, FrameCheckConfig
+from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
                                        store_latest)
@@ -48,6 +48,7 @@ from minitask5.scan import classify_scan
 
 FRONT_HALF_ANGLE = math.radians(25)
 BACK_HALF_ANGLE = math.radians(30)
+BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
 STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.SUCCEEDED: "succeeded",
           GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "aborted", GoalStatus.PREEMPTED: "idle",
           GoalStatus.RECALLED: "idle", GoalStatus.LOST: "idle"}
@@ -258,12 +259,15 @@ class ExplorerNode:
         if camera is None:
             return
         verdict = self.frame_check.check(pixels, camera)
-        if verdict != FRESH:
+        if verdict in (FROZEN, DARK):
             rospy.logwarn_throttle(5.0, f"explorer: {rospy.resolve_name(self.p['camera_topic'])}: {verdict} image "
                                         f"ignored")
+            if self._image_ok_at is not None and now - self._image_ok_at > BLIND_REANCHOR_S:
+                self.frame_check.reanchor(camera)  # stopped this long: a plain view must not hold it for ever
             return
         self._image_ok_at = now
-        self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
+        if verdict == FRESH:  # a repeat holds nothing new
+            self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
 
     def _camera_blind(self, now: float) -> bool:
         """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
