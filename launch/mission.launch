@@ -10,7 +10,9 @@
   <arg name="rviz" default="false"/>
   <arg name="navigator_map" default="" doc="a map_server YAML for the navigator to plan on (served on /map); '' = the explorer's own grid"/>
   <arg name="explorer_overrides" default="" doc="explorer parameters on top of config/explorer.yaml (config/original_design.yaml)"/>
-  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on)"/>
+  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on; config/faults/sim_faults.yaml: noise and faults)"/>
+  <arg name="navigator_overrides" default="" doc="navigator parameters on top of config/navigator.yaml (config/faults/navigator_faults.yaml)"/>
+  <arg name="navigator_respawn" default="false" doc="restart the navigator if it dies"/>
   <include file="$(find minitask5)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="speed" value="$(arg speed)"/>
@@ -25,6 +27,9 @@
   <include file="$(find minitask5)/launch/navigator.launch">
     <arg name="map_topic" value="$(eval '/map' if arg('navigator_map') else '/explorer/map')"/>
     <arg name="keepout_topic" value="/explorer/keepout"/>
+    <arg name="overrides" value="$(arg navigator_overrides)"/>
+    <arg name="respawn" value="$(arg navigator_respawn)"/>
+    <arg name="seed" value="$(arg seed)"/>
   </include>
   <include file="$(find minitask5)/launch/explorer.launch">
     <arg name="time_limit" value="$(arg time_limit)"/>

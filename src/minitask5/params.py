@@ -7,6 +7,7 @@ No ROS imports.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -77,8 +78,20 @@ class ParamSpec:
 Getter = Callable[[str, Any], Any]
 
 
-def read_params(specs: Sequence[ParamSpec], getter: Getter, source: str = "") -> Dict[str, Any]:
-    """Every parameter of ``specs`` read through ``getter("~name", default)`` and validated."""
+def read_params(specs: Sequence[ParamSpec], getter: Getter, source: str = "",
+                present: Optional[Iterable[str]] = None, extra: Iterable[str] = ()) -> Dict[str, Any]:
+    """Every parameter of ``specs`` read through ``getter("~name", default)`` and validated.
+
+    ``present`` (the names set in the node's private namespace) are checked too: one that is not a
+    parameter of the node (a typo in a YAML file, a key from another node) is refused, with the
+    nearest real name suggested; ``extra`` names are the node's own bookkeeping and allowed.
+    """
+    names = [spec.name for spec in specs]
+    for name in sorted(set(present or ()) - set(names) - set(extra)):
+        close = difflib.get_close_matches(name, names, n=1)
+        hint = f"; did you mean ~{close[0]}?" if close else ""
+        where = f" of {source}" if source else ""
+        raise ParamError(f"~{name} is not a parameter{where}{hint} (the node's parameters are in its README table)")
     return {spec.name: spec.validate(getter(f"~{spec.name}", spec.default), source) for spec in specs}
 
 

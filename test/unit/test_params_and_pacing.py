@@ -152,3 +152,29 @@ def test_the_original_design_overrides_are_valid_explorer_parameters():
     for name, value in overrides.items():
         assert name in specs, f"config/original_design.yaml: {name} is not an explorer parameter"
         specs[name].validate(value, "config/original_design.yaml")
+
+
+def test_a_key_that_is_not_a_parameter_is_refused_with_the_nearest_name():
+    from minitask5.explorer.settings import EXPLORER_PARAMS
+
+    def getter(name, default):
+        return default
+
+    with pytest.raises(ParamError, match=r"~obstacle_distnace is not a parameter of /explorer; did you mean "
+                                         r"~obstacle_distance\?"):
+        read_params(EXPLORER_PARAMS, getter, "/explorer", present=["rate", "obstacle_distnace"])
+    values = read_params(EXPLORER_PARAMS, getter, "/explorer", present=["rate", "fault_exited"], extra=["fault_exited"])
+    assert values["rate"] == 10.0
+
+
+@pytest.mark.parametrize("path, node", [("config/faults/sim_faults.yaml", "sim"),
+                                        ("config/faults/navigator_faults.yaml", "navigator")])
+def test_the_fault_files_are_valid_parameters_of_their_node(path, node):
+    import yaml
+
+    from minitask5.navigation.settings import NAV_PARAMS
+
+    specs = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS}[node]
+    given = yaml.safe_load((REPO / path).read_text())
+    values = read_params(specs, lambda name, default: given.get(name[1:], default), path, present=given)
+    assert any(name.startswith("fault_") and values[name] for name in values)

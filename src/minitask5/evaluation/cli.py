@@ -39,7 +39,10 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--speed", type=float, default=0.0, help="real-time factor (0: as fast as the nodes allow)")
     parser.add_argument("--jobs", type=int, default=1, help="missions run in parallel")
     parser.add_argument("--wall-limit", type=float, default=1200.0, help="wall seconds before a mission is ended")
-    parser.add_argument("--sim-params", default="", help="simulator parameter file (default config/sim.yaml)")
+    parser.add_argument("--sim-params", default="", help="simulator parameter file (default config/sim.yaml; "
+                        "config/faults/sim_faults.yaml injects sensor and drive faults)")
+    parser.add_argument("--navigator-params", default="", help="navigator parameters on top of config/navigator.yaml "
+                        "(config/faults/navigator_faults.yaml: aborts, a late start, a crash); the navigator respawns")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
     args = parser.parse_args(argv)
     if not args.world and not args.random:
@@ -86,8 +89,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     oracles = {name: oracle_time(world) for name, (world, _) in worlds.items()}
     sim_params = Path(args.sim_params) if args.sim_params else None
+    navigator_params = Path(args.navigator_params) if args.navigator_params else None
     specs = [MissionSpec(world, path, policy, seed, out / name / policy_name(policy) / str(seed), args.time_limit,
-                         args.speed, args.wall_limit, sim_params)
+                         args.speed, args.wall_limit, sim_params, navigator_params)
              for name, (world, path) in worlds.items() for policy in args.policy
              for seed in range(1, args.seeds + 1)]
     results: List[dict] = []

@@ -60,6 +60,7 @@ class MissionSpec:
     speed: float = 0.0
     wall_limit: float = 1200.0
     sim_params: Optional[Path] = None
+    navigator_params: Optional[Path] = None  # on top of config/navigator.yaml (faults); the navigator respawns
 
 
 def free_port() -> int:
@@ -80,6 +81,8 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
         command.append(f"navigator_map:={save_map(rasterize_world(spec.world, 0.05), folder, 'navigator_map')}")
     if spec.sim_params is not None:
         command.append(f"sim_params:={spec.sim_params.resolve()}")
+    if spec.navigator_params is not None:
+        command += [f"navigator_overrides:={spec.navigator_params.resolve()}", "navigator_respawn:=true"]
     return command
 
 

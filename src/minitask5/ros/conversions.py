@@ -1,7 +1,7 @@
 """Conversions between core types and ROS messages."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
 
 import numpy as np
 import rospy
@@ -11,6 +11,12 @@ from sensor_msgs.msg import PointCloud2, PointField
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
 from minitask5.scan import scan_problem
+
+
+def private_names() -> List[str]:
+    """Names set in this node's private namespace (top level), for checking them against its parameters."""
+    values = rospy.get_param("~", {})
+    return list(values) if isinstance(values, dict) else []
 
 
 def grid_to_occupancy_grid(grid: GridMap, frame_id: str, stamp: rospy.Time) -> OccupancyGrid:

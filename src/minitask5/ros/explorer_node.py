@@ -40,7 +40,7 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
-                                       store_latest)
+                                       private_names, store_latest)
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
@@ -442,7 +442,8 @@ class ExplorerNode:
 def main() -> None:
     rospy.init_node("explorer")
     try:
-        values = read_params(EXPLORER_PARAMS, rospy.get_param, source=rospy.get_name())
+        values = read_params(EXPLORER_PARAMS, rospy.get_param, source=rospy.get_name(),
+                             present=private_names())
     except ParamError as err:
         rospy.logfatal(f"explorer: {err}")
         sys.exit(1)

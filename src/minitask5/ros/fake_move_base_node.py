@@ -18,6 +18,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 
 from minitask5.navigation.fake_server import FAKE_PARAMS, FakeSchedule
 from minitask5.params import ParamError, read_params
+from minitask5.ros.conversions import private_names
 
 
 class FakeMoveBase:
@@ -68,7 +69,8 @@ class FakeMoveBase:
 def main() -> None:
     rospy.init_node("move_base")
     try:
-        values = read_params(FAKE_PARAMS, rospy.get_param, source=rospy.get_name())
+        values = read_params(FAKE_PARAMS, rospy.get_param, source=rospy.get_name(),
+                             present=private_names())
         schedule = FakeSchedule.from_params(values["script"], values["delay"])
     except (ParamError, ValueError) as err:
         rospy.logfatal(f"fake_move_base: {err}")

@@ -30,7 +30,7 @@ from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import laser_scan_problem, occupancy_msg, store_latest
+from minitask5.ros.conversions import laser_scan_problem, occupancy_msg, private_names, store_latest
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
 
@@ -299,7 +299,8 @@ class NavigatorNode:
 def main() -> None:
     rospy.init_node("navigator")
     try:
-        values = read_params(NAV_PARAMS, rospy.get_param, source=rospy.get_name())
+        values = read_params(NAV_PARAMS, rospy.get_param, source=rospy.get_name(),
+                             present=private_names(), extra=("fault_exited",))
     except ParamError as err:
         rospy.logfatal(f"navigator: {err}")
         sys.exit(1)

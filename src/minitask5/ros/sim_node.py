@@ -29,6 +29,7 @@ from tf2_msgs.msg import TFMessage
 from minitask5.files import write_atomic
 from minitask5.params import ParamError, read_params
 from minitask5.robot import WAFFLE
+from minitask5.ros.conversions import private_names
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
 from minitask5.sim.simulator import Simulator
@@ -264,7 +265,8 @@ class SimNode:
 def main() -> None:
     rospy.init_node("sim")
     try:
-        values = read_params(SIM_PARAMS, rospy.get_param, source=rospy.get_name())
+        values = read_params(SIM_PARAMS, rospy.get_param, source=rospy.get_name(),
+                             present=private_names())
         config, settings = sim_config(values)
         world = open_world(settings.world)
         sim = Simulator(world, config)

@@ -1,0 +1,45 @@
+# config/sim_noisy.yaml with faults on, for the soak run (`evaluate --sim-params config/faults/sim_faults.yaml
+# --navigator-params config/faults/navigator_faults.yaml`): per mission (600 s) about 30 dropped scans, 2% of beams
+# NaN/inf, about six 1.5 s laser blackouts, dropped/frozen/dark camera frames, a wheel slip every 30 s. Seeded by ~seed.
+world: comp4034_training
+seed: 0
+speed: 1.0
+time_limit: 0.0
+physics_rate: 100.0
+odom_rate: 30.0
+laser_rate: 5.0
+laser_range_min: 0.12
+laser_range_max: 3.5
+laser_noise_std: 0.01
+laser_no_return_zero: false
+camera_rate: 10.0
+camera_width: 640
+camera_height: 480
+camera_hfov: 1.085
+camera_noise_std: 4.0
+camera_lighting_variation: 0.2
+max_linear_accel: 1.0
+max_angular_accel: 4.0
+cmd_vel_timeout: 0.5
+odom_linear_noise: 0.01
+odom_angular_noise: 0.02
+odom_yaw_drift: 0.001
+localization: perfect
+stats_path: ''
+sync_topics: []
+sync_lag: 0.25
+sync_timeout: 2.0
+sync_startup_timeout: 30.0
+fault_scan_drop: 0.05
+fault_scan_bad_beams: 0.02
+fault_scan_blackout_every: 90.0
+fault_scan_blackout_duration: 1.5
+fault_camera_drop: 0.05
+fault_camera_freeze_every: 60.0
+fault_camera_freeze_duration: 2.0
+fault_camera_dark_every: 60.0
+fault_camera_dark_duration: 2.0
+fault_camera_dark_factor: 0.15
+fault_slip_every: 30.0
+fault_slip_duration: 1.0
+fault_slip_factor: 0.3
