@@ -83,14 +83,17 @@ class NavigatorNode:
         self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
                                 exited_before=bool(rospy.get_param("~fault_exited", False)))
         self.exit_code = 0
-        self._serving = False
+        self._serving = self._held_back = False
         self._start_server(rospy.Time.now())
         self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
 
     def _start_server(self, now: rospy.Time) -> None:
-        if self._serving or not self.faults.server_may_start(now.to_sec()):
+        if self._serving:
             return
-        if self.faults.config.start_delay > 0:
+        if not self.faults.server_may_start(now.to_sec()):
+            self._held_back = True
+            return
+        if self._held_back:
             rospy.logwarn(f"navigator: injected fault: the move_base action server starts only now, "
                           f"at {now.to_sec():.1f} s")
         self.server.start()

@@ -1,0 +1,63 @@
+"""A mission through every injected fault: sensor faults in the simulator, a navigator that is late,
+aborts goals and crashes mid-mission (roslaunch restarts it). The explorer's promises must hold:
+no collision, no tile entry, objects found and reported, a report on disk, a clear word in the log.
+"""
+import json
+import os
+import subprocess
+import time
+
+import pytest
+
+from conftest import REPO, end_process, free_port
+
+
+@pytest.fixture(scope="module")
+def faulty_mission(tmp_path_factory):
+    out = tmp_path_factory.mktemp("faults")
+    navigator_faults = out / "navigator_faults.yaml"
+    navigator_faults.write_text("fault_abort_share: 0.2\nfault_abort_after: 2.0\nfault_start_delay: 5.0\n"
+                                "fault_exit_after: 40.0\n")
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    log = open(out / "mission.log", "wb")
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", "mission.launch", "seed:=2",
+                             "time_limit:=150", f"sim_params:={REPO / 'config' / 'faults' / 'sim_faults.yaml'}",
+                             f"navigator_overrides:={navigator_faults}", "navigator_respawn:=true",
+                             f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}"],
+                            stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    deadline = time.monotonic() + 600
+    try:
+        while proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(1.0)
+    finally:
+        end_process(proc, timeout=20)
+        log.close()
+    text = (out / "mission.log").read_text(errors="replace")
+    assert (out / "report.json").exists(), text[-3000:]
+    return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text
+
+
+def test_no_collision_and_no_tile_entry_through_the_faults(faulty_mission):
+    _, stats, _ = faulty_mission
+    assert stats["collisions"] == 0, stats["contacts"]
+    assert stats["tile_entries"] == 0, stats["entries"]
+    faults = stats["faults"]
+    assert faults["scans_dropped"] > 0 and faults["frames_dropped"] > 0 and faults["wheel_slips"] > 0, faults
+
+
+def test_the_navigator_crash_is_survived_and_goals_go_to_the_restarted_one(faulty_mission):
+    _, _, log = faulty_mission
+    assert "injected fault: the move_base action server starts only now" in log
+    crash = log.index("navigator: injected fault: exiting")
+    assert "injected fault: goal aborted on purpose" in log
+    after = log[crash:]
+    assert "navigator: serving move_base" in after, after[:3000]  # respawned
+    assert "navigator: new goal" in after.split("navigator: serving move_base", 1)[1]  # and used by the explorer
+
+
+def test_objects_are_found_and_the_report_holds_them(faulty_mission):
+    report, _, log = faulty_mission
+    assert report["finished"] in ("explored", "time_limit"), log[-2000:]
+    assert len(report["objects"]) >= 2, report["objects"]
+    assert log.count("Found ") == len(report["objects"])
