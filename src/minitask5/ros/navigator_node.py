@@ -91,7 +91,7 @@ class NavigatorNode:
         if self._serving:
             return
         if not self.faults.server_may_start(now.to_sec()):
-            self._held_back = True
+            self._held_back = self._held_back or not now.is_zero()  # zero: no /clock yet, nothing held back
             return
         if self._held_back:
             rospy.logwarn(f"navigator: injected fault: the move_base action server starts only now, "
