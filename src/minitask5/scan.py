@@ -61,6 +61,22 @@ def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, 
                       no_return_angles=angles[no_return])
 
 
+def blind_scan(points: ScanPoints, count: int) -> Optional[str]:
+    """Why a well-formed scan of ``count`` beams still shows nothing (naming it), or None.
+
+    No beam with a range (all 0, NaN or below range_min) is a laser that sees nothing; every beam
+    "no return" (+inf) means nothing within range all round, which a failing driver also sends and
+    which would clear the whole neighbourhood: neither is driven on.
+    """
+    if count == 0 or points.hits.shape[0] > 0:
+        return None
+    if points.no_return_angles.size == count:
+        return f"all {count} ranges are +inf (no return on any beam)"
+    if points.no_return_angles.size == 0:
+        return f"none of the {count} ranges is a reading (all 0, NaN or below range_min)"
+    return None
+
+
 def transform_points(points: np.ndarray, x: float, y: float, yaw: float) -> np.ndarray:
     """``points`` (N, 2) given in a frame at pose (x, y, yaw) of the target frame, in the target frame."""
     c, s = np.cos(yaw), np.sin(yaw)

@@ -152,7 +152,13 @@ def test_a_mission_that_gets_nowhere_ends_as_stuck(nodes, ros_client, tmp_path, 
     assert json.loads(report.read_text())["finished"] == "stuck"
 
 
-def test_a_malformed_scan_is_named_and_the_explorer_waits_without_driving(nodes, ros_client, tmp_path, clean_params):
+@pytest.mark.parametrize("ranges, text", [
+    ([1.0] * 100, "unusable scan (100 ranges, but"),  # 100 beams where the angles say 360
+    ([float("inf")] * 360, "unusable scan (all 360 ranges are +inf"),
+    ([0.0] * 360, "unusable scan (none of the 360 ranges is a reading"),
+])
+def test_a_malformed_or_blind_scan_is_named_and_the_explorer_waits_without_driving(
+        ranges, text, nodes, ros_client, tmp_path, clean_params):
     import math
 
     from geometry_msgs.msg import Twist
@@ -172,9 +178,9 @@ def test_a_malformed_scan_is_named_and_the_explorer_waits_without_driving(nodes,
         scan.header.frame_id, scan.header.stamp = "base_scan", ros_client.Time.now()
         scan.angle_min, scan.angle_max, scan.angle_increment = 0.0, 2 * math.pi * 359 / 360, 2 * math.pi / 360
         scan.range_min, scan.range_max = 0.12, 3.5
-        scan.ranges = [1.0] * 100  # 100 beams where the angles say 360
+        scan.ranges = ranges
         publisher.publish(scan)
-        return "unusable scan (100 ranges, but" in nodes.output(explorer)
+        return text in nodes.output(explorer)
 
     assert wait_for(send_bad_scan, 60, period=0.5), nodes.output(explorer)[-2000:]
     assert explorer.poll() is None and "mission started" not in nodes.output(explorer)

@@ -221,3 +221,14 @@ def test_malformed_scans_are_named_and_good_ones_pass():
     assert "range_min" in scan_problem(360, **dict(lds, range_min=4.0))
     hokuyo = dict(angle_min=-2.2252, angle_max=2.2252, angle_increment=0.006136, range_min=0.02, range_max=5.6)
     assert scan_problem(726, **hokuyo) is None
+
+
+def test_scans_that_show_nothing_are_named():
+    from minitask5.scan import blind_scan, classify_scan
+
+    def verdict(ranges):
+        return blind_scan(classify_scan(np.array(ranges, dtype=float), 0.0, 0.1, 0.12, 3.5), len(ranges))
+
+    assert verdict([np.inf] * 10) == "all 10 ranges are +inf (no return on any beam)"
+    assert verdict([0.0] * 5 + [np.nan] * 5).startswith("none of the 10 ranges is a reading")
+    assert verdict([np.inf] * 9 + [1.0]) is None and verdict([np.inf] * 5 + [0.0] * 5) is None

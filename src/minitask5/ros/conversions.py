@@ -10,7 +10,7 @@ from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
-from minitask5.scan import scan_problem
+from minitask5.scan import blind_scan, classify_scan, scan_problem
 
 
 def private_names() -> List[str]:
@@ -62,9 +62,13 @@ def cloud_xyz(points: np.ndarray, z: float, frame_id: str, stamp: rospy.Time) ->
 
 
 def laser_scan_problem(msg) -> Optional[str]:
-    """What makes a sensor_msgs/LaserScan unusable (naming its fields), or None."""
-    return scan_problem(len(msg.ranges), msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min,
-                        msg.range_max)
+    """What makes a sensor_msgs/LaserScan unusable (naming its fields, or saying it shows nothing), or None."""
+    problem = scan_problem(len(msg.ranges), msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min,
+                           msg.range_max)
+    if problem is not None:
+        return problem
+    points = classify_scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max)
+    return blind_scan(points, len(msg.ranges))
 
 
 def store_latest(owner, lock, name: str):
