@@ -29,6 +29,7 @@
   <exec_depend>dynamic_reconfigure</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>rosbag</exec_depend>
   <exec_depend>cv_bridge</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
@@ -37,7 +38,6 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>rosbag</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -153,7 +153,7 @@ def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
     rng = np.random.default_rng(0)
     first, second = (rng.integers(60, 200, (48, 64, 3), dtype=np.uint8) for _ in range(2))
     check = FrameCheck()
-    here, there, turned = CameraPose(0, 0, 0, 0.1), CameraPose(0.1, 0, 0, 0.1), CameraPose(0, 0, 0.3, 0.1)
+    here, there, turned = CameraPose(0, 0, 0, 0.1), CameraPose(0.2, 0, 0, 0.1), CameraPose(0, 0, 0.3, 0.1)
     assert check.check(first, here) == FRESH
     assert check.check(first.copy(), here) == REPEAT  # a still robot may see the same picture: nothing new
     assert check.check(first.copy(), there) == FROZEN  # moved, same picture: the camera is stuck

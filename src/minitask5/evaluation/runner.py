@@ -101,7 +101,8 @@ def _processes_of_master(port: int) -> List[int]:
     return found
 
 
-def _end(proc: subprocess.Popen, port: int) -> None:
+def end_launch(proc: subprocess.Popen, port: int) -> None:
+    """End a roslaunch started on its own master at ``port`` (SIGINT, then SIGKILL) and whatever it left."""
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGINT)
         try:
@@ -121,7 +122,7 @@ def end_all_running() -> int:
     with _running_lock:
         running = list(_running.items())
     for port, proc in running:
-        _end(proc, port)
+        end_launch(proc, port)
     return len(running)
 
 
@@ -142,7 +143,7 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
         except subprocess.TimeoutExpired:
             error = f"still running after {spec.wall_limit:.0f} s of wall time: ended"
         finally:
-            _end(proc, port)
+            end_launch(proc, port)
             with _running_lock:
                 _running.pop(port, None)
     wall = time.monotonic() - started

@@ -23,8 +23,8 @@ FRESH, REPEAT, FROZEN, DARK = "fresh", "repeat", "frozen", "dark"
 @dataclass(frozen=True)
 class FrameCheckConfig:
     min_brightness: float = 30.0  # mean pixel value 0-255 below which a frame is dark
-    moved_distance: float = 0.02  # m the camera must move for a repeated picture to count as frozen
-    moved_angle: float = 0.02  # rad, likewise for turning
+    moved_distance: float = 0.1  # m the camera must move for a repeated picture to count as frozen
+    moved_angle: float = 0.05  # rad, likewise for turning (small frames of far walls hide smaller moves)
 
 
 class FrameCheck:
@@ -37,14 +37,13 @@ class FrameCheck:
 
     def check(self, pixels: np.ndarray, camera: CameraPose) -> str:
         """FRESH, REPEAT, FROZEN or DARK for an (H, W, 3) uint8 frame taken (so the stamp says) from ``camera``."""
-        sample = pixels[::7, ::7]
-        fingerprint = hash(sample.tobytes())
+        fingerprint = hash(pixels.tobytes())
         repeated = fingerprint == self._fingerprint
         if not repeated:
             self._fingerprint, self._seen_from = fingerprint, camera
         elif self._moved(camera):
             return FROZEN
-        if float(sample.mean()) < self.config.min_brightness:
+        if float(pixels[::4, ::4].mean()) < self.config.min_brightness:
             return DARK
         return REPEAT if repeated else FRESH
 
