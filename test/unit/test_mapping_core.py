@@ -232,3 +232,28 @@ def test_scans_that_show_nothing_are_named():
     assert verdict([np.inf] * 10) == "all 10 ranges are +inf (no return on any beam)"
     assert verdict([0.0] * 5 + [np.nan] * 5).startswith("none of the 10 ranges is a reading")
     assert verdict([np.inf] * 9 + [1.0]) is None and verdict([np.inf] * 5 + [0.0] * 5) is None
+
+
+def test_scan_matching_takes_out_an_odometry_error():
+    from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+    from minitask5.mapping.scan_match import MatchConfig, matched_poses
+    from minitask5.scan import classify_scan
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import open_world
+
+    world = open_world("comp4034_training")
+    laser = Laser(build_scene(world), LaserConfig(noise_std=0.01))
+    cfg = laser.config
+    true_poses = [(-1.5, 4.2 - 0.05 * i, -math.pi / 2) for i in range(40)]
+    drift = [(0.0, 0.0, 0.0) if i < 10 else (0.004 * (i - 9), 0.0, 0.002 * (i - 9)) for i in range(40)]
+    odometry = [(x + d[0], y + d[1], yaw + d[2]) for (x, y, yaw), d in zip(true_poses, drift)]
+    rng = np.random.default_rng(0)
+    scans = [classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+             for pose in true_poses]
+    grid = OccupancyGrid(GridConfig(initial_extent=(-5, -5, 7, 7), fixed_extent=True))
+    poses = matched_poses(grid, odometry, scans, MatchConfig())
+    odometry_error = math.hypot(odometry[-1][0] - true_poses[-1][0], odometry[-1][1] - true_poses[-1][1])
+    matched_error = math.hypot(poses[-1][0] - true_poses[-1][0], poses[-1][1] - true_poses[-1][1])
+    assert odometry_error > 0.1 and matched_error < 0.05, (odometry_error, matched_error)  # 0.12 -> 0.04 m
+    assert abs(poses[-1][2] - true_poses[-1][2]) < 0.02

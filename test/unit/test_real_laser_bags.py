@@ -51,3 +51,15 @@ def test_pairing_with_the_wrong_time_offset_smears_the_walls():
         return int((grid.observed & ~grid.occupied() & ~grid.free()).sum())
 
     assert uncertain_cells(0.0) < uncertain_cells(0.3) and uncertain_cells(0.0) < uncertain_cells(-0.3)
+
+
+def test_maps_of_the_two_halves_of_the_corridor_agree_once_scans_are_matched():
+    from minitask5.mapping.scan_match import MatchConfig
+
+    scans, track = read_bag("pioneer_hokuyo_corridor.bag")
+    odometry = bags.half_agreement(scans, track, offset=0.0)
+    matched = bags.half_agreement(scans, track, offset=0.0, match=MatchConfig())
+    assert odometry.shared_cells > 10000 and matched.shared_cells > 10000
+    # measured 2026-12-13 (docs/benchmarks.md): odometry 0.899 / 0.208, matched 0.952 / 0.449
+    assert odometry.agreement > 0.88 and odometry.occupied_iou > 0.18
+    assert matched.agreement > 0.94 and matched.occupied_iou > 0.42

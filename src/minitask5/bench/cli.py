@@ -69,6 +69,23 @@ def bench_core() -> None:
           f"(coursework, baseline): {b['baseline_ms']:.2f} ms; ratio {b['ours_ms'] / b['baseline_ms']:.1f}")
 
 
+def bench_bags(offsets=(0.0, 0.06, 0.12, 0.18, 0.24)) -> None:
+    """Half-vs-half map agreement on the real corridor bag, odometry against scan matching."""
+    from pathlib import Path
+
+    from minitask5.mapping.scan_match import MatchConfig
+    from minitask5.ros.bags import half_agreement, read_scans_and_poses
+
+    bag = Path(__file__).resolve().parents[3] / "test" / "data" / "bags" / "pioneer_hokuyo_corridor.bag"
+    scans, track = read_scans_and_poses(str(bag))
+    print("| offset (s) | poses | shared cells | agreement | occupied IoU |")
+    print("|---|---|---|---|---|")
+    for offset in offsets:
+        for name, match in (("odometry", None), ("scan-matched", MatchConfig())):
+            a = half_agreement(scans, track, offset, match)
+            print(f"| {offset:.2f} | {name} | {a.shared_cells} | {a.agreement:.3f} | {a.occupied_iou:.3f} |")
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="benchmark", description="Print benchmark figures.")
     sub = parser.add_subparsers(dest="what", required=True)
@@ -77,6 +94,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     sim.add_argument("--seconds", type=float, default=20.0, help="sim seconds per case (default 20)")
     sub.add_parser("nav", help="planning time for long paths against a pure-Python A* baseline")
     sub.add_parser("core", help="grid update, frontier extraction and blob detection against baselines")
+    sub.add_parser("bags", help="half-vs-half map agreement on the real corridor bag, for several time offsets")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
@@ -84,4 +102,6 @@ def main(argv: Optional[List[str]] = None) -> int:
         bench_nav()
     elif args.what == "core":
         bench_core()
+    elif args.what == "bags":
+        bench_bags()
     return 0

@@ -7,7 +7,9 @@ import numpy as np
 import rosbag
 from sensor_msgs.msg import LaserScan
 
+from minitask5.mapping.agreement import Agreement, map_agreement
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+from minitask5.mapping.scan_match import MatchConfig, matched_poses
 from minitask5.mapping.trajectory import PoseTrack
 from minitask5.ros.tf_utils import yaw_of
 from minitask5.scan import classify_scan
@@ -44,3 +46,26 @@ def grid_from_scans(scans: List[LaserScan], track: PoseTrack, offset: float = 0.
                                         scan.range_min, scan.range_max))
         used += 1
     return grid, used
+
+
+def half_agreement(scans: List[LaserScan], track: PoseTrack, offset: float = 0.0,
+                   match: Optional[MatchConfig] = None, margin: float = 6.0) -> Agreement:
+    """Agreement of the maps of the first and the second half of ``scans`` (0.05 m cells).
+
+    Each scan is paired with the pose at (its stamp + ``offset`` s). With ``match``, the poses of the
+    whole recording are first corrected by scan-to-map matching (one pass, as a localiser would),
+    and both halves are mapped from the corrected poses; without, from odometry alone.
+    """
+    odometry = [track.at(scan.header.stamp.to_sec() + offset) for scan in scans]
+    known = np.array([p for p in odometry if p is not None])
+    extent = (known[:, 0].min() - margin, known[:, 1].min() - margin, known[:, 0].max() + margin,
+              known[:, 1].max() + margin)
+    config = GridConfig(initial_extent=extent, fixed_extent=True, max_free_range=5.0)
+    points = [classify_scan(np.asarray(s.ranges), s.angle_min, s.angle_increment, s.range_min, s.range_max)
+              for s in scans]
+    poses = matched_poses(OccupancyGrid(config), odometry, points, match) if match is not None else odometry
+    halves = (OccupancyGrid(config), OccupancyGrid(config))
+    for i, (pose, scan) in enumerate(zip(poses, points)):
+        if pose is not None:
+            halves[0 if i < len(scans) // 2 else 1].update(pose, scan)
+    return map_agreement(*halves)
