@@ -56,6 +56,23 @@ def _wait_for_master(uri: str, proc: subprocess.Popen, timeout: float = 30.0) ->
     raise RuntimeError(f"roscore at {uri} did not answer within {timeout} s")
 
 
+def run_launch(log_path: Path, *args: str, timeout: float) -> bool:
+    """``roslaunch -p PORT minitask5 ARGS`` on a master of its own, output to ``log_path``, until it ends by
+    itself (True) or ``timeout`` wall seconds pass (False); then ended by PID either way."""
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    with open(log_path, "wb") as log:
+        proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", *args], stdout=log,
+                                stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        deadline = time.monotonic() + timeout
+        try:
+            while proc.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.2)
+            return proc.poll() is not None
+        finally:
+            end_process(proc, timeout=20)
+
+
 @pytest.fixture(scope="session")
 def ros_master(tmp_path_factory) -> Iterator[str]:
     """Start ``roscore`` on a free port for this session; yields its URI."""

@@ -3,30 +3,15 @@ field. Each launch is refused at start (roslaunch ends) with the file's field na
 
 Each launch gets a roscore of its own, so the bad parameters it loads never reach other tests.
 """
-import os
-import subprocess
-import time
-
 import pytest
 
-from conftest import end_process, free_port
+from conftest import run_launch
 
 
 def launch(tmp_path, *args, timeout=90.0):
-    """roslaunch minitask5 ``args`` on a master of its own; its output once it ended (or was ended)."""
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    log_path = tmp_path / f"launch_{port}.log"
-    with open(log_path, "wb") as log:
-        proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", *args], stdout=log,
-                                stderr=subprocess.STDOUT, env=env, start_new_session=True)
-        deadline = time.monotonic() + timeout
-        try:
-            while proc.poll() is None and time.monotonic() < deadline:
-                time.sleep(0.2)
-            ended_by_itself = proc.poll() is not None
-        finally:
-            end_process(proc)
+    """roslaunch minitask5 ``args`` on a master of its own; whether it ended by itself, and its output."""
+    log_path = tmp_path / f"launch_{args[0]}.log"
+    ended_by_itself = run_launch(log_path, *args, timeout=timeout)
     return ended_by_itself, log_path.read_text(errors="replace")
 
 

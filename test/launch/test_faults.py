@@ -3,13 +3,10 @@ aborts goals and crashes mid-mission (roslaunch restarts it). The explorer's pro
 no collision, no tile entry, objects found and reported, a report on disk, a clear word in the log.
 """
 import json
-import os
-import subprocess
-import time
 
 import pytest
 
-from conftest import REPO, end_process, free_port
+from conftest import REPO, run_launch
 
 
 @pytest.fixture(scope="module")
@@ -18,21 +15,10 @@ def faulty_mission(tmp_path_factory):
     navigator_faults = out / "navigator_faults.yaml"
     navigator_faults.write_text("fault_abort_share: 0.2\nfault_abort_after: 2.0\nfault_start_delay: 5.0\n"
                                 "fault_exit_after: 40.0\n")
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    log = open(out / "mission.log", "wb")
-    proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", "mission.launch", "seed:=2",
-                             "time_limit:=150", f"sim_params:={REPO / 'config' / 'faults' / 'sim_faults.yaml'}",
-                             f"navigator_overrides:={navigator_faults}", "navigator_respawn:=true",
-                             f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}"],
-                            stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    deadline = time.monotonic() + 600
-    try:
-        while proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(1.0)
-    finally:
-        end_process(proc, timeout=20)
-        log.close()
+    run_launch(out / "mission.log", "mission.launch", "seed:=2", "time_limit:=150",
+               f"sim_params:={REPO / 'config' / 'faults' / 'sim_faults.yaml'}",
+               f"navigator_overrides:={navigator_faults}", "navigator_respawn:=true",
+               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
     text = (out / "mission.log").read_text(errors="replace")
     assert (out / "report.json").exists(), text[-3000:]
     return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text

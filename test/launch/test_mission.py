@@ -6,34 +6,20 @@ truth; the explorer never does): every object found once, within 0.5 m, in its c
 collision; no tile entry; finished because nothing was left, within 400 s of sim time.
 """
 import json
-import subprocess
-import time
 
 import pytest
 
 from minitask5.evaluation.scoring import score_objects
 from minitask5.world import open_world
 
-from conftest import end_process, free_port
+from conftest import run_launch
 
 
 @pytest.fixture(scope="module")
 def mission(tmp_path_factory):
     out = tmp_path_factory.mktemp("mission")
-    port = free_port()
-    env = dict(__import__("os").environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    log = open(out / "mission.log", "wb")
-    proc = subprocess.Popen(["roslaunch", "-p", str(port), "minitask5", "mission.launch", "seed:=1",
-                             "time_limit:=400", f"report_path:={out / 'report.json'}",
-                             f"stats_path:={out / 'stats.json'}"],
-                            stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    deadline = time.monotonic() + 600
-    try:
-        while proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(1.0)
-    finally:
-        end_process(proc, timeout=20)
-        log.close()
+    run_launch(out / "mission.log", "mission.launch", "seed:=1", "time_limit:=400",
+               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
     text = (out / "mission.log").read_text(errors="replace")
     assert (out / "report.json").exists(), text[-3000:]
     return (json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text,
