@@ -435,3 +435,21 @@ def test_a_frontier_survives_behind_the_band_a_moving_laser_crossed_only_once():
     scan_from(1.0)  # one scan 1 m on: the floor 3.5..4.5 m east is observed once, undecided
     frontiers = [t for t in model.targets((1.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
     assert any(t.x > 3.0 and abs(t.y) < 1.0 for t in frontiers), [(t.x, t.y) for t in frontiers]
+
+
+def test_later_sightings_of_a_found_object_keep_refining_it_unless_the_cardinal_rule_skips_them():
+    world = open_world("comp4034_training")
+    for rule, expect_more in (("distance", True), ("cardinal", False)):
+        sim = Simulator(world, SimConfig(seed=2))
+        model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-3, -5, 7, 5)), known_object_rule=rule))
+        cfg = sim.config.laser
+        intrinsics = Intrinsics.from_fov(640, 480, WAFFLE.camera_hfov)
+        for step, y in enumerate((1.4, 1.35, 1.3, 1.2, 1.1, 1.0, 0.9)):  # found 1.6 m away, then driving nearer
+            sim.body.x, sim.body.y, sim.body.yaw = 1.0, y, -1.57
+            scan = classify_scan(sim.scan(), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+            model.add_scan(sim.sensor_pose(WAFFLE.scan_xyz), scan)
+            cx, cy, cyaw = sim.sensor_pose(WAFFLE.camera_xyz)
+            model.add_image(sim.image(), intrinsics, CameraPose(cx, cy, cyaw, WAFFLE.camera_height), now=step * 0.1)
+        (hydrant,) = model.found_objects()
+        assert (hydrant.sightings > 3) is expect_more, (rule, hydrant.sightings)
+        assert math.hypot(hydrant.x - 1.026, hydrant.y + 0.236) < 0.2

@@ -124,8 +124,8 @@ class WorldModel:
             if sighting is None or sighting.range > cfg.detection_range:
                 continue
             known = self._is_found(sighting, camera)
-            if not known:
-                self.memory.add(sighting, now)
+            if not known or self.config.known_object_rule == "distance":
+                self.memory.add(sighting, now)  # later, nearer sightings of a found object refine where it is
             in_view.append(ObjectInView(blob.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
                                         known or self._is_found(sighting, camera)))
         self.objects_in_view = in_view
