@@ -280,11 +280,16 @@ class ExplorerNode:
         return True
 
     def _camera_pose(self, frame: str, stamp) -> Optional[CameraPose]:
+        """Where the camera was when the image was taken (the latest pose if tf cannot say yet)."""
+        errors = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException)
         try:
-            tf = self.tf.lookup_transform(self.frame, frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as err:
-            rospy.logwarn_throttle(5.0, f"explorer: no transform {self.frame} -> {frame}: {err}")
-            return None
+            tf = self.tf.lookup_transform(self.frame, frame, stamp)
+        except errors:
+            try:  # a frame newer than the latest transform: a turning robot makes this error small
+                tf = self.tf.lookup_transform(self.frame, frame, rospy.Time(0))
+            except errors as err:
+                rospy.logwarn_throttle(5.0, f"explorer: no transform {self.frame} -> {frame}: {err}")
+                return None
         q, t = tf.transform.rotation, tf.transform.translation
         # the optical frame looks along its z axis; its direction in the global frame gives the heading
         zx, zy = 2 * (q.x * q.z + q.w * q.y), 2 * (q.y * q.z - q.w * q.x)
