@@ -1,8 +1,11 @@
 """Laser scans as the sensor_msgs/LaserScan spec defines them, turned into points.
 
 A reading is a hit when finite and inside [range_min, range_max]; ``+inf`` is "no return"
-(free up to the maximum range); NaN, values below ``range_min`` (some drivers send 0.0)
-and other out-of-range values carry no information. Points are in the laser's frame (m).
+(free up to the maximum range) when it comes in a run of at least ``MIN_NO_RETURN_RUN``
+neighbouring beams: a lone +inf between hits is a dropout (a dark or shiny spot, a glitch), and
+taking it as open space would clear the map through a wall. NaN, values below ``range_min``
+(some drivers send 0.0) and other out-of-range values carry no information. Points are in the
+laser's frame (m).
 """
 from __future__ import annotations
 
@@ -48,6 +51,22 @@ def scan_problem(count: int, angle_min: float, angle_max: float, angle_increment
     return None
 
 
+MIN_NO_RETURN_RUN = 3  # beams: shorter runs of +inf are dropouts
+
+
+def runs_at_least(mask: np.ndarray, length: int) -> np.ndarray:
+    """The True elements of the 1-D ``mask`` that lie in runs of at least ``length`` in a row."""
+    if length <= 1 or mask.size == 0:
+        return mask.copy()
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    keep = np.zeros(mask.size + 1, dtype=np.int32)
+    long_runs = ends - starts >= length
+    np.add.at(keep, starts[long_runs], 1)
+    np.add.at(keep, ends[long_runs], -1)
+    return np.cumsum(keep[:-1]) > 0
+
+
 def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_min: float,
                   range_max: float) -> ScanPoints:
     """Split a scan's readings into hits, no-returns and ignored readings (see module doc)."""
@@ -55,7 +74,7 @@ def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, 
     angles = angle_min + angle_increment * np.arange(readings.size)
     with np.errstate(invalid="ignore"):
         hit = np.isfinite(readings) & (readings >= range_min) & (readings <= range_max)
-    no_return = np.isposinf(readings)
+    no_return = runs_at_least(np.isposinf(readings), MIN_NO_RETURN_RUN)
     r, a = readings[hit], angles[hit]
     return ScanPoints(hits=np.stack([r * np.cos(a), r * np.sin(a)], axis=1), hit_ranges=r, hit_angles=a,
                       no_return_angles=angles[no_return])

@@ -51,13 +51,14 @@ def test_scan_in_a_square_room_puts_walls_where_they_are():
 
 def test_beam_readings_follow_the_laserscan_spec():
     grid = OccupancyGrid(GridConfig(initial_extent=(-4, -4, 4, 4), fixed_extent=True, max_free_range=3.0))
-    ranges = np.full(4, np.nan, dtype=float)
+    ranges = np.full(16, np.nan, dtype=float)  # beams every 22.5 degrees; NaN carries nothing
     ranges[0] = 1.0  # hit at (1, 0)
-    ranges[1] = np.inf  # no return: free to 3 m along +y
-    ranges[2] = 0.0  # below range_min: ignored
-    ranges[3] = 7.0  # beyond range_max: ignored
-    scan = classify_scan(ranges, 0.0, math.pi / 2, 0.12, 3.5)
-    assert scan.hits.shape == (1, 2) and scan.no_return_angles.tolist() == [math.pi / 2]
+    ranges[3:6] = np.inf  # no return, three in a row: free to 3 m around +y
+    ranges[8] = 0.0  # below range_min: ignored
+    ranges[12] = 7.0  # beyond range_max: ignored
+    scan = classify_scan(ranges, 0.0, math.pi / 8, 0.12, 3.5)
+    assert scan.hits.shape == (1, 2)
+    assert np.allclose(scan.no_return_angles, [3 * math.pi / 8, math.pi / 2, 5 * math.pi / 8])
     for _ in range(3):  # one miss is not yet confidence (p 0.40); three are (p 0.23)
         grid.update((0.0, 0.0, 0.0), scan)
     g = grid.geometry
@@ -257,3 +258,23 @@ def test_scan_matching_takes_out_an_odometry_error():
     matched_error = math.hypot(poses[-1][0] - true_poses[-1][0], poses[-1][1] - true_poses[-1][1])
     assert odometry_error > 0.1 and matched_error < 0.05, (odometry_error, matched_error)  # 0.12 -> 0.04 m
     assert abs(poses[-1][2] - true_poses[-1][2]) < 0.02
+
+
+def test_a_lone_inf_between_hits_is_a_dropout_not_open_space():
+    from minitask5.scan import classify_scan, runs_at_least
+
+    assert runs_at_least(np.array([1, 0, 1, 1, 0, 1, 1, 1, 0], bool), 3).tolist() == \
+        [False, False, False, False, False, True, True, True, False]
+    ranges = np.array([1.0, np.inf, 1.0, 1.0, np.inf, np.inf, 1.0] + [np.inf] * 4)
+    points = classify_scan(ranges, 0.0, 0.1, 0.12, 3.5)
+    assert points.hits.shape[0] == 4 and np.allclose(points.no_return_angles, [0.7, 0.8, 0.9, 1.0])
+
+    from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
+
+    # a wall 1 m ahead seen by 60 beams, two of them corrupted to +inf: nothing beyond the wall is cleared
+    beams = np.full(60, 1.0)
+    beams[[20, 41]] = np.inf
+    grid = OccupancyGrid(GridConfig(initial_extent=(-1, -2, 4, 2)))
+    grid.update((0.0, 0.0, 0.0), classify_scan(beams / np.cos(np.linspace(-0.3, 0.3, 60)), -0.3, 0.6 / 59, 0.12, 3.5))
+    beyond = grid.geometry.cell_of(2.0, 0.0)
+    assert not grid.observed[beyond]
