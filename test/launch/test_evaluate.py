@@ -1,6 +1,7 @@
 """``rosrun minitask5 evaluate`` end to end on a small subset (the full runs are in docs/benchmarks.md):
 the scenario room and one generated world, two policies, two missions at a time."""
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -39,4 +40,27 @@ def test_evaluate_runs_scores_and_summarises_missions(tmp_path):
     assert all(r["objects_found"] == 1 and r["collisions"] == 0 for r in room)
     assert (out / "worlds" / "generated_2.yaml").exists()
     assert "| all | default | 2 |" in (out / "summary.md").read_text()
+    assert leftover_processes(out) == []
+
+
+def test_sigterm_ends_the_running_missions_and_keeps_nothing_running(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "evaluation"
+    proc = subprocess.Popen(["rosrun", "minitask5", "evaluate", "--world", str(ROOM), "--seeds", "3", "--jobs", "2",
+                             "--time-limit", "300", "--speed", "1", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not leftover_processes(out) and time.monotonic() < deadline:
+            time.sleep(0.5)
+        assert leftover_processes(out), "no mission started"
+        time.sleep(5.0)
+        proc.send_signal(signal.SIGTERM)
+        _, stderr = proc.communicate(timeout=90)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert "evaluate: interrupted; ended 2 running missions" in stderr, stderr[-2000:]
     assert leftover_processes(out) == []

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+import signal
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -79,8 +80,16 @@ def _progress(done: int, total: int, results: List[dict], started: float) -> Non
           f"{elapsed / 60:.1f} min", end="" if done < total else "\n", file=sys.stderr, flush=True)
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = parse_args(argv)
+    # SIGTERM (a batch system, `kill`) ends the running missions as Ctrl-C does; SIGINT is restored in case
+    # the evaluator was started in the background, where shells ignore it
+    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, _interrupt)
     out = Path(args.out).resolve()
     try:
         worlds = worlds_of(args, out)
