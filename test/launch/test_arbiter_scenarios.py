@@ -95,3 +95,22 @@ def test_a_found_object_is_not_approached_again(nodes, ros_client, clean_params,
     assert len(found.snapshot()) == 1
     behaviours.close()
     found.close()
+
+
+def test_without_camera_info_the_field_of_view_parameter_is_used_and_objects_are_still_found(
+        nodes, ros_client, clean_params, tmp_path):
+    from std_msgs.msg import String
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    found = Recorder(ros_client, f"/explorer_a{n}/found", String, lambda m: m.data)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_a{n}", f"_world:={WORLDS / 'room_red_ahead.yaml'}",
+                "_speed:=1.0", "_camera_width:=320", "_camera_height:=240")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_a{n}",
+                           f"_camera_info_topic:=/no_camera_info_{n}", f"_report_path:={tmp_path / 'r.json'}")
+    assert wait_for(lambda: found.snapshot(), 60), nodes.output(explorer)[-2000:]
+    assert found.snapshot()[0].startswith("Found red object 1")
+    assert f"no CameraInfo on /no_camera_info_{n}; assuming a 1.085 rad field of view (~camera_fov)" in \
+        nodes.output(explorer)
+    found.close()
