@@ -18,7 +18,7 @@ move_base_action: move_base
 prebuilt_map_topic: ''
 # A scan older than this is stale: direct driving stops and the goal is cancelled until a fresh one arrives (never driving blind). [s]
 scan_timeout: 0.6
-# Once images have come, this long without a usable one (none, frozen or dark) stops the robot and cancels the goal until one comes (tiles are seen only by the camera); 0: never. [s]
+# Once the camera has sent 10 usable images, this long without a usable one (none, frozen or dark) stops the robot and cancels the goal until one comes (tiles are seen only by the camera); 0: never. [s]
 camera_timeout: 1.0
 # Mean pixel value below which a frame is too dark to use. [0-255]
 camera_min_brightness: 30.0

@@ -28,9 +28,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     # timing
     P("scan_timeout", float, 0.6, "s", "A scan older than this is stale: direct driving stops and the goal is "
       "cancelled until a fresh one arrives (never driving blind).", 0.05),
-    P("camera_timeout", float, 1.0, "s", "Once images have come, this long without a usable one (none, frozen or "
-      "dark) stops the robot and cancels the goal until one comes (tiles are seen only by the camera); 0: never.",
-      0.0),
+    P("camera_timeout", float, 1.0, "s", "Once the camera has sent 10 usable images, this long without a usable one "
+      "(none, frozen or dark) stops the robot and cancels the goal until one comes (tiles are seen only by the "
+      "camera); 0: never.", 0.0),
     P("camera_min_brightness", float, 30.0, "0-255", "Mean pixel value below which a frame is too dark to use.",
       0.0, 255.0),
     P("rate", float, 10.0, "Hz", "Decision cycles per second.", 1.0, 50.0),

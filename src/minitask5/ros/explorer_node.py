@@ -48,6 +48,7 @@ from minitask5.scan import classify_scan
 
 FRONT_HALF_ANGLE = math.radians(25)
 BACK_HALF_ANGLE = math.radians(30)
+CAMERA_PRESENT_FRAMES = 10  # usable images before a camera counts as present (a stray frame does not)
 BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
 STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.SUCCEEDED: "succeeded",
           GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "aborted", GoalStatus.PREEMPTED: "idle",
@@ -71,6 +72,7 @@ class ExplorerNode:
         self._scan_used = None
         self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
         self._image_ok_at: Optional[float] = None  # sim s of the latest usable image (None: none yet)
+        self._images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
         self.frame = p["global_frame"]
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
@@ -266,13 +268,15 @@ class ExplorerNode:
                 self.frame_check.reanchor(camera)  # stopped this long: a plain view must not hold it for ever
             return
         self._image_ok_at = now
+        self._images_ok += 1
         if verdict == FRESH:  # a repeat holds nothing new
             self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
 
     def _camera_blind(self, now: float) -> bool:
         """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
         timeout = self.p["camera_timeout"]
-        if self._image_ok_at is None or timeout <= 0 or now - self._image_ok_at <= timeout:
+        if self._image_ok_at is None or self._images_ok < CAMERA_PRESENT_FRAMES or timeout <= 0 or \
+                now - self._image_ok_at <= timeout:
             return False
         rospy.logwarn_throttle(5.0, f"explorer: no usable image on {rospy.resolve_name(self.p['camera_topic'])} "
                                     f"for {now - self._image_ok_at:.1f} s: stopped until one comes (tiles are "
