@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from minitask5.mapping.occupancy import OccupancyGrid
-from minitask5.scan import ScanPoints, inverse_pose
+from minitask5.scan import ScanPoints, compose, inverse_pose
 
 Pose = Tuple[float, float, float]
 
@@ -32,13 +32,6 @@ class MatchConfig:
     sigma: float = 0.05
     min_map_cells: int = 200  # occupied cells the map needs before scans are matched against it
     min_hits: int = 30  # hits a scan needs to be matched
-
-
-def compose(a: Pose, b: Pose) -> Pose:
-    """Pose ``b`` given in the frame of pose ``a``, in ``a``'s parent frame."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], math.atan2(math.sin(a[2] + b[2]),
-                                                                              math.cos(a[2] + b[2]))
 
 
 def likelihood_field(grid: OccupancyGrid, sigma: float) -> np.ndarray:
