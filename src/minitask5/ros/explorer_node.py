@@ -174,8 +174,7 @@ class ExplorerNode:
         if age > self.p["scan_timeout"]:
             rospy.logwarn_throttle(5.0, f"explorer: the latest scan on {rospy.resolve_name('scan')} is {age:.1f} s "
                                         f"old: stopped until a fresh one (never driving blind)")
-            self._apply(Command(drive=(0.0, 0.0), cancel=True))
-            self.progress.hold()
+            self._hold_still()
             return
         if self.started is None:
             self.started, self.start_pose = t, pose
@@ -185,12 +184,10 @@ class ExplorerNode:
         if image is not None:
             self._use_image(image, info, t)
         if self._camera_blind(t):
-            self._apply(Command(drive=(0.0, 0.0), cancel=True))
-            self.progress.hold()
+            self._hold_still()
             return
         if self.paused:
-            self._apply(Command(drive=(0.0, 0.0), cancel=True))
-            self.progress.hold()
+            self._hold_still()
             return
         ctx = self._context(t, pose, classified, scan)
         command, behaviour = self.arbiter.step(ctx)
@@ -207,6 +204,11 @@ class ExplorerNode:
         elif self.progress.stuck(t, self.model.path_length, len(self.model.found_objects())):
             rospy.logwarn(f"explorer: no motion and no find for {self.p['stuck_timeout']:.0f} s")
             self._finish("stuck")
+
+    def _hold_still(self) -> None:
+        """Stop, cancel the goal, and do not count the wait toward ``stuck`` (stale laser, blind camera, pause)."""
+        self._apply(Command(drive=(0.0, 0.0), cancel=True))
+        self.progress.hold()
 
     def _seed(self, msg: OccupancyGrid) -> None:
         topic = rospy.resolve_name(self.p["prebuilt_map_topic"])
