@@ -38,6 +38,10 @@ return_timeout: 120.0
 report_path: ''
 # Cell size of the explorer's grid. [m]
 resolution: 0.05
+# Beams of each scan the grid takes, evenly spaced (0: all; the original design took 16). [-]
+map_beams: 0
+# Shortest time between two grid updates (0: every decision cycle; the original design updated once a second). [s]
+map_update_period: 0.0
 # Range within which camera coverage counts a cell as searched. [m]
 camera_range: 2.5
 # Clearance the planner keeps from obstacles (keep equal to move_base's). [m]
@@ -124,3 +128,5 @@ blue_min_saturation: 150
 blue_min_value: 40
 # Smallest red/green blob, as a fraction of the image's pixels. [image]
 min_blob_area: 0.0008
+# One centroid per colour mask, no clean-up or shape rules (the original design's detector, for comparison): two objects in view become one. [-]
+one_blob_per_colour: false

@@ -2,10 +2,14 @@
 # comparison: load it on top of config/explorer.yaml, e.g.
 #   roslaunch minitask5 mission.launch explorer_overrides:=$(rospack find minitask5)/config/original_design.yaml
 # `rosrun minitask5 evaluate --policy original` also gives the navigator the world's prebuilt map,
-# as the original design gave move_base one (with AMCL). Not reproduced: its 16-beam, once-a-second
-# grid update (ours takes every beam of every scan), its one centroid per colour mask (ours finds
-# every blob) and its tile test by image row (ours projects blue pixels onto the floor).
+# as the original design gave move_base one (with AMCL). Not reproduced: its tile test by image row
+# (here blue pixels are projected onto the floor, and tiles go into move_base's costmap, the fix its
+# discussion asked for), its object position from the front beam (here the blob's bearing picks the beam).
 resolution: 0.5                 # m: a 0.5 m grid
+map_beams: 16                   # from 16 beams, 22.5 degrees apart
+map_update_period: 1.0          # s: once a second (move_base blocked the node in between)
+one_blob_per_colour: true       # one centroid per colour mask from image moments
+min_blob_area: 0.0              # no minimum blob size
 frontier_scoring: nearest       # the nearest frontier in a straight line
 goal_hold_time: 1.0             # s: move_base runs for 1 s, then the goal is cancelled and chosen again
 spin_every_distance: 5.0        # m: a full turn on the spot after every 5 m

@@ -68,10 +68,17 @@ def runs_at_least(mask: np.ndarray, length: int) -> np.ndarray:
 
 
 def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_min: float,
-                  range_max: float) -> ScanPoints:
-    """Split a scan's readings into hits, no-returns and ignored readings (see module doc)."""
+                  range_max: float, beams: int = 0) -> ScanPoints:
+    """Split a scan's readings into hits, no-returns and ignored readings (see module doc).
+
+    ``beams`` > 0 keeps only that many evenly spaced beams, the first at ``angle_min`` (the
+    original design read 16); runs of +inf are then counted among the kept beams.
+    """
     readings = np.asarray(ranges, dtype=float)
     angles = angle_min + angle_increment * np.arange(readings.size)
+    if 0 < beams < readings.size:
+        kept = np.floor(np.arange(beams) * (readings.size / beams)).astype(int)
+        readings, angles = readings[kept], angles[kept]
     with np.errstate(invalid="ignore"):
         hit = np.isfinite(readings) & (readings >= range_min) & (readings <= range_max)
     no_return = runs_at_least(np.isposinf(readings), MIN_NO_RETURN_RUN)

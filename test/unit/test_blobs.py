@@ -105,3 +105,17 @@ def test_minimum_area_scales_with_the_image():
     small = cv2.resize(image, (320, 240), interpolation=cv2.INTER_AREA)
     assert sorted(b.cls for b in detect_blobs(small)) == ["green", "red"]
     assert detect_blobs(image, BlobConfig(min_area_fraction=0.05)) == []
+
+
+def test_one_blob_per_class_puts_one_centroid_between_two_objects_as_the_original_design_did():
+    image = synthetic()
+    image[150:300, 250:300] = (204, 12, 12)  # a second red object right of the first
+    separate = [b for b in detect_blobs(image) if b.cls == "red"]
+    merged = [b for b in detect_blobs(image, BlobConfig(one_per_class=True)) if b.cls == "red"]
+    assert len(separate) == 2 and len(merged) == 1
+    left, right = sorted(b.centroid[0] for b in separate)
+    assert left < merged[0].centroid[0] < right  # pulled between the two, on neither
+    speck = 200  # px: too small for a blob, but it is in the mask, as are stray wall pixels the clean-up removes
+    assert merged[0].area >= sum(b.area for b in separate) + speck
+    x, y, w, h = merged[0].bbox
+    assert x + w >= 517 and y + h >= 327  # the speck widens it

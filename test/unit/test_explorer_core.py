@@ -453,3 +453,14 @@ def test_later_sightings_of_a_found_object_keep_refining_it_unless_the_cardinal_
         (hydrant,) = model.found_objects()
         assert (hydrant.sightings > 3) is expect_more, (rule, hydrant.sightings)
         assert math.hypot(hydrant.x - 1.026, hydrant.y + 0.236) < 0.2
+
+
+def test_the_grid_takes_a_scan_at_most_once_per_map_update_period_while_the_laser_points_follow_every_scan():
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2)), map_update_period=1.0))
+    near, far = np.full(360, 1.0), np.full(360, 1.5)
+    for stamp, ranges, grid_updated in ((10.0, near, True), (10.5, far, False), (11.0, far, True),
+                                        (5.0, near, True)):  # time ran back (a bag looped): take it
+        before = model.grid.version
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, 0.0, math.radians(1), 0.1, 3.5), stamp)
+        assert (model.grid.version > before) == grid_updated
+        assert np.hypot(*model.laser_points[0]) == ranges[0]

@@ -278,3 +278,13 @@ def test_a_lone_inf_between_hits_is_a_dropout_not_open_space():
     grid.update((0.0, 0.0, 0.0), classify_scan(beams / np.cos(np.linspace(-0.3, 0.3, 60)), -0.3, 0.6 / 59, 0.12, 3.5))
     beyond = grid.geometry.cell_of(2.0, 0.0)
     assert not grid.observed[beyond]
+
+
+def test_a_scan_thinned_to_16_beams_keeps_every_22_5_degrees_as_the_original_design_read():
+    ranges = np.arange(360, dtype=float) / 100 + 0.5  # beam i reads 0.5 + i / 100 m
+    full = classify_scan(ranges, -math.pi, math.radians(1), 0.12, 3.5)
+    thin = classify_scan(ranges, -math.pi, math.radians(1), 0.12, 3.5, beams=16)
+    assert full.hit_ranges.size == 301 and thin.hit_ranges.size == 14  # beams beyond 3.5 m are dropped in both
+    assert np.allclose(np.diff(thin.hit_angles), math.radians(22.5), atol=math.radians(0.5))
+    assert thin.hit_ranges[1] == pytest.approx(0.5 + 22 / 100)  # beam 22 (22.5 degrees rounded down)
+    assert classify_scan(ranges, 0.0, 0.01, 0.12, 3.5, beams=400).hit_ranges.size == 301  # more than there are: all

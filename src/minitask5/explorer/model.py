@@ -47,6 +47,7 @@ class ModelConfig:
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
     known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
     reachable_targets_only: bool = True  # False: frontiers need no way on this grid (the planner finds one or fails)
+    map_update_period: float = 0.0  # s between grid updates (0: every scan given)
 
 
 @dataclass
@@ -89,6 +90,7 @@ class WorldModel:
         self.last_targets: List[Target] = []
         self._tile_cells = np.zeros((0, 2))
         self._tile_cells_version = -1  # the targets found by the latest call to targets()
+        self._grid_stamp: Optional[float] = None  # s: when the grid last took a scan
 
     # ----------------------------------------------------------------- inputs
 
@@ -107,10 +109,17 @@ class WorldModel:
         self.coverage.regrid(self.grid.geometry)
         self.keepout.regrid(self.grid.geometry)
 
-    def add_scan(self, laser_pose: Pose, scan: ScanPoints) -> None:
-        self.grid.update(laser_pose, scan)
-        self.coverage.regrid(self.grid.geometry)
-        self.keepout.regrid(self.grid.geometry)
+    def add_scan(self, laser_pose: Pose, scan: ScanPoints, stamp: float = 0.0,
+                 grid_scan: Optional[ScanPoints] = None) -> None:
+        """Take a scan from ``laser_pose`` at ``stamp`` (s): all of it as the latest laser points, and
+        ``grid_scan`` (default: the same scan) into the grid unless the grid was updated less than
+        ``map_update_period`` ago."""
+        last = self._grid_stamp
+        if last is None or not 0.0 <= stamp - last < self.config.map_update_period:  # time running back: update
+            self._grid_stamp = stamp
+            self.grid.update(laser_pose, scan if grid_scan is None else grid_scan)
+            self.coverage.regrid(self.grid.geometry)
+            self.keepout.regrid(self.grid.geometry)
         self.laser_points = transform_points(scan.hits, *laser_pose)
         self.laser_origin = laser_pose
 

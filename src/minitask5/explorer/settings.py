@@ -43,6 +43,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("report_path", str, "", "-", "Report JSON ('' = $ROS_HOME/minitask5/report.json); a PNG is written beside it."),
     # mapping
     P("resolution", float, 0.05, "m", "Cell size of the explorer's grid.", 0.01, 1.0),
+    P("map_beams", int, 0, "-", "Beams of each scan the grid takes, evenly spaced (0: all; the original design "
+      "took 16).", 0),
+    P("map_update_period", float, 0.0, "s", "Shortest time between two grid updates (0: every decision cycle; the "
+      "original design updated once a second).", 0.0),
     P("camera_range", float, 2.5, "m", "Range within which camera coverage counts a cell as searched.", 0.5),
     P("robot_radius", float, 0.18, "m", "Clearance the planner keeps from obstacles (keep equal to move_base's).",
       0.05),
@@ -110,6 +114,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("blue_min_value", int, 40, "-", "Minimum value (brightness) of blue.", 0, 255, live=True),
     P("min_blob_area", float, 0.0008, "image", "Smallest red/green blob, as a fraction of the image's pixels.",
       0.0, 0.5, live=True),
+    P("one_blob_per_colour", bool, False, "-", "One centroid per colour mask, no clean-up or shape rules (the "
+      "original design's detector, for comparison): two objects in view become one.", live=True),
 )
 
 
@@ -123,7 +129,7 @@ def blob_config(p: Dict[str, Any]) -> BlobConfig:
         "blue": ColorClass(((p["blue_hue_min"], p["blue_hue_max"]),), p["blue_min_saturation"],
                            p["blue_min_value"]),
     }
-    return BlobConfig(classes=classes, min_area_fraction=p["min_blob_area"])
+    return BlobConfig(classes=classes, min_area_fraction=p["min_blob_area"], one_per_class=p["one_blob_per_colour"])
 
 
 def model_config(p: Dict[str, Any]) -> ModelConfig:
@@ -138,7 +144,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"],
-        turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"])
+        turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
+        map_update_period=p["map_update_period"])
 
 
 def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:

@@ -4,7 +4,8 @@ OpenCV's HSV scale: hue 0..180 (red wraps around 0), saturation and value 0..255
 may have several hue bands (red: both ends of the circle). Every blob carries its area,
 centroid, bounding box and bottom edge in pixels. Blobs smaller than ``min_area_fraction``
 of the image, or too flat or too hollow to be a standing object (floor markings), are
-dropped; several objects in view are several blobs.
+dropped; several objects in view are several blobs (``one_per_class`` gives the original design's
+single centroid per colour mask instead, for comparison).
 
 Known false-positive sources the defaults reject: brick and wood walls (orange-red hue and
 lower saturation), yellow objects, red markings on the floor (flat, hollow, or wide and cut
@@ -47,6 +48,7 @@ class BlobConfig:
     min_fill: float = 0.5  # area / bounding-box area: hollow strokes (floor markings) fall below
     min_aspect: float = 0.3  # height / width: flat shapes (floor markings) fall below
     standing_classes: Tuple[str, ...] = ("red", "green")  # classes held to the fill and aspect rules
+    one_per_class: bool = False  # True: the original design's one centroid per colour mask, no clean-up or shape rules
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,17 @@ def _could_stand(x: int, y: int, w: int, h: int, area: int, image_height: int, c
     return not (cut_by_bottom and h < w)  # a floor marking running out of the view at the bottom
 
 
+def mask_centroid(name: str, mask: np.ndarray) -> Blob:
+    """The whole mask as one blob: its pixel count, the centroid from image moments (px), its bounding box.
+
+    This is how the original design saw colour: two objects in view pull the centroid between them.
+    """
+    moments = cv2.moments(mask, binaryImage=True)
+    centroid = (moments["m10"] / moments["m00"], moments["m01"] / moments["m00"])
+    x, y, w, h = cv2.boundingRect(mask)
+    return Blob(name, int(moments["m00"]), centroid, (x, y, w, h))
+
+
 def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
                  classes: Sequence[str] = ()) -> List[Blob]:
     """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first."""
@@ -109,8 +122,11 @@ def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding:
         if classes and name not in classes:
             continue
         mask = class_mask(hsv, color)
-        if cv2.countNonZero(mask) < min_area:
+        if cv2.countNonZero(mask) < max(min_area, 1.0):
             continue  # nothing of this class big enough: skip the clean-up and labelling
+        if config.one_per_class:
+            blobs.append(mask_centroid(name, mask))
+            continue
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
         mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
         x0, y0, roi_w, roi_h = cv2.boundingRect(mask)  # label only the region that holds the class

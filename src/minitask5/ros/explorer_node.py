@@ -242,7 +242,11 @@ class ExplorerNode:
             if laser_pose is None:
                 rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
             else:
-                self.model.add_scan(laser_pose, classified)
+                grid_scan = None
+                if self.p["map_beams"] > 0:
+                    grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                                              scan.range_max, beams=self.p["map_beams"])
+                self.model.add_scan(laser_pose, classified, scan.header.stamp.to_sec(), grid_scan)
         return classified
 
     def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:
