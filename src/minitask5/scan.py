@@ -72,16 +72,19 @@ def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, 
     """Split a scan's readings into hits, no-returns and ignored readings (see module doc).
 
     ``beams`` > 0 keeps only that many evenly spaced beams, the first at ``angle_min`` (the
-    original design read 16); runs of +inf are then counted among the kept beams.
+    original design read 16); whether a kept +inf is a dropout is still judged on its neighbours
+    in the full scan.
     """
     readings = np.asarray(ranges, dtype=float)
     angles = angle_min + angle_increment * np.arange(readings.size)
-    if 0 < beams < readings.size:
-        kept = np.floor(np.arange(beams) * (readings.size / beams)).astype(int)
-        readings, angles = readings[kept], angles[kept]
     with np.errstate(invalid="ignore"):
         hit = np.isfinite(readings) & (readings >= range_min) & (readings <= range_max)
     no_return = runs_at_least(np.isposinf(readings), MIN_NO_RETURN_RUN)
+    if 0 < beams < readings.size:
+        kept = np.zeros(readings.size, dtype=bool)
+        kept[np.floor(np.arange(beams) * (readings.size / beams)).astype(int)] = True
+        hit &= kept
+        no_return &= kept
     r, a = readings[hit], angles[hit]
     return ScanPoints(hits=np.stack([r * np.cos(a), r * np.sin(a)], axis=1), hit_ranges=r, hit_angles=a,
                       no_return_angles=angles[no_return])

@@ -288,3 +288,21 @@ def test_a_scan_thinned_to_16_beams_keeps_every_22_5_degrees_as_the_original_des
     assert np.allclose(np.diff(thin.hit_angles), math.radians(22.5), atol=math.radians(0.5))
     assert thin.hit_ranges[1] == pytest.approx(0.5 + 22 / 100)  # beam 22 (22.5 degrees rounded down)
     assert classify_scan(ranges, 0.0, 0.01, 0.12, 3.5, beams=400).hit_ranges.size == 301  # more than there are: all
+    gap = np.full(360, 1.0)
+    gap[264:276] = np.inf  # a doorway 12 beams wide: beam 270 is no return, not a dropout
+    assert classify_scan(gap, 0.0, math.radians(1), 0.12, 3.5, beams=16).no_return_angles.size == 1
+
+
+def test_nearest_scoring_marks_cells_unreachable_not_whole_frontiers_as_the_original_design_did():
+    geometry = GridGeometry(0.5, 0.0, 0.0, 20, 10)
+    free = np.zeros((10, 20), bool)
+    unknown = np.zeros((10, 20), bool)
+    free[:, :10], unknown[:, 10:] = True, True  # one frontier along x = 4.75, rows 0..9
+    robot = (1.0, 0.25)
+    config = FrontierConfig(scoring="nearest", blacklist_tolerance=0.4)
+    first = find_frontiers(free, unknown, geometry, robot, config)[0]
+    assert first.goal == pytest.approx((4.75, 0.25)) and first.score == pytest.approx(3.75)
+    second = find_frontiers(free, unknown, geometry, robot, config, blacklist=[first.goal])[0]
+    assert second.goal == pytest.approx((4.75, 0.75))  # the next cell of the same frontier
+    everything = [geometry.center_of(r, 9) for r in range(10)]
+    assert find_frontiers(free, unknown, geometry, robot, config, blacklist=everything) == []

@@ -7,7 +7,9 @@ the centroid when no wave is given. Clusters smaller than ``min_size`` are dropp
 is any whose goal lies within ``tolerance`` of a blacklisted point.
 
 Scoring (lower is better):
-- ``nearest``: straight-line distance from the robot to the centroid (the original design).
+- ``nearest``: the original design's: the goal is the cluster's cell nearest the robot in a
+  straight line that is not within ``tolerance`` of a blacklisted point (it marked single
+  cells unreachable, not whole frontiers), scored by that distance.
 - ``explore_lite``: potential_scale x straight-line distance - gain_scale x size (explore_lite's
   formula, which also uses the frontier's nearest point to the robot).
 - ``path_gain`` (default): path cost to the goal cell on the grid - gain_weight x the unknown
@@ -90,7 +92,12 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         r, c = rows[bounds[label - 1]:bounds[label]], cols[bounds[label - 1]:bounds[label]]
         centroid = (geometry.origin_x + (centroids[label][0] + 0.5) * res,
                     geometry.origin_y + (centroids[label][1] + 0.5) * res)
-        if path_costs is not None:
+        if config.scoring == "nearest":
+            pick = _nearest_open_cell(r, c, geometry, robot, blacklist, config.blacklist_tolerance)
+            if pick is None:
+                continue
+            path_cost = np.inf
+        elif path_costs is not None:
             reach = path_costs[r, c]
             pick = int(np.argmin(reach))
             path_cost = float(reach[pick])
@@ -113,7 +120,7 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
 def _scored(f: Frontier, rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, robot: Point,
             config: FrontierConfig) -> Frontier:
     if config.scoring == "nearest":
-        score = float(np.hypot(f.centroid[0] - robot[0], f.centroid[1] - robot[1]))
+        score = float(np.hypot(f.goal[0] - robot[0], f.goal[1] - robot[1]))
     elif config.scoring == "explore_lite":
         points = geometry.centers_of(rows, cols)
         distance = float(np.min(np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1])))
@@ -122,6 +129,20 @@ def _scored(f: Frontier, rows: np.ndarray, cols: np.ndarray, geometry: GridGeome
         cost = f.path_cost if np.isfinite(f.path_cost) else float(np.hypot(f.goal[0] - robot[0], f.goal[1] - robot[1]))
         score = cost - config.gain_weight * f.gain
     return Frontier(f.size, f.centroid, f.goal, f.goal_cell, f.cells, f.path_cost, f.gain, score)
+
+
+def _nearest_open_cell(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, robot: Point,
+                       blacklist: Sequence[Point], tolerance: float) -> Optional[int]:
+    """Index of the cell (rows[i], cols[i]) nearest ``robot`` (m) and farther than ``tolerance`` (m) from
+    every blacklisted point, or None."""
+    points = geometry.centers_of(rows, cols)
+    open_cells = np.ones(len(rows), dtype=bool)
+    for bx, by in blacklist:
+        open_cells &= np.hypot(points[:, 0] - bx, points[:, 1] - by) > tolerance
+    if not open_cells.any():
+        return None
+    distance = np.where(open_cells, np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1]), np.inf)
+    return int(np.argmin(distance))
 
 
 def _unknown_area_map(unknown: np.ndarray, geometry: GridGeometry, radius: float) -> np.ndarray:
