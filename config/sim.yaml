@@ -46,8 +46,10 @@ odom_linear_noise: 0.01
 odom_angular_noise: 0.02
 # Random-walk yaw drift of odometry while moving. [rad/sqrt(s)]
 odom_yaw_drift: 0.001
-# perfect: map -> odom corrects drift (as AMCL would); odometry: map -> odom stays at the spawn; none: no map frame (a robot without a localiser). [-]
+# perfect: map -> odom corrects drift at once; lagged: every localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift is never corrected); none: no map frame (a robot without a localiser). [-]
 localization: perfect
+# Time between two corrections with localization lagged. [s]
+localization_period: 2.0
 # Share of scans never published. [-]
 fault_scan_drop: 0.0
 # Share of beams in a published scan replaced by NaN or +inf. [-]

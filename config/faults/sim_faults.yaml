@@ -25,6 +25,7 @@ odom_linear_noise: 0.01
 odom_angular_noise: 0.02
 odom_yaw_drift: 0.001
 localization: perfect
+localization_period: 2.0
 stats_path: ''
 sync_topics: []
 sync_lag: 0.25

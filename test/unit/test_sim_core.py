@@ -229,6 +229,23 @@ def test_odometry_drifts_and_map_to_odom_restores_the_true_pose():
     spawn = sim.world.robot_pose
     odom_in_map = (spawn.x + sim.odom.x * math.cos(spawn.yaw), spawn.y + sim.odom.x * math.sin(spawn.yaw))
     assert odom_in_map != pytest.approx((sim.body.x, sim.body.y), abs=1e-4)  # it does drift
+    assert 0.0 < sim.odom_error() <= sim.max_odom_error
+    assert sim.stats()["max_odom_error_m"] == pytest.approx(sim.max_odom_error, abs=1e-3)
+
+
+def test_the_lagged_localiser_corrects_every_period_and_holds_in_between():
+    from minitask5.sim.localiser import LocaliserModel
+
+    spawn = (1.0, 2.0, 0.5)
+    truth = [(1.0 + 0.01 * t, 2.0, 0.5) for t in range(10)]  # the correction odometry drift calls for
+    lagged = LocaliserModel("lagged", spawn, period=2.0)
+    published = [lagged.map_to_odom(float(t), truth[t]) for t in range(10)]
+    assert published == [truth[0]] * 2 + [truth[2]] * 2 + [truth[4]] * 2 + [truth[6]] * 2 + [truth[8]] * 2
+    assert lagged.corrections == 5
+    assert LocaliserModel("perfect", spawn).map_to_odom(3.0, truth[3]) == truth[3]
+    assert LocaliserModel("odometry", spawn).map_to_odom(3.0, truth[3]) == spawn
+    with pytest.raises(ValueError, match="one of perfect, lagged, odometry"):
+        LocaliserModel("amcl", spawn)
 
 
 def test_same_seed_same_run_other_seed_other_noise():

@@ -30,6 +30,7 @@ from minitask5.files import write_atomic
 from minitask5.params import ParamError, read_params
 from minitask5.robot import WAFFLE
 from minitask5.ros.conversions import private_names
+from minitask5.sim.localiser import LocaliserModel
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
 from minitask5.sim.simulator import Simulator
@@ -81,7 +82,8 @@ class SimNode:
         self._lock = threading.Lock()
         self._pending_cmd: Optional[Tuple[float, float]] = None
         spawn = sim.world.robot_pose
-        self._fixed_map_to_odom: Pose3 = (spawn.x, spawn.y, spawn.yaw)
+        mode = settings.localization if settings.localization != "none" else "odometry"
+        self.localiser = LocaliserModel(mode, (spawn.x, spawn.y, spawn.yaw), settings.localization_period)
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
         self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
@@ -166,9 +168,7 @@ class SimNode:
         self.clock_pub.publish(Clock(clock=self._stamp()))
 
     def _map_to_odom(self) -> Pose3:
-        if self.settings.localization == "perfect":
-            return self.sim.map_to_odom()
-        return self._fixed_map_to_odom
+        return self.localiser.map_to_odom(self.sim.time, self.sim.map_to_odom())
 
     def _publish_odometry(self) -> None:
         stamp = self._stamp()

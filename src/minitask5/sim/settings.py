@@ -38,9 +38,11 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("odom_linear_noise", float, 0.01, "-", "Relative noise on each step's distance in odometry.", 0.0),
     P("odom_angular_noise", float, 0.02, "-", "Relative noise on each step's turn in odometry.", 0.0),
     P("odom_yaw_drift", float, 0.001, "rad/sqrt(s)", "Random-walk yaw drift of odometry while moving.", 0.0),
-    P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift (as AMCL would); "
-      "odometry: map -> odom stays at the spawn; none: no map frame (a robot without a localiser).",
-      choices=("perfect", "odometry", "none")),
+    P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift at once; lagged: every "
+      "localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift "
+      "is never corrected); none: no map frame (a robot without a localiser).",
+      choices=("perfect", "lagged", "odometry", "none")),
+    P("localization_period", float, 2.0, "s", "Time between two corrections with localization lagged.", 0.0),
     # faults (all off by default; drawn from ~seed)
     P("fault_scan_drop", float, 0.0, "-", "Share of scans never published.", 0.0, 1.0),
     P("fault_scan_bad_beams", float, 0.0, "-", "Share of beams in a published scan replaced by NaN or +inf.", 0.0, 1.0),
@@ -80,6 +82,7 @@ class NodeSettings:
     laser_rate: float
     camera_rate: float
     localization: str
+    localization_period: float
     stats_path: str
     sync_topics: List[str]
     sync_lag: float
@@ -106,7 +109,8 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
     settings = NodeSettings(
         world=values["world"], speed=values["speed"], time_limit=values["time_limit"],
         odom_rate=values["odom_rate"], laser_rate=values["laser_rate"], camera_rate=values["camera_rate"],
-        localization=values["localization"], stats_path=values["stats_path"],
+        localization=values["localization"], localization_period=values["localization_period"],
+        stats_path=values["stats_path"],
         sync_topics=[str(t) for t in values["sync_topics"]], sync_lag=values["sync_lag"],
         sync_timeout=values["sync_timeout"], sync_startup_timeout=values["sync_startup_timeout"])
     return config, settings

@@ -80,6 +80,7 @@ class Simulator:
         self.odom = BodyState(0.0, 0.0, 0.0)  # odometry starts at the odom origin
         self.time = 0.0
         self.path_length = 0.0
+        self.max_odom_error = 0.0  # m: farthest odometry (from the spawn) has been from the true position
         self.collisions: List[Event] = []
         self.tile_entries: List[Event] = []
         self._command = (0.0, 0.0)
@@ -116,6 +117,7 @@ class Simulator:
         if hit is not None:
             self.body.v = self.body.w = 0.0  # stopped at contact
         self.time += dt
+        self.max_odom_error = max(self.max_odom_error, self.odom_error())
         self._update_contacts(hit, near)
         self._update_tiles()
 
@@ -205,6 +207,14 @@ class Simulator:
         """The image as the faults let it out: None when it is lost, else a fresh, frozen or dark frame."""
         return self.faults.image(self.image(), self.time)
 
+    def odom_error(self) -> float:
+        """How far (m) the pose odometry gives, placed at the spawn, is from the true position now."""
+        spawn = self.world.robot_pose
+        c, s = math.cos(spawn.yaw), math.sin(spawn.yaw)
+        x = spawn.x + c * self.odom.x - s * self.odom.y
+        y = spawn.y + s * self.odom.x + c * self.odom.y
+        return math.hypot(x - self.body.x, y - self.body.y)
+
     def map_to_odom(self) -> Tuple[float, float, float]:
         """The transform map -> odom (x, y, yaw) that makes map -> base_footprint the true pose."""
         yaw = self.body.yaw - self.odom.yaw
@@ -228,4 +238,6 @@ class Simulator:
             "contacts": [e.as_dict() for e in self.collisions],
             "entries": [e.as_dict() for e in self.tile_entries],
             "faults": self.faults.stats(),
+            "odom_error_m": round(self.odom_error(), 3),
+            "max_odom_error_m": round(self.max_odom_error, 3),
         }
