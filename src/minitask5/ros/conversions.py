@@ -1,7 +1,7 @@
 """Conversions between core types and ROS messages."""
 from __future__ import annotations
 
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import numpy as np
 import rospy
@@ -10,7 +10,7 @@ from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
-from minitask5.scan import blind_scan, classify_scan, scan_problem
+from minitask5.scan import ScanPoints, blind_scan, classify_scan, scan_problem
 
 
 def private_names() -> List[str]:
@@ -61,14 +61,16 @@ def cloud_xyz(points: np.ndarray, z: float, frame_id: str, stamp: rospy.Time) ->
     return msg
 
 
-def laser_scan_problem(msg) -> Optional[str]:
-    """What makes a sensor_msgs/LaserScan unusable (naming its fields, or saying it shows nothing), or None."""
+def classify_laser_scan(msg) -> Tuple[Optional[ScanPoints], Optional[str]]:
+    """A sensor_msgs/LaserScan's classified beams, or None and what makes it unusable (naming its
+    fields, or saying that it shows nothing)."""
     problem = scan_problem(len(msg.ranges), msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min,
                            msg.range_max)
     if problem is not None:
-        return problem
+        return None, problem
     points = classify_scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max)
-    return blind_scan(points, len(msg.ranges))
+    problem = blind_scan(points, len(msg.ranges))
+    return (None, problem) if problem is not None else (points, None)
 
 
 def store_latest(owner, lock, name: str):

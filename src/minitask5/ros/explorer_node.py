@@ -39,12 +39,12 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
-from minitask5.ros.conversions import (cloud_xyz, laser_scan_problem, occupancy_grid_to_grid, occupancy_msg,
+from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_to_grid, occupancy_msg,
                                        private_names, store_latest)
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
-from minitask5.scan import classify_scan
+from minitask5.scan import ScanPoints, classify_scan
 
 FRONT_HALF_ANGLE = math.radians(25)
 BACK_HALF_ANGLE = math.radians(30)
@@ -160,13 +160,13 @@ class ExplorerNode:
             self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
-        problem = laser_scan_problem(scan) if scan is not None else None
+        classified, problem = classify_laser_scan(scan) if scan is not None else (None, None)
         if problem is not None:
             rospy.logerr_throttle(5.0, f"explorer: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
                                        f"waiting for a good one")
             self._apply(Command(drive=(0.0, 0.0)))  # never drive blind
             return
-        if pose is None or scan is None:
+        if pose is None or scan is None or classified is None:
             rospy.logwarn_throttle(5.0, "explorer: waiting for " + ("the robot's pose" if pose is None else
                                                                     f"a scan on {rospy.resolve_name('scan')}"))
             return
@@ -180,7 +180,7 @@ class ExplorerNode:
             self.started, self.start_pose = t, pose
             rospy.loginfo(f"explorer: mission started in frame {self.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
         self.model.add_pose(pose)
-        classified = self._use_scan(scan)
+        self._use_scan(scan, classified)
         if image is not None:
             self._use_image(image, info, t)
         if self._camera_blind(t):
@@ -233,9 +233,8 @@ class ExplorerNode:
                 return odom_pose
         return pose
 
-    def _use_scan(self, scan: LaserScan):
-        classified = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                   scan.range_max)
+    def _use_scan(self, scan: LaserScan, classified: ScanPoints) -> None:
+        """Give a scan (once) to the world model, placed at its stamp."""
         if self._scan_used != scan.header.stamp:
             self._scan_used = scan.header.stamp
             laser_pose, why = lookup_pose2(self.tf, self.frame, scan.header.frame_id, scan.header.stamp)
@@ -247,7 +246,6 @@ class ExplorerNode:
                     grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
                                               scan.range_max, beams=self.p["map_beams"])
                 self.model.add_scan(laser_pose, classified, scan.header.stamp.to_sec(), grid_scan)
-        return classified
 
     def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:
         if image.encoding not in ("rgb8", "bgr8") or image.height == 0 or image.width == 0:

@@ -30,9 +30,9 @@ from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import laser_scan_problem, occupancy_msg, private_names, store_latest
+from minitask5.ros.conversions import classify_laser_scan, occupancy_msg, private_names, store_latest
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
-from minitask5.scan import classify_scan, compose, inverse_pose, transform_points
+from minitask5.scan import compose, inverse_pose, transform_points
 
 NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
 NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
@@ -213,8 +213,8 @@ class NavigatorNode:
         empty = np.zeros((0, 2))
         if scan is None:
             return empty, 0.0, False
-        problem = laser_scan_problem(scan)
-        if problem is not None:
+        classified, problem = classify_laser_scan(scan)
+        if classified is None:
             rospy.logerr_throttle(5.0, f"navigator: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
                                        f"stopped until a good one")
             return empty, 0.0, False
@@ -225,8 +225,6 @@ class NavigatorNode:
             rospy.logwarn_throttle(5.0, f"navigator: no transform {self.p['robot_base_frame']} -> "
                                         f"{scan.header.frame_id}")
             return empty, 0.0, False
-        classified = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                   scan.range_max)
         if self._scan_used != scan.header.stamp:
             self._scan_used = scan.header.stamp
             laser_pose, _ = lookup_pose2(self.tf, self.p["global_frame"], scan.header.frame_id, scan.header.stamp)
