@@ -287,3 +287,20 @@ def test_a_frozen_or_dark_camera_stops_the_robot_until_usable_images_return(
         mode[0] = "live"
         assert wait_for(lambda: len(goals) > sent_before, 30), nodes.output(explorer)[-2000:]  # driving again
     assert explorer.poll() is None
+
+
+def test_a_scan_connection_the_publisher_closes_is_made_again(nodes, ros_client, tmp_path):
+    """rospy does not reconnect a subscriber whose publisher closed the connection (a network blip)."""
+    from sensor_msgs.msg import LaserScan
+
+    n = next(NAMES)
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_w{n}", f"scan:=/watched_scan_{n}",
+                           f"cmd_vel:=/cmd_w{n}", f"_report_path:={tmp_path / 'r.json'}")
+    publisher = ros_client.Publisher(f"/watched_scan_{n}", LaserScan, queue_size=1)
+    assert wait_for(lambda: publisher.get_num_connections() > 0, 60), nodes.output(explorer)[-2000:]
+    for connection in list(publisher.impl.connections):
+        connection.close()
+    assert wait_for(lambda: publisher.get_num_connections() == 0, 10)
+    assert wait_for(lambda: publisher.get_num_connections() > 0, 30), nodes.output(explorer)[-2000:]
+    assert f"/watched_scan_{n} has a publisher but no connection to it" in nodes.output(explorer)
+    assert explorer.poll() is None

@@ -178,3 +178,17 @@ def test_the_fault_files_are_valid_parameters_of_their_node(path, node):
     given = yaml.safe_load((REPO / path).read_text())
     values = read_params(specs, lambda name, default: given.get(name[1:], default), path, present=given)
     assert any(name.startswith("fault_") and values[name] for name in values)
+
+
+def test_a_listed_publisher_left_unconnected_for_the_patience_is_subscribed_to_again():
+    from minitask5.watch import ConnectionWatch
+
+    watch = ConnectionWatch(patience=5.0)
+    assert not watch.update(0.0, connected=False, publisher_listed=True)  # the clock starts
+    assert not watch.update(4.9, connected=False, publisher_listed=True)
+    assert watch.update(5.0, connected=False, publisher_listed=True)  # subscribe again
+    assert not watch.update(6.0, connected=False, publisher_listed=True)  # and wait afresh
+    assert watch.update(11.0, connected=False, publisher_listed=True)
+    assert not watch.update(12.0, connected=True, publisher_listed=True)  # connected: all is well
+    assert not watch.update(30.0, connected=False, publisher_listed=False)  # no publisher: nothing to do
+    assert not watch.update(40.0, connected=False, publisher_listed=True)  # the clock starts again
