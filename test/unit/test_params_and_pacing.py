@@ -192,3 +192,15 @@ def test_a_listed_publisher_left_unconnected_for_the_patience_is_subscribed_to_a
     assert not watch.update(12.0, connected=True, publisher_listed=True)  # connected: all is well
     assert not watch.update(30.0, connected=False, publisher_listed=False)  # no publisher: nothing to do
     assert not watch.update(40.0, connected=False, publisher_listed=True)  # the clock starts again
+
+
+def test_the_explorer_parameters_reach_the_core_configs():
+    from minitask5.explorer.settings import EXPLORER_PARAMS, model_config
+    from minitask5.params import read_params
+
+    given = {"~gain_weight": 1.5, "~gain_radius": 2.0, "~map_beams": 16, "~map_update_period": 1.0,
+             "~one_blob_per_colour": True}
+    values = read_params(EXPLORER_PARAMS, lambda name, default: given.get(name, default))
+    config = model_config(values)
+    assert (config.frontiers.gain_weight, config.frontiers.gain_radius) == (1.5, 2.0)
+    assert config.map_update_period == 1.0 and config.blobs.one_per_class

@@ -77,6 +77,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("frontier_scoring", str, "path_gain", "-", "Frontier choice: path_gain, explore_lite or nearest.",
       choices=("path_gain", "explore_lite", "nearest")),
     P("min_frontier_size", float, 0.3, "m", "Smaller laser frontiers are ignored.", 0.0),
+    P("gain_weight", float, 0.5, "m/m^2", "path_gain scoring: metres of path one square metre of what a target "
+      "may reveal is worth (unknown area near a frontier, unseen area of a camera target).", 0.0),
+    P("gain_radius", float, 1.5, "m", "path_gain scoring: half-side of the square around a frontier goal whose "
+      "unknown area counts as its gain.", 0.1),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a failed one is not tried again.", 0.0),
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
@@ -138,7 +142,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         grid=GridConfig(resolution=p["resolution"]),
         coverage=CoverageConfig(max_range=p["camera_range"]),
         frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
-                                 blacklist_tolerance=p["blacklist_tolerance"]),
+                                 blacklist_tolerance=p["blacklist_tolerance"], gain_weight=p["gain_weight"],
+                                 gain_radius=p["gain_radius"]),
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
