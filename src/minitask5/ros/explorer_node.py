@@ -43,7 +43,7 @@ from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy
                                        private_names, store_latest)
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
-from minitask5.ros.subscriptions import WatchedSubscriber
+from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
 from minitask5.scan import ScanPoints, classify_scan
 
@@ -98,12 +98,12 @@ class ExplorerNode:
         self.behaviour_pub = rospy.Publisher("~behaviour", String, queue_size=10, latch=True)
         self._behaviour_name = ""
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
-        self.sensor_subscribers = [
+        self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1),
             WatchedSubscriber(p["camera_topic"], Image, store_latest(self, self._lock, "_image"), queue_size=1,
                               buff_size=2 ** 24),
             WatchedSubscriber(p["camera_info_topic"], CameraInfo, store_latest(self, self._lock, "_info"),
-                              queue_size=1)]
+                              queue_size=1)])
         self._prebuilt: Optional[OccupancyGrid] = None
         if p["prebuilt_map_topic"]:
             rospy.Subscriber(p["prebuilt_map_topic"], OccupancyGrid, store_latest(self, self._lock, "_prebuilt"),
@@ -156,8 +156,7 @@ class ExplorerNode:
                 self._watch_return(t)
             return
         self._apply_live_changes()
-        for subscriber in self.sensor_subscribers:
-            subscriber.check()
+        self.watched_subscribers.check()
         with self._lock:
             scan, image, info, prebuilt = self._scan, self._image, self._info, self._prebuilt
             self._image, self._prebuilt = None, None

@@ -31,7 +31,7 @@ from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
 from minitask5.ros.conversions import classify_laser_scan, occupancy_msg, private_names, store_latest
-from minitask5.ros.subscriptions import WatchedSubscriber
+from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import compose, inverse_pose, transform_points
 
@@ -73,12 +73,12 @@ class NavigatorNode:
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
         self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1, latch=True)
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
-        self.watched_subscribers = [
+        self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber(values["map_topic"], OccupancyGrid, store_latest(self, self._lock, "_map"),
                               queue_size=1),
             WatchedSubscriber(values["keepout_topic"], OccupancyGrid, store_latest(self, self._lock, "_keepout"),
                               queue_size=1),
-            WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)]
+            WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)])
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
         self.server.register_goal_callback(self._on_goal)
@@ -139,8 +139,7 @@ class NavigatorNode:
         now = rospy.Time.now()
         if not self._inject_faults(now):
             return
-        for subscriber in self.watched_subscribers:
-            subscriber.check()
+        self.watched_subscribers.check()
         with self._lock:
             map_msg, self._map = self._map, None
             keepout_msg, self._keepout = self._keepout, None
