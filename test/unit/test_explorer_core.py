@@ -461,6 +461,7 @@ def test_the_grid_takes_a_scan_at_most_once_per_map_update_period_while_the_lase
     for stamp, ranges, grid_updated in ((10.0, near, True), (10.5, far, False), (11.0, far, True),
                                         (5.0, near, True)):  # time ran back (a bag looped): take it
         before = model.grid.version
+        assert model.grid_due(stamp) == grid_updated
         model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, 0.0, math.radians(1), 0.1, 3.5), stamp)
         assert (model.grid.version > before) == grid_updated
         assert np.hypot(*model.laser_points[0]) == ranges[0]

@@ -109,13 +109,17 @@ class WorldModel:
         self.coverage.regrid(self.grid.geometry)
         self.keepout.regrid(self.grid.geometry)
 
+    def grid_due(self, stamp: float) -> bool:
+        """Whether the grid takes a scan stamped ``stamp`` (s): ``map_update_period`` has passed (or time ran back)."""
+        last = self._grid_stamp
+        return last is None or not 0.0 <= stamp - last < self.config.map_update_period
+
     def add_scan(self, laser_pose: Pose, scan: ScanPoints, stamp: float = 0.0,
                  grid_scan: Optional[ScanPoints] = None) -> None:
         """Take a scan from ``laser_pose`` at ``stamp`` (s): all of it as the latest laser points, and
         ``grid_scan`` (default: the same scan) into the grid unless the grid was updated less than
         ``map_update_period`` ago."""
-        last = self._grid_stamp
-        if last is None or not 0.0 <= stamp - last < self.config.map_update_period:  # time running back: update
+        if self.grid_due(stamp):
             self._grid_stamp = stamp
             self.grid.update(laser_pose, scan if grid_scan is None else grid_scan)
             self.coverage.regrid(self.grid.geometry)

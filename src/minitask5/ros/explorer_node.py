@@ -245,11 +245,11 @@ class ExplorerNode:
             if laser_pose is None:
                 rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
             else:
-                grid_scan = None
-                if self.p["map_beams"] > 0:
+                stamp, grid_scan = scan.header.stamp.to_sec(), None
+                if self.p["map_beams"] > 0 and self.model.grid_due(stamp):  # thinned only for the grid
                     grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
                                               scan.range_max, beams=self.p["map_beams"])
-                self.model.add_scan(laser_pose, classified, scan.header.stamp.to_sec(), grid_scan)
+                self.model.add_scan(laser_pose, classified, stamp, grid_scan)
 
     def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:
         if image.encoding not in ("rgb8", "bgr8") or image.height == 0 or image.width == 0:

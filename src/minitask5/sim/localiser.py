@@ -10,7 +10,6 @@ Poses (x, y, yaw) in metres and radians; times in sim seconds.
 """
 from __future__ import annotations
 
-import math
 from typing import Optional, Tuple
 
 Pose = Tuple[float, float, float]
@@ -36,8 +35,3 @@ class LocaliserModel:
             self._held, self._held_at = true_map_to_odom, now
             self.corrections += 1
         return self._held
-
-
-def pose_error(a: Pose, b: Pose) -> float:
-    """Distance (m) between the positions of two poses."""
-    return math.hypot(a[0] - b[0], a[1] - b[1])

@@ -13,6 +13,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from minitask5.robot import WAFFLE
+from minitask5.scan import compose
 from minitask5.sim.camera import Camera, CameraConfig
 from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes, rectangle_overlaps_circles
 from minitask5.sim.drive import BodyState, DriveLimits, integrate_pose, ramp_velocities
@@ -210,9 +211,7 @@ class Simulator:
     def odom_error(self) -> float:
         """How far (m) the pose odometry gives, placed at the spawn, is from the true position now."""
         spawn = self.world.robot_pose
-        c, s = math.cos(spawn.yaw), math.sin(spawn.yaw)
-        x = spawn.x + c * self.odom.x - s * self.odom.y
-        y = spawn.y + s * self.odom.x + c * self.odom.y
+        x, y, _ = compose((spawn.x, spawn.y, spawn.yaw), (self.odom.x, self.odom.y, self.odom.yaw))
         return math.hypot(x - self.body.x, y - self.body.y)
 
     def map_to_odom(self) -> Tuple[float, float, float]:
