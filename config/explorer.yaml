@@ -81,7 +81,7 @@ frontier_scoring: path_gain
 # Smaller laser frontiers are ignored. [m]
 min_frontier_size: 0.3
 # path_gain scoring: metres of path one square metre of what a target may reveal is worth (unknown area near a frontier, unseen area of a camera target). [m/m^2]
-gain_weight: 0.5
+gain_weight: 1.5
 # path_gain scoring: half-side of the square around a frontier goal whose unknown area counts as its gain. [m]
 gain_radius: 1.5
 # Smaller areas not yet seen by the camera are ignored. [m^2]

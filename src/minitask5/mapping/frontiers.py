@@ -49,7 +49,7 @@ class FrontierConfig:
     scoring: str = "path_gain"
     potential_scale: float = 3.0  # explore_lite
     gain_scale: float = 1.0  # explore_lite
-    gain_weight: float = 0.5  # path_gain: metres of path a square metre of unknown is worth
+    gain_weight: float = 1.5  # path_gain: metres of path a square metre of unknown is worth
     gain_radius: float = 1.5  # m
 
 
