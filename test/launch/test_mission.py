@@ -46,3 +46,9 @@ def test_finished_by_itself_within_400_s_with_a_report_and_its_picture(mission):
     assert report["elapsed_s"] <= 400
     assert (out / "report.png").stat().st_size > 1000
     assert log.count("Found ") >= 4 and "mission over (explored)" in log
+
+
+def test_a_clean_mission_logs_no_errors(mission):
+    _, _, log, _ = mission
+    errors = [line for line in log.splitlines() if "[ERROR]" in line]
+    assert not errors, errors[:10]

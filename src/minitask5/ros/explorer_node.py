@@ -17,13 +17,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
-import actionlib
 import numpy as np
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2
 from std_msgs.msg import Header, String
@@ -41,6 +40,7 @@ from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCh
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_to_grid, occupancy_msg,
                                        private_names, store_latest)
+from minitask5.ros.goal_client import MoveBaseGoals
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
@@ -87,7 +87,7 @@ class ExplorerNode:
         self._keepout_version = -1
         self._drove = False
         self._pose_now = None
-        self.client = actionlib.SimpleActionClient(p["move_base_action"], MoveBaseAction)
+        self.move_base = MoveBaseGoals(p["move_base_action"])
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
         self.keepout_pub = rospy.Publisher("~keepout", OccupancyGrid, queue_size=1, latch=True)
@@ -329,20 +329,20 @@ class ExplorerNode:
             turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length)
 
     def _goal_state(self) -> str:
-        if not self.client.wait_for_server(rospy.Duration(0.001)):
+        if not self.move_base.server_ready():
             rospy.logwarn_throttle(10.0, f"explorer: no move_base action server at "
                                          f"{rospy.resolve_name(self.p['move_base_action'])}; waiting")
             return "unavailable"
         if not self._goal_active:
             return "idle"
-        state = STATES.get(self.client.get_state(), "idle")
+        state = STATES.get(self.move_base.status(), "idle")
         if state != "active":
             self._goal_active = False
         return state
 
     def _apply(self, command: Command) -> None:
         if command.cancel and self._goal_active:
-            self.client.cancel_goal()
+            self.move_base.cancel()
             self._goal_active = False
         if command.goal is not None:
             goal = MoveBaseGoal()
@@ -350,7 +350,7 @@ class ExplorerNode:
             goal.target_pose.header.stamp = rospy.Time.now()
             goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = command.goal[0], command.goal[1]
             goal.target_pose.pose.orientation = quaternion_of(command.goal[2])
-            self.client.send_goal(goal)
+            self.move_base.send(goal)
             self._goal_active = True
         if command.drive is not None and self._pose_now is not None:
             command.drive = self.model.safe_drive(self._pose_now, *command.drive)
