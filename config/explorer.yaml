@@ -82,8 +82,10 @@ frontier_scoring: path_gain
 min_frontier_size: 0.3
 # path_gain scoring: metres of path one square metre of what a target may reveal is worth (unknown area near a frontier, unseen area of a camera target). [m/m^2]
 gain_weight: 1.5
-# path_gain scoring: half-side of the square around a frontier goal whose unknown area counts as its gain. [m]
+# path_gain scoring: radius around a frontier goal within which the unknown area in line of sight (not behind mapped walls) counts as its gain. [m]
 gain_radius: 1.5
+# path_gain scoring: frontiers whose goal sees less unknown area than this within gain_radius are ignored (slivers in a wall's shadow, specks). [m^2]
+min_frontier_gain: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]
 min_unseen_area: 0.3
 # A goal this near a failed one is not tried again. [m]
@@ -94,6 +96,8 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # A goal during which the robot drives under 0.1 m for this long is cancelled and blacklisted (a move_base that is stuck but does not say so). [s]
 goal_stall_time: 30.0
+# A target sent this many times (sent again after each interruption, e.g. by obstacle avoidance in a tight spot) without being reached is blacklisted. [-]
+goal_max_sends: 5
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
 # Driving under 0.1 m and finding nothing for this long ends the mission as stuck (0: never). [s]

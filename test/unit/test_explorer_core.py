@@ -185,6 +185,23 @@ def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
     assert max(when for when, goal in sent if goal == (2.0, 0.0)) < 95.0
 
 
+def test_a_target_interrupted_by_obstacle_avoidance_again_and_again_is_given_up_after_goal_max_sends():
+    logs = []
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_sends=4), logs.append))
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+    t, sent = 0.0, []
+    while t < 60.0:  # a tight spot: every 3 s the drive ends up too close to something for a moment
+        command, _ = arb.step(context(now=t, goal_state="active" if sent else "idle", targets=targets,
+                                      front=0.2 if int(t * 2) % 6 == 5 else 3.0))
+        if command.goal is not None:
+            sent.append((t, command.goal[:2]))
+        t += 0.5
+    tight = [when for when, goal in sent if goal == (2.0, 0.0)]
+    assert len(tight) == 4 and tight[-1] < 15.0  # given up long before goal_timeout (90 s)
+    assert sent[-1][1] == (0.0, 3.0)
+    assert any("(2.00, 0.00) sent 4 times without being reached: blacklisted" in line for line in logs), logs
+
+
 def test_direct_drives_stop_short_of_a_spot_where_a_tile_would_block_turning():
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
     geometry = model.grid.geometry

@@ -188,8 +188,33 @@ def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
     from minitask5.gridgraph import cost_wave
 
     costs, _ = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
-    ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
+    ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(min_gain=0.0, **config), path_costs=costs)
     assert ours[0].centroid[0] < 2.0 and ours[0].path_cost < 1.0 and ours[1].path_cost > 8.0
+    # the notch may reveal 0.04 m^2: under the default min_gain it is not worth a visit
+    ours_default = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
+    assert len(ours_default) == 1 and ours_default[0].centroid[0] > 9.0
+
+
+def test_frontier_gain_counts_only_unknown_space_in_line_of_sight():
+    from minitask5.mapping.frontiers import visible_unknown_area
+
+    geometry = GridGeometry(0.05, 0.0, 0.0, 120, 120)
+    unknown = np.zeros(geometry.shape, bool)
+    occupied = np.zeros(geometry.shape, bool)
+    unknown[:, 70:] = True  # unknown from x = 3.5 m on
+    cell = geometry.cell_of(3.0, 3.0)
+    open_view = visible_unknown_area(unknown, occupied, geometry, cell, radius=1.5)
+    # the part of a 1.5 m disc beyond a chord 0.5 m from its centre: 1.5^2 (acos(1/3) - (1/3) sqrt(8/9)) = 2.06 m^2
+    assert open_view == pytest.approx(2.06, rel=0.1)
+    occupied[:, 68] = True  # a mapped wall at x = 3.4 m between the cell and the unknown
+    assert visible_unknown_area(unknown, occupied, geometry, cell, radius=1.5) == 0.0
+    occupied[55:65, 68] = False  # a 0.5 m gap in it: some of the unknown is in view again
+    assert 0.0 < visible_unknown_area(unknown, occupied, geometry, cell, radius=1.5) < open_view
+    free = ~unknown & ~occupied
+    behind_wall = find_frontiers(free, unknown, geometry, (1.0, 3.0), occupied=occupied)
+    without_occupancy = find_frontiers(free, unknown, geometry, (1.0, 3.0))
+    assert behind_wall and without_occupancy
+    assert max(f.gain for f in behind_wall) < max(f.gain for f in without_occupancy)
 
 
 def test_camera_coverage_stops_at_walls_and_respects_range_and_view():

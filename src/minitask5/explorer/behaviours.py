@@ -68,6 +68,7 @@ class BehaviourConfig:
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
+    goal_max_sends: int = 5  # sends of one target (first + after interruptions) before it is given up
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
     goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
@@ -268,8 +269,9 @@ class Explore(Behaviour):
 
     A goal that failed, and one that was reached, is not chosen again (blacklist): a target that
     survives a visit cannot be seen from where the visit ended. A target's ``goal_timeout`` runs
-    from when it was first sent, through interruptions by higher behaviours, so a target that
-    keeps being interrupted is given up too.
+    from when it was first sent, through interruptions by higher behaviours, and a target sent
+    ``goal_max_sends`` times is given up too: one that keeps being interrupted (obstacle avoidance
+    in a tight spot undoing the drive) is not reached by sending it again.
     """
 
     name = "explore"
@@ -281,6 +283,7 @@ class Explore(Behaviour):
         self.sent = False
         self.sent_at = -math.inf
         self.last_target: Optional[Tuple[float, float]] = None
+        self.target_sends = 0  # sends of last_target
         self.checked_at = -math.inf
         self.blacklist: List[Tuple[float, float]] = []
         self.nothing_since: Optional[float] = None
@@ -346,7 +349,15 @@ class Explore(Behaviour):
         same = self.last_target is not None and math.hypot(chosen.x - self.last_target[0],
                                                            chosen.y - self.last_target[1]) <= cfg.blacklist_tolerance
         if not same:  # a new target starts its clock; sending an interrupted one again does not
-            self.last_target, self.sent_at = (chosen.x, chosen.y), ctx.now
+            self.last_target, self.sent_at, self.target_sends = (chosen.x, chosen.y), ctx.now, 0
+            self.log(f"explorer: next target: {describe(chosen)}")
+        elif self.target_sends >= cfg.goal_max_sends:
+            self.log(f"explorer: goal ({chosen.x:.2f}, {chosen.y:.2f}) sent {self.target_sends} times without "
+                     f"being reached: blacklisted")
+            self.blacklist.append((chosen.x, chosen.y))
+            self.goal, self.sent, self.last_target = None, False, None
+            return Command(cancel=True)
+        self.target_sends += 1
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
         self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
@@ -369,6 +380,13 @@ class Explore(Behaviour):
         self.sent = False  # re-send (or re-choose) when resumed
         self.goal = None
         return Command(cancel=True)
+
+
+def describe(target: Target) -> str:
+    """One line on a target for the log: what it is, what it may reveal, how far."""
+    what = "frontier" if target.kind == "frontier" else "area the camera has not seen"
+    away = f", {target.path_m:.1f} m away" if math.isfinite(target.path_m) else ""
+    return f"{what} at ({target.x:.2f}, {target.y:.2f}), {target.gain_m2:.1f} m^2 to reveal{away}"
 
 
 def _still_useful(goal: Target, targets: Sequence[Target], tolerance: float) -> bool:

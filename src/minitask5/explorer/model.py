@@ -71,6 +71,8 @@ class Target:
     yaw: float
     kind: str  # "frontier" (laser) or "unseen" (camera)
     score: float
+    path_m: float = math.inf  # path length from the robot on the explorer's grid (m)
+    gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
 
 
 class WorldModel:
@@ -286,13 +288,13 @@ class WorldModel:
         found: List[Target] = []
         path_costs = self._reach(costs, drivable) if self.config.reachable_targets_only else None
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers, path_costs=path_costs,
-                                blacklist=blacklist):
+                                blacklist=blacklist, occupied=self.grid.occupied()):
             gx, gy = self._drivable_near(f.goal_cell, costs, goal_costs)  # the frontier cell may hug a wall
             if self._blacklisted(gx, gy, blacklist):  # the blacklist holds goals as sent, not frontier cells
                 continue
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
-            found.append(Target(gx, gy, yaw, "frontier", f.score))
+            found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
         found += self._unseen_targets(drivable, costs, goal_costs, blacklist)
         found.sort(key=lambda t: t.score)
         self.last_targets = found
@@ -365,8 +367,9 @@ class WorldModel:
             cx = geometry.origin_x + (centroids[label][0] + 0.5) * res
             cy = geometry.origin_y + (centroids[label][1] + 0.5) * res
             area = cells * res ** 2
-            score = float(costs[rows[pick], cols[pick]]) - self.config.frontiers.gain_weight * area
-            out.append(Target(gx, gy, math.atan2(cy - gy, cx - gx), "unseen", score))
+            path = float(costs[rows[pick], cols[pick]])
+            score = path - self.config.frontiers.gain_weight * area
+            out.append(Target(gx, gy, math.atan2(cy - gy, cx - gx), "unseen", score, path, area))
         return out
 
     def camera_coverage(self) -> float:

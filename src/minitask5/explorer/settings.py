@@ -79,8 +79,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_frontier_size", float, 0.3, "m", "Smaller laser frontiers are ignored.", 0.0),
     P("gain_weight", float, 1.5, "m/m^2", "path_gain scoring: metres of path one square metre of what a target "
       "may reveal is worth (unknown area near a frontier, unseen area of a camera target).", 0.0),
-    P("gain_radius", float, 1.5, "m", "path_gain scoring: half-side of the square around a frontier goal whose "
-      "unknown area counts as its gain.", 0.1),
+    P("gain_radius", float, 1.5, "m", "path_gain scoring: radius around a frontier goal within which the unknown "
+      "area in line of sight (not behind mapped walls) counts as its gain.", 0.1),
+    P("min_frontier_gain", float, 0.25, "m^2", "path_gain scoring: frontiers whose goal sees less unknown area than "
+      "this within gain_radius are ignored (slivers in a wall's shadow, specks).", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a failed one is not tried again.", 0.0),
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
@@ -88,6 +90,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       1.0),
     P("goal_stall_time", float, 30.0, "s", "A goal during which the robot drives under 0.1 m for this long is "
       "cancelled and blacklisted (a move_base that is stuck but does not say so).", 1.0),
+    P("goal_max_sends", int, 5, "-", "A target sent this many times (sent again after each interruption, e.g. by "
+      "obstacle avoidance in a tight spot) without being reached is blacklisted.", 1),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
     P("stuck_timeout", float, 120.0, "s", "Driving under 0.1 m and finding nothing for this long ends the mission "
       "as stuck (0: never).", 0.0),
@@ -143,7 +147,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         coverage=CoverageConfig(max_range=p["camera_range"]),
         frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
                                  blacklist_tolerance=p["blacklist_tolerance"], gain_weight=p["gain_weight"],
-                                 gain_radius=p["gain_radius"]),
+                                 gain_radius=p["gain_radius"], min_gain=p["min_frontier_gain"]),
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
@@ -162,6 +166,6 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         approach_found_objects=p["approach_found_objects"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
-        goal_stall_time=p["goal_stall_time"],
+        goal_stall_time=p["goal_stall_time"], goal_max_sends=p["goal_max_sends"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
         goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])

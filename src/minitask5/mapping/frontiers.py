@@ -13,7 +13,8 @@ Scoring (lower is better):
 - ``explore_lite``: potential_scale x straight-line distance - gain_scale x size (explore_lite's
   formula, which also uses the frontier's nearest point to the robot).
 - ``path_gain`` (default): path cost to the goal cell on the grid - gain_weight x the unknown
-  area (m^2) within ``gain_radius`` of the goal, that a visit there could reveal.
+  area (m^2) within ``gain_radius`` of the goal that a visit there could reveal (in line of sight
+  when the occupied cells are given); frontiers that may reveal under ``min_gain`` are ignored.
 """
 from __future__ import annotations
 
@@ -51,6 +52,7 @@ class FrontierConfig:
     gain_scale: float = 1.0  # explore_lite
     gain_weight: float = 1.5  # path_gain: metres of path a square metre of unknown is worth
     gain_radius: float = 1.5  # m
+    min_gain: float = 0.25  # m^2: path_gain frontiers that may reveal less are ignored
 
 
 SCORINGS = ("nearest", "explore_lite", "path_gain")
@@ -68,8 +70,13 @@ def frontier_mask(free: np.ndarray, unknown: np.ndarray) -> np.ndarray:
 
 def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, robot: Point,
                    config: FrontierConfig = FrontierConfig(), path_costs: Optional[np.ndarray] = None,
-                   blacklist: Sequence[Point] = ()) -> List[Frontier]:
-    """Scored frontier clusters, best first. ``path_costs`` (H, W): cost from the robot (inf = unreachable)."""
+                   blacklist: Sequence[Point] = (), occupied: Optional[np.ndarray] = None) -> List[Frontier]:
+    """Scored frontier clusters, best first. ``path_costs`` (H, W): cost from the robot (inf = unreachable).
+
+    With ``occupied`` (H, W bool), a path_gain frontier's gain is the unknown area in line of sight of its
+    goal cell within ``gain_radius`` (unknown space behind a mapped wall cannot be revealed from there);
+    without it, all unknown area in the square of half-side ``gain_radius``.
+    """
     if config.scoring not in SCORINGS:
         raise ValueError(f"frontier scoring must be one of {', '.join(SCORINGS)}, got {config.scoring!r}")
     mask = frontier_mask(free, unknown).astype(np.uint8)
@@ -83,7 +90,8 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
     order = np.argsort(cluster_of, kind="stable")
     rows, cols, cluster_of = rows[order], cols[order], cluster_of[order]
     bounds = np.searchsorted(cluster_of, np.arange(1, count + 1))
-    gain_map = _unknown_area_map(unknown, geometry, config.gain_radius) if config.scoring == "path_gain" else None
+    gain_map = _unknown_area_map(unknown, geometry, config.gain_radius) \
+        if config.scoring == "path_gain" and occupied is None else None
     frontiers = []
     for label in range(1, count):
         cells = stats[label, cv2.CC_STAT_AREA]
@@ -110,7 +118,14 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         if any(np.hypot(goal[0] - bx, goal[1] - by) <= config.blacklist_tolerance for bx, by in blacklist):
             continue
         size = cells * res
-        gain = float(gain_map[r[pick], c[pick]]) if gain_map is not None else 0.0
+        if config.scoring != "path_gain":
+            gain = 0.0
+        elif occupied is not None:
+            gain = visible_unknown_area(unknown, occupied, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
+        else:
+            gain = float(gain_map[r[pick], c[pick]])
+        if config.scoring == "path_gain" and gain < config.min_gain:
+            continue  # a sliver (a wall's shadow, a speck): nothing to find there
         frontier = Frontier(size, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
         frontiers.append(_scored(frontier, r, c, geometry, robot, config))
     frontiers.sort(key=lambda f: f.score)
@@ -143,6 +158,27 @@ def _nearest_open_cell(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometr
         return None
     distance = np.where(open_cells, np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1]), np.inf)
     return int(np.argmin(distance))
+
+
+def visible_unknown_area(unknown: np.ndarray, occupied: np.ndarray, geometry: GridGeometry, cell: Tuple[int, int],
+                         radius: float) -> float:
+    """Unknown area (m^2) within ``radius`` (m) of ``cell`` that a sensor at the cell could see.
+
+    Rays fan out all round, about one per cell of the outer circle, in steps of one cell; a ray stops at
+    the first occupied cell. Unknown cells do not block (they may well be free).
+    """
+    res = geometry.resolution
+    steps = np.arange(1, int(radius / res) + 1, dtype=float)
+    rays = max(8, int(np.ceil(2.0 * np.pi * radius / res)))
+    angles = np.linspace(0.0, 2.0 * np.pi, rays, endpoint=False)
+    rows = np.floor(cell[0] + 0.5 + np.sin(angles)[:, None] * steps[None, :]).astype(np.int64)
+    cols = np.floor(cell[1] + 0.5 + np.cos(angles)[:, None] * steps[None, :]).astype(np.int64)
+    inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
+    r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
+    blocked = occupied[r, c] & inside
+    hidden = np.cumsum(blocked, axis=1) - blocked > 0
+    visible = inside & ~hidden & unknown[r, c]
+    return float(np.unique(r[visible] * geometry.width + c[visible]).size) * res ** 2
 
 
 def _unknown_area_map(unknown: np.ndarray, geometry: GridGeometry, radius: float) -> np.ndarray:
