@@ -96,8 +96,8 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # A goal during which the robot drives under 0.1 m for this long is cancelled and blacklisted (a move_base that is stuck but does not say so). [s]
 goal_stall_time: 30.0
-# A target sent this many times (sent again after each interruption, e.g. by obstacle avoidance in a tight spot) without being reached is blacklisted. [-]
-goal_max_sends: 5
+# A target interrupted this many times (e.g. by obstacle avoidance in a tight spot) with the robot no nearer to it each time it is sent again is blacklisted. [-]
+goal_max_interruptions: 4
 # Nothing left to explore for this long ends the mission. [s]
 done_patience: 3.0
 # Driving under 0.1 m and finding nothing for this long ends the mission as stuck (0: never). [s]

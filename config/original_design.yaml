@@ -17,4 +17,4 @@ known_object_rule: cardinal     # an object in the same cardinal direction as a 
 min_sightings: 1                # announced on first sight
 approach_found_objects: true    # drives on to stop at 0.5 m in front of each object
 reachable_targets_only: false   # the nearest frontier goes to move_base, reachable or not (it plans on a prebuilt map)
-goal_max_sends: 1000000         # no limit on sends: every goal_hold_time it sends its goal again
+goal_max_interruptions: 1000000 # it never gave a goal up for being interrupted

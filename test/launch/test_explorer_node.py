@@ -114,10 +114,10 @@ def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up
                 "_camera_height:=120")
     explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_s{n}",
                            f"_report_path:={tmp_path / 'r.json'}", "_goal_timeout:=4.0")
-    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]",
-                "_startup_delay:=6.0")
     assert wait_for(lambda: "no move_base action server at /move_base" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]
+    # the server comes only now, however long the explorer took to start (startup_delay: test_fake_move_base)
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
     assert wait_for(lambda: "still active after 4 s: cancelled and blacklisted" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]  # the server came, took a goal that never ended: given up
     assert wait_for(lambda: GoalStatus.PREEMPTED in statuses, 10)

@@ -50,5 +50,5 @@ def test_finished_by_itself_within_400_s_with_a_report_and_its_picture(mission):
 
 def test_a_clean_mission_logs_no_errors(mission):
     _, _, log, _ = mission
-    errors = [line for line in log.splitlines() if "[ERROR]" in line]
+    errors = [line for line in log.splitlines() if "[ERROR]" in line or "[FATAL]" in line or "Traceback" in line]
     assert not errors, errors[:10]

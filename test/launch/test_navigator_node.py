@@ -12,9 +12,7 @@ NAMES = itertools.count()
 
 @pytest.mark.parametrize("blind_range", [math.nan, math.inf, 0.0], ids=["nan", "inf", "zero"])
 def test_a_blind_scan_keeps_the_robot_still_until_a_good_scan_comes(blind_range, nodes, ros_client, clean_params):
-    import actionlib
     from geometry_msgs.msg import Twist
-    from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
     from sensor_msgs.msg import LaserScan
 
     clean_params("/use_sim_time", True)
@@ -25,7 +23,7 @@ def test_a_blind_scan_keeps_the_robot_still_until_a_good_scan_comes(blind_range,
                             f"scan:=/relayed_scan_{n}", f"cmd_vel:=/cmd_v{n}", f"_map_topic:=/map_v{n}",
                             f"_keepout_topic:=/none_v{n}")
     drives = []
-    ros_client.Subscriber(f"/cmd_v{n}", Twist, lambda m: drives.append((m.linear.x, m.angular.z)))
+    commands = ros_client.Subscriber(f"/cmd_v{n}", Twist, lambda m: drives.append((m.linear.x, m.angular.z)))
     relay = ros_client.Publisher(f"/relayed_scan_{n}", LaserScan, queue_size=1)
     blind = {"on": True}
 
@@ -34,7 +32,18 @@ def test_a_blind_scan_keeps_the_robot_still_until_a_good_scan_comes(blind_range,
             scan.ranges = [blind_range] * len(scan.ranges)
         relay.publish(scan)
 
-    ros_client.Subscriber("/scan", LaserScan, relay_scan)
+    scans = ros_client.Subscriber("/scan", LaserScan, relay_scan)
+    try:
+        _check_blind_then_good(nodes, navigator, ros_client, n, drives, blind)
+    finally:
+        for topic in (scans, commands, relay):
+            topic.unregister()
+
+
+def _check_blind_then_good(nodes, navigator, ros_client, n, drives, blind):
+    import actionlib
+    from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+
     client = actionlib.SimpleActionClient(f"/mb_v{n}", MoveBaseAction)
     assert client.wait_for_server(ros_client.Duration(30)), nodes.output(navigator)[-2000:]
     goal = MoveBaseGoal()

@@ -172,7 +172,7 @@ def test_direct_turns_never_swing_the_body_onto_a_tile():
 
 
 def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
-    arb = arbiter()
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=10 ** 6), lambda text: None))
     targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
     t, sent = 0.0, []
     while t < 120.0:
@@ -185,21 +185,49 @@ def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
     assert max(when for when, goal in sent if goal == (2.0, 0.0)) < 95.0
 
 
-def test_a_target_interrupted_by_obstacle_avoidance_again_and_again_is_given_up_after_goal_max_sends():
-    logs = []
-    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_sends=4), logs.append))
-    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+def _run(arb, seconds, targets, front=lambda t: 3.0, goal_state=lambda t, sent: "active" if sent else "idle",
+         pose=lambda t: (0.0, 0.0, 0.0)):
+    """Steps ``arb`` every 0.5 s; returns the goals sent as (time, (x, y))."""
     t, sent = 0.0, []
-    while t < 60.0:  # a tight spot: every 3 s the drive ends up too close to something for a moment
-        command, _ = arb.step(context(now=t, goal_state="active" if sent else "idle", targets=targets,
-                                      front=0.2 if int(t * 2) % 6 == 5 else 3.0))
+    while t < seconds:
+        ctx = context(now=t, goal_state=goal_state(t, sent), targets=targets, front=front(t))
+        ctx.pose = pose(t)
+        command, _ = arb.step(ctx)
         if command.goal is not None:
             sent.append((t, command.goal[:2]))
         t += 0.5
+    return sent
+
+
+TIGHT = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
+
+
+def blocked_every_3_s(t):
+    return 0.2 if int(t * 2) % 6 == 5 else 3.0  # a moment too close to something, every 3 s
+
+
+def test_a_target_interrupted_again_and_again_without_getting_nearer_is_given_up():
+    logs = []
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=3), logs.append))
+    sent = _run(arb, 60.0, TIGHT, front=blocked_every_3_s)
     tight = [when for when, goal in sent if goal == (2.0, 0.0)]
-    assert len(tight) == 4 and tight[-1] < 15.0  # given up long before goal_timeout (90 s)
+    assert len(tight) == 3 and tight[-1] < 15.0  # first send + 2 re-sends; the 3rd interruption gives up
     assert sent[-1][1] == (0.0, 3.0)
-    assert any("(2.00, 0.00) sent 4 times without being reached: blacklisted" in line for line in logs), logs
+    assert any("(2.00, 0.00) interrupted 3 times without getting nearer: blacklisted" in line for line in logs), logs
+
+
+def test_interruptions_while_the_robot_gets_nearer_or_drops_from_outside_do_not_give_a_target_up():
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=3), lambda text: None))
+    # driving at 0.1 m/s towards the target between the interruptions: each re-send is 0.3 m nearer
+    sent = _run(arb, 12.0, TIGHT, front=blocked_every_3_s, pose=lambda t: (0.1 * t, 0.0, 0.0))
+    assert [goal for _, goal in sent] == [(2.0, 0.0)] * len(sent) and len(sent) >= 4
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=3), lambda text: None))
+
+    def dropped_every_3_s(t, sent):  # a pause, a stale scan, a navigator restart: the goal reads idle
+        return "idle" if not sent or int(t * 2) % 6 == 5 else "active"
+
+    sent = _run(arb, 20.0, TIGHT, goal_state=dropped_every_3_s)
+    assert all(goal == (2.0, 0.0) for _, goal in sent) and len(sent) >= 6
 
 
 def test_direct_drives_stop_short_of_a_spot_where_a_tile_would_block_turning():

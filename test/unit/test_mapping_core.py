@@ -210,11 +210,32 @@ def test_frontier_gain_counts_only_unknown_space_in_line_of_sight():
     assert visible_unknown_area(unknown, occupied, geometry, cell, radius=1.5) == 0.0
     occupied[55:65, 68] = False  # a 0.5 m gap in it: some of the unknown is in view again
     assert 0.0 < visible_unknown_area(unknown, occupied, geometry, cell, radius=1.5) < open_view
+
+
+def test_a_frontier_next_to_a_wall_gains_nothing_from_the_unknown_behind_the_wall():
+    geometry = GridGeometry(0.05, 0.0, 0.0, 120, 100)  # 6 m x 5 m, rows != cols
+    unknown = np.zeros(geometry.shape, bool)
+    occupied = np.zeros(geometry.shape, bool)
+    occupied[:, 68] = True  # a mapped wall at x = 3.4 m
+    unknown[:, 69:] = True  # nothing known behind it
+    unknown[20:30, 60:62] = True  # a 0.05 m^2 notch the laser missed on this side, 0.3 m from the wall
     free = ~unknown & ~occupied
-    behind_wall = find_frontiers(free, unknown, geometry, (1.0, 3.0), occupied=occupied)
-    without_occupancy = find_frontiers(free, unknown, geometry, (1.0, 3.0))
-    assert behind_wall and without_occupancy
-    assert max(f.gain for f in behind_wall) < max(f.gain for f in without_occupancy)
+    config = FrontierConfig(min_gain=0.0)
+    with_wall = find_frontiers(free, unknown, geometry, (1.0, 2.5), config, occupied=occupied)
+    through_wall = find_frontiers(free, unknown, geometry, (1.0, 2.5), config, occupied=np.zeros_like(occupied))
+    assert len(with_wall) == 1 and len(through_wall) == 1  # the notch: no free cell touches the far side
+    assert with_wall[0].gain < 0.1 < 1.0 < through_wall[0].gain
+    assert find_frontiers(free, unknown, geometry, (1.0, 2.5), occupied=occupied) == []  # under min_gain
+    diagonal_wall = np.zeros(geometry.shape, bool)
+    for row in range(100):
+        diagonal_wall[row, 68 - row // 4] = True  # a wall whose cells touch only at corners (1 in 4 rows)
+    diagonal_unknown = np.zeros(geometry.shape, bool)
+    for row in range(100):
+        diagonal_unknown[row, 69 - row // 4:] = True
+    diagonal_unknown[20:30, 50:52] = True
+    free = ~diagonal_unknown & ~diagonal_wall
+    behind = find_frontiers(free, diagonal_unknown, geometry, (1.0, 2.5), config, occupied=diagonal_wall)
+    assert behind and max(f.gain for f in behind) < 0.1
 
 
 def test_camera_coverage_stops_at_walls_and_respects_range_and_view():

@@ -18,6 +18,7 @@ Pose = Tuple[float, float, float]
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
 HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold
 HOLD_MIN_TURN = 0.2  # rad: and turned it less, is unreachable
+PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 
 
@@ -68,7 +69,7 @@ class BehaviourConfig:
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
-    goal_max_sends: int = 5  # sends of one target (first + after interruptions) before it is given up
+    goal_max_interruptions: int = 4  # fruitless interruptions of one target before it is given up
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
     goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
@@ -269,9 +270,10 @@ class Explore(Behaviour):
 
     A goal that failed, and one that was reached, is not chosen again (blacklist): a target that
     survives a visit cannot be seen from where the visit ended. A target's ``goal_timeout`` runs
-    from when it was first sent, through interruptions by higher behaviours, and a target sent
-    ``goal_max_sends`` times is given up too: one that keeps being interrupted (obstacle avoidance
-    in a tight spot undoing the drive) is not reached by sending it again.
+    from when it was first sent, through interruptions by higher behaviours, and a target is given up
+    after ``goal_max_interruptions`` interruptions each of which left the robot no nearer to it
+    (obstacle avoidance in a tight spot undoing the drive): sending it again will not reach it. A goal
+    dropped from outside (a pause, a stale scan, a lost goal) or by ``goal_hold_time`` is no interruption.
     """
 
     name = "explore"
@@ -283,7 +285,9 @@ class Explore(Behaviour):
         self.sent = False
         self.sent_at = -math.inf
         self.last_target: Optional[Tuple[float, float]] = None
-        self.target_sends = 0  # sends of last_target
+        self.interrupted = False  # suppressed by a higher behaviour since the latest send
+        self.fruitless = 0  # interruptions of last_target after which the robot was no nearer to it
+        self.distance_at_send = math.inf  # m from the robot to last_target at its latest send
         self.checked_at = -math.inf
         self.blacklist: List[Tuple[float, float]] = []
         self.nothing_since: Optional[float] = None
@@ -348,16 +352,19 @@ class Explore(Behaviour):
         chosen = targets[0]
         same = self.last_target is not None and math.hypot(chosen.x - self.last_target[0],
                                                            chosen.y - self.last_target[1]) <= cfg.blacklist_tolerance
+        distance = _distance_to(chosen, ctx)
         if not same:  # a new target starts its clock; sending an interrupted one again does not
-            self.last_target, self.sent_at, self.target_sends = (chosen.x, chosen.y), ctx.now, 0
+            self.last_target, self.sent_at, self.fruitless = (chosen.x, chosen.y), ctx.now, 0
             self.log(f"explorer: next target: {describe(chosen)}")
-        elif self.target_sends >= cfg.goal_max_sends:
-            self.log(f"explorer: goal ({chosen.x:.2f}, {chosen.y:.2f}) sent {self.target_sends} times without "
-                     f"being reached: blacklisted")
-            self.blacklist.append((chosen.x, chosen.y))
-            self.goal, self.sent, self.last_target = None, False, None
-            return Command(cancel=True)
-        self.target_sends += 1
+        elif self.interrupted:
+            self.fruitless = self.fruitless + 1 if distance > self.distance_at_send - PROGRESS_DISTANCE else 0
+            if self.fruitless >= cfg.goal_max_interruptions:
+                self.log(f"explorer: goal ({chosen.x:.2f}, {chosen.y:.2f}) interrupted {self.fruitless} times "
+                         f"without getting nearer: blacklisted")
+                self.blacklist.append((chosen.x, chosen.y))
+                self.goal, self.sent, self.last_target, self.interrupted = None, False, None, False
+                return Command(cancel=True)
+        self.interrupted, self.distance_at_send = False, distance
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
         self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
@@ -377,16 +384,27 @@ class Explore(Behaviour):
         return ctx.now - self.moved_at > self.config.goal_stall_time
 
     def suppress(self) -> Command:
+        self.interrupted = self.interrupted or self.sent
         self.sent = False  # re-send (or re-choose) when resumed
         self.goal = None
         return Command(cancel=True)
 
 
+def _distance_to(target: Target, ctx: Context) -> float:
+    """Metres from the robot to ``target``: its path length when known, else the straight line."""
+    if math.isfinite(target.path_m):
+        return target.path_m
+    if ctx.pose is None:
+        return math.inf
+    return math.hypot(target.x - ctx.pose[0], target.y - ctx.pose[1])
+
+
 def describe(target: Target) -> str:
     """One line on a target for the log: what it is, what it may reveal, how far."""
     what = "frontier" if target.kind == "frontier" else "area the camera has not seen"
+    gain = f", {target.gain_m2:.1f} m^2 to reveal" if target.gain_m2 > 0.0 else ""
     away = f", {target.path_m:.1f} m away" if math.isfinite(target.path_m) else ""
-    return f"{what} at ({target.x:.2f}, {target.y:.2f}), {target.gain_m2:.1f} m^2 to reveal{away}"
+    return f"{what} at ({target.x:.2f}, {target.y:.2f}){gain}{away}"
 
 
 def _still_useful(goal: Target, targets: Sequence[Target], tolerance: float) -> bool:

@@ -90,8 +90,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       1.0),
     P("goal_stall_time", float, 30.0, "s", "A goal during which the robot drives under 0.1 m for this long is "
       "cancelled and blacklisted (a move_base that is stuck but does not say so).", 1.0),
-    P("goal_max_sends", int, 5, "-", "A target sent this many times (sent again after each interruption, e.g. by "
-      "obstacle avoidance in a tight spot) without being reached is blacklisted.", 1),
+    P("goal_max_interruptions", int, 4, "-", "A target interrupted this many times (e.g. by obstacle avoidance in a "
+      "tight spot) with the robot no nearer to it each time it is sent again is blacklisted.", 1),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
     P("stuck_timeout", float, 120.0, "s", "Driving under 0.1 m and finding nothing for this long ends the mission "
       "as stuck (0: never).", 0.0),
@@ -166,6 +166,6 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         approach_found_objects=p["approach_found_objects"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
-        goal_stall_time=p["goal_stall_time"], goal_max_sends=p["goal_max_sends"],
+        goal_stall_time=p["goal_stall_time"], goal_max_interruptions=p["goal_max_interruptions"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
         goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])

@@ -92,6 +92,9 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
     bounds = np.searchsorted(cluster_of, np.arange(1, count + 1))
     gain_map = _unknown_area_map(unknown, geometry, config.gain_radius) \
         if config.scoring == "path_gain" and occupied is None else None
+    # a one-cell diagonal wall has corner gaps a ray slips through: close them for the line of sight
+    blocking = cv2.dilate(occupied.astype(np.uint8), np.ones((2, 2), np.uint8)).astype(bool) \
+        if config.scoring == "path_gain" and occupied is not None else None
     frontiers = []
     for label in range(1, count):
         cells = stats[label, cv2.CC_STAT_AREA]
@@ -120,8 +123,8 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         size = cells * res
         if config.scoring != "path_gain":
             gain = 0.0
-        elif occupied is not None:
-            gain = visible_unknown_area(unknown, occupied, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
+        elif blocking is not None:
+            gain = visible_unknown_area(unknown, blocking, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
         else:
             gain = float(gain_map[r[pick], c[pick]])
         if config.scoring == "path_gain" and gain < config.min_gain:
@@ -165,10 +168,11 @@ def visible_unknown_area(unknown: np.ndarray, occupied: np.ndarray, geometry: Gr
     """Unknown area (m^2) within ``radius`` (m) of ``cell`` that a sensor at the cell could see.
 
     Rays fan out all round, about one per cell of the outer circle, in steps of one cell; a ray stops at
-    the first occupied cell. Unknown cells do not block (they may well be free).
+    the first occupied cell (rays pass between the corners of diagonal neighbours: close such gaps in
+    ``occupied`` first, as :func:`find_frontiers` does). Unknown cells do not block (they may well be free).
     """
     res = geometry.resolution
-    steps = np.arange(1, int(radius / res) + 1, dtype=float)
+    steps = np.arange(1, int(round(radius / res)) + 1, dtype=float)
     rays = max(8, int(np.ceil(2.0 * np.pi * radius / res)))
     angles = np.linspace(0.0, 2.0 * np.pi, rays, endpoint=False)
     rows = np.floor(cell[0] + 0.5 + np.sin(angles)[:, None] * steps[None, :]).astype(np.int64)

@@ -31,19 +31,23 @@ class MoveBaseGoals:
         return self._client.wait_for_server(rospy.Duration(timeout_s))
 
     def send(self, goal: MoveBaseGoal) -> None:
-        """Send ``goal``; the goal sent before, if any, is cancelled and no longer followed."""
-        self.cancel()
+        """Send ``goal``; the goal sent before, if any, is no longer followed.
+
+        The old goal is not cancelled: the server preempts it when the new one arrives (as with
+        SimpleActionClient); a cancel on its own topic could reach move_base first and stop the robot
+        for a moment at every replacement.
+        """
         self._handle = self._client.send_goal(goal)
 
     def cancel(self) -> None:
-        """Cancel the current goal, if any, and stop following it."""
-        if self._handle is not None:
+        """Cancel the current goal, if it is still running, and stop following it."""
+        if self._handle is not None and self._handle.get_comm_state() != actionlib.CommState.DONE:
             self._handle.cancel()
-            self._handle = None
+        self._handle = None
 
     def status(self) -> int:
         """The current goal's actionlib_msgs/GoalStatus value; LOST when there is none or the server lost it."""
-        if self._handle is None or self._handle.get_comm_state() == actionlib.CommState.LOST:
+        if self._handle is None:
             return GoalStatus.LOST
         status = self._handle.get_goal_status()
         return _SETTLED.get(status, status)
