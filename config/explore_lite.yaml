@@ -10,3 +10,4 @@ min_unseen_area: 1000.0        # m^2: no area is ever large enough, so only lase
 goal_reselect_period: 3.0      # s
 goal_stall_time: 30.0          # s
 goal_max_interruptions: 1000000  # explore_lite gives up on progress timeouts only
+min_unknown_pocket: 0.0        # every frontier counts, however small the unknown behind it

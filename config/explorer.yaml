@@ -84,8 +84,8 @@ min_frontier_size: 0.3
 gain_weight: 1.5
 # path_gain scoring: radius around a frontier goal within which the unknown area in line of sight (not behind mapped walls) counts as its gain. [m]
 gain_radius: 1.5
-# path_gain scoring: frontiers whose goal sees less unknown area than this within gain_radius are ignored (slivers in a wall's shadow, specks). [m^2]
-min_frontier_gain: 0.25
+# Frontiers that border only enclosed pockets of unknown smaller than this (specks the laser missed, ringed by mapped cells) are ignored. [m^2]
+min_unknown_pocket: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]
 min_unseen_area: 0.3
 # A goal this near a failed one is not tried again. [m]

@@ -41,6 +41,18 @@ def test_evaluate_runs_scores_and_summarises_missions(tmp_path):
     assert (out / "worlds" / "generated_2.yaml").exists()
     assert "| all | default | 2 |" in (out / "summary.md").read_text()
     assert leftover_processes(out) == []
+    # --resume runs only what is missing (here one mission whose result is gone) and summarises all four
+    rerun = out / "room_red_ahead" / "original" / "1"
+    (rerun / "result.json").unlink()
+    done = subprocess.run(["rosrun", "minitask5", "evaluate", "--world", str(ROOM), "--random", "1",
+                           "--random-seed", "2", "--policy", "default", "--policy", "original", "--jobs", "2",
+                           "--time-limit", "60", "--out", str(out), "--resume"], capture_output=True, text=True,
+                          timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "3 missions already in" in done.stderr and "4/4 missions" in done.stderr
+    assert (rerun / "result.json").exists()
+    assert len(json.loads((out / "summary.json").read_text())["missions"]) == 4
+    assert leftover_processes(out) == []
 
 
 def test_sigterm_ends_the_running_missions_and_keeps_nothing_running(tmp_path):

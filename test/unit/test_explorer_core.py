@@ -478,8 +478,14 @@ def test_a_frontier_survives_behind_the_band_a_moving_laser_crossed_only_once():
     for _ in range(3):
         scan_from(0.0)
     scan_from(1.0)  # one scan 1 m on: the floor 3.5..4.5 m east is observed once, undecided
-    frontiers = [t for t in model.targets((1.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
-    assert any(t.x > 3.0 and abs(t.y) < 1.0 for t in frontiers), [(t.x, t.y) for t in frontiers]
+    from minitask5.mapping.frontiers import frontier_cells
+
+    grid = model.grid
+    cells = frontier_cells(grid.frontier_free(), grid.unknown(), grid.geometry, model.config.frontiers.min_pocket)
+    rows, cols = np.nonzero(cells)
+    points = grid.geometry.centers_of(rows, cols)
+    assert np.any((points[:, 0] > 4.0) & (np.abs(points[:, 1]) < 1.0))  # the frontier stands behind the band
+    assert any(t.kind == "frontier" for t in model.targets((1.0, 0.0, 0.0), blacklist=[]))
 
 
 def test_later_sightings_of_a_found_object_keep_refining_it_unless_the_cardinal_rule_skips_them():

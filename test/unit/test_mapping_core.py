@@ -177,7 +177,7 @@ def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
     unknown[:, 95:] = True  # a 3 m frontier 9.4 m east
     free[28:30, 10:12], unknown[28:30, 10:12] = False, True  # a small notch right next to the robot
     robot = (1.0, 2.5)
-    config = dict(min_size=0.2)
+    config = dict(min_size=0.2, min_pocket=0.0)  # the notch is two cells wide: no speck filter here
     nearest = find_frontiers(free, unknown, geometry, robot, FrontierConfig(scoring="nearest", **config))
     assert len(nearest) == 2 and nearest[0].centroid[0] < 2.0
     lite = find_frontiers(free, unknown, geometry, robot,
@@ -188,11 +188,8 @@ def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
     from minitask5.gridgraph import cost_wave
 
     costs, _ = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
-    ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(min_gain=0.0, **config), path_costs=costs)
+    ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
     assert ours[0].centroid[0] < 2.0 and ours[0].path_cost < 1.0 and ours[1].path_cost > 8.0
-    # the notch may reveal 0.04 m^2: under the default min_gain it is not worth a visit
-    ours_default = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
-    assert len(ours_default) == 1 and ours_default[0].centroid[0] > 9.0
 
 
 def test_frontier_gain_counts_only_unknown_space_in_line_of_sight():
@@ -220,12 +217,12 @@ def test_a_frontier_next_to_a_wall_gains_nothing_from_the_unknown_behind_the_wal
     unknown[:, 69:] = True  # nothing known behind it
     unknown[20:30, 60:62] = True  # a 0.05 m^2 notch the laser missed on this side, 0.3 m from the wall
     free = ~unknown & ~occupied
-    config = FrontierConfig(min_gain=0.0)
+    config = FrontierConfig(min_pocket=0.0)
     with_wall = find_frontiers(free, unknown, geometry, (1.0, 2.5), config, occupied=occupied)
     through_wall = find_frontiers(free, unknown, geometry, (1.0, 2.5), config, occupied=np.zeros_like(occupied))
     assert len(with_wall) == 1 and len(through_wall) == 1  # the notch: no free cell touches the far side
     assert with_wall[0].gain < 0.1 < 1.0 < through_wall[0].gain
-    assert find_frontiers(free, unknown, geometry, (1.0, 2.5), occupied=occupied) == []  # under min_gain
+    assert find_frontiers(free, unknown, geometry, (1.0, 2.5), occupied=occupied) == []  # a pocket under min_pocket
     diagonal_wall = np.zeros(geometry.shape, bool)
     for row in range(100):
         diagonal_wall[row, 68 - row // 4] = True  # a wall whose cells touch only at corners (1 in 4 rows)
@@ -236,6 +233,23 @@ def test_a_frontier_next_to_a_wall_gains_nothing_from_the_unknown_behind_the_wal
     free = ~diagonal_unknown & ~diagonal_wall
     behind = find_frontiers(free, diagonal_unknown, geometry, (1.0, 2.5), config, occupied=diagonal_wall)
     assert behind and max(f.gain for f in behind) < 0.1
+
+
+def test_a_frontier_through_a_narrow_opening_is_kept_however_little_it_sees_and_a_speck_is_not():
+    geometry = GridGeometry(0.05, 0.0, 0.0, 160, 100)
+    occupied = np.zeros(geometry.shape, bool)
+    unknown = np.zeros(geometry.shape, bool)
+    occupied[:, 60] = True
+    occupied[42:50, 60] = False  # a 0.4 m opening in a wall at x = 3 m
+    unknown[:, 61:] = True  # beyond it, unknown to the edge of the grid...
+    unknown[42:50, 61:66] = False  # ...but for the 0.25 m the laser saw through the opening
+    occupied[41, 61:66] = occupied[50, 61:66] = True  # between the opening's jambs
+    unknown[70:75, 20:24] = True  # and a 0.05 m^2 speck the laser missed in the room, ringed by free cells
+    free = ~unknown & ~occupied
+    frontiers = find_frontiers(free, unknown, geometry, (1.0, 2.5), occupied=occupied)
+    assert len(frontiers) == 1 and frontiers[0].centroid[0] > 3.0  # the opening stays a target, the speck does not
+    specks = find_frontiers(free, unknown, geometry, (1.0, 2.5), FrontierConfig(min_pocket=0.0), occupied=occupied)
+    assert len(specks) == 2
 
 
 def test_camera_coverage_stops_at_walls_and_respects_range_and_view():

@@ -45,6 +45,9 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--navigator-params", default="", help="navigator parameters on top of config/navigator.yaml "
                         "(config/faults/navigator_faults.yaml: aborts, a late start, a crash); the navigator respawns")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
+    parser.add_argument("--resume", action="store_true",
+                        help="missions whose folder in --out already holds their result.json are not run again; "
+                             "their results are read and summarised with the new ones")
     args = parser.parse_args(argv)
     if not args.world and not args.random:
         args.world = ["comp4034_training"]
@@ -80,6 +83,18 @@ def _progress(done: int, total: int, results: List[dict], started: float) -> Non
           f"{elapsed / 60:.1f} min", end="" if done < total else "\n", file=sys.stderr, flush=True)
 
 
+def earlier_result(spec: MissionSpec) -> Optional[dict]:
+    """The result.json already in the mission's folder, if it is this mission's (world, policy, seed)."""
+    path = spec.folder / "result.json"
+    try:
+        result = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    same = (result.get("world"), result.get("policy"), result.get("seed")) == \
+        (spec.world.name, policy_name(spec.policy), spec.seed)
+    return result if same else None
+
+
 def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
 
@@ -103,11 +118,15 @@ def main(argv: Optional[List[str]] = None) -> int:
                          args.speed, args.wall_limit, sim_params, navigator_params)
              for name, (world, path) in worlds.items() for policy in args.policy
              for seed in range(1, args.seeds + 1)]
-    results: List[dict] = []
+    results: List[dict] = [r for r in map(earlier_result, specs) if r is not None] if args.resume else []
+    if results:
+        print(f"evaluate: {len(results)} missions already in {out}: not run again", file=sys.stderr)
+    done = {(r["world"], r["policy"], r["seed"]) for r in results}
+    to_run = [s for s in specs if (s.world.name, policy_name(s.policy), s.seed) not in done]
     started = time.monotonic()
-    _progress(0, len(specs), results, started)
+    _progress(len(results), len(specs), results, started)
     pool = ThreadPoolExecutor(max_workers=args.jobs)
-    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
+    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in to_run]
     try:
         for future in as_completed(futures):
             results.append(future.result())

@@ -81,8 +81,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "may reveal is worth (unknown area near a frontier, unseen area of a camera target).", 0.0),
     P("gain_radius", float, 1.5, "m", "path_gain scoring: radius around a frontier goal within which the unknown "
       "area in line of sight (not behind mapped walls) counts as its gain.", 0.1),
-    P("min_frontier_gain", float, 0.25, "m^2", "path_gain scoring: frontiers whose goal sees less unknown area than "
-      "this within gain_radius are ignored (slivers in a wall's shadow, specks).", 0.0),
+    P("min_unknown_pocket", float, 0.25, "m^2", "Frontiers that border only enclosed pockets of unknown smaller than "
+      "this (specks the laser missed, ringed by mapped cells) are ignored.", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a failed one is not tried again.", 0.0),
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
@@ -147,7 +147,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         coverage=CoverageConfig(max_range=p["camera_range"]),
         frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
                                  blacklist_tolerance=p["blacklist_tolerance"], gain_weight=p["gain_weight"],
-                                 gain_radius=p["gain_radius"], min_gain=p["min_frontier_gain"]),
+                                 gain_radius=p["gain_radius"], min_pocket=p["min_unknown_pocket"]),
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),

@@ -14,7 +14,12 @@ Scoring (lower is better):
   formula, which also uses the frontier's nearest point to the robot).
 - ``path_gain`` (default): path cost to the goal cell on the grid - gain_weight x the unknown
   area (m^2) within ``gain_radius`` of the goal that a visit there could reveal (in line of sight
-  when the occupied cells are given); frontiers that may reveal under ``min_gain`` are ignored.
+  when the occupied cells are given).
+
+Under every scoring, enclosed pockets of unknown smaller than ``min_pocket`` (specks the laser
+missed, ringed by mapped cells) and strips of unknown under three cells wide (between the beams of
+a distant scan) make no frontier: nothing can hide there. Unknown space that reaches the edge of
+the grid counts as unbounded.
 """
 from __future__ import annotations
 
@@ -52,7 +57,7 @@ class FrontierConfig:
     gain_scale: float = 1.0  # explore_lite
     gain_weight: float = 1.5  # path_gain: metres of path a square metre of unknown is worth
     gain_radius: float = 1.5  # m
-    min_gain: float = 0.25  # m^2: path_gain frontiers that may reveal less are ignored
+    min_pocket: float = 0.25  # m^2: smaller enclosed pockets of unknown (and thin strips, if > 0) make no frontier
 
 
 SCORINGS = ("nearest", "explore_lite", "path_gain")
@@ -79,7 +84,7 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
     """
     if config.scoring not in SCORINGS:
         raise ValueError(f"frontier scoring must be one of {', '.join(SCORINGS)}, got {config.scoring!r}")
-    mask = frontier_mask(free, unknown).astype(np.uint8)
+    mask = frontier_cells(free, unknown, geometry, config.min_pocket).astype(np.uint8)
     count, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
     if count <= 1:
         return []
@@ -127,8 +132,6 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
             gain = visible_unknown_area(unknown, blocking, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
         else:
             gain = float(gain_map[r[pick], c[pick]])
-        if config.scoring == "path_gain" and gain < config.min_gain:
-            continue  # a sliver (a wall's shadow, a speck): nothing to find there
         frontier = Frontier(size, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
         frontiers.append(_scored(frontier, r, c, geometry, robot, config))
     frontiers.sort(key=lambda f: f.score)
@@ -161,6 +164,35 @@ def _nearest_open_cell(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometr
         return None
     distance = np.where(open_cells, np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1]), np.inf)
     return int(np.argmin(distance))
+
+
+def frontier_cells(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, min_pocket: float) -> np.ndarray:
+    """Free cells next to unknown space worth exploring (see :func:`substantial_unknown`); the specks and
+    strips left out count as free, so that a frontier they cut into pieces stays whole."""
+    substantial = substantial_unknown(unknown, geometry, min_pocket)
+    return frontier_mask(free | (unknown & ~substantial), substantial)
+
+
+def substantial_unknown(unknown: np.ndarray, geometry: GridGeometry, min_pocket: float) -> np.ndarray:
+    """The unknown cells worth a frontier: without pockets under ``min_pocket`` (m^2) ringed by mapped cells,
+    and (when ``min_pocket`` > 0) without strips under three cells wide: the unobserved cells between the
+    beams of a distant scan, or along a wall the beams only grazed."""
+    if min_pocket <= 0.0:
+        return unknown
+    pocket_of, pocket_area = unknown_pockets(unknown, geometry)
+    kept = (unknown & (pocket_area[pocket_of] >= min_pocket)).astype(np.uint8)
+    return cv2.morphologyEx(kept, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8)).astype(bool)
+
+
+def unknown_pockets(unknown: np.ndarray, geometry: GridGeometry) -> Tuple[np.ndarray, np.ndarray]:
+    """4-connected regions of unknown cells: each cell's label (0: known) and each label's area (m^2);
+    a region that touches the edge of the grid has an infinite area (it goes on beyond)."""
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(unknown.astype(np.uint8), connectivity=4)
+    area = stats[:, cv2.CC_STAT_AREA].astype(float) * geometry.resolution ** 2
+    edge = np.unique(np.concatenate([labels[0, :], labels[-1, :], labels[:, 0], labels[:, -1]]))
+    area[edge] = np.inf
+    area[0] = 0.0
+    return labels, area
 
 
 def visible_unknown_area(unknown: np.ndarray, occupied: np.ndarray, geometry: GridGeometry, cell: Tuple[int, int],
