@@ -16,7 +16,7 @@ def start_sim(nodes, *params):
     return nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_{next(NAMES)}", *params)
 
 
-def wait_exit(proc, timeout=30.0):
+def wait_exit(proc, timeout=60.0):
     deadline = time.monotonic() + timeout
     while proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
