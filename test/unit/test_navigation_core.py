@@ -233,6 +233,30 @@ def test_navigator_recovers_then_aborts_when_it_cannot_move():
     assert any("recovery: rotate" in m for m in messages) and any("recovery: backoff" in m for m in messages)
 
 
+def test_a_spot_where_the_robot_was_stuck_is_planned_round_until_its_trap_time_is_over():
+    _, grid, geometry = room()
+    messages = []
+    costmap = costmap_of(grid, geometry)
+    nav = Navigator(costmap, NavigatorConfig(progress_timeout=10.0, trap_time=60.0), log=messages.append)
+    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    t, out, pose = 0.0, None, (0.0, 0.0, 0.0)
+    while t < 60.0:
+        out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)  # wedged: it never moves
+        if out.status != Status.ACTIVE:
+            break
+        t += 0.1
+    assert out.status == Status.ABORTED
+    assert any("(0.00, 0.00) closed to plans for 60 s" in m for m in messages), messages
+    assert costmap.costs()[geometry.cell_of(0.0, 0.0)] == INSCRIBED
+    through = plan_path(costmap.costs(), geometry, (-1.5, 0.0), (1.5, 0.0))
+    assert through.path is not None  # the way goes round the spot, not through it
+    assert np.min(np.hypot(through.path[:, 0], through.path[:, 1])) > 0.1
+    escape = plan_path(costmap.costs(), geometry, (0.0, 0.0), (-1.5, 0.0))
+    assert escape.path is not None  # a robot standing in the spot can still plan its way out
+    nav.update(t + 61.0, pose, np.zeros((0, 2)), clearance=3.0)
+    assert costmap.costs()[geometry.cell_of(0.0, 0.0)] < INSCRIBED  # reopened
+
+
 def test_navigator_aborts_when_it_reaches_the_goal_but_cannot_turn_to_its_heading():
     _, grid, geometry = room()
     nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))

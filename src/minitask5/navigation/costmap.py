@@ -8,7 +8,7 @@ whole footprint must stay off them. Distances in metres, positions in the costma
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import List, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -16,6 +16,7 @@ import numpy as np
 from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
+TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
 
 
 @dataclass(frozen=True)
@@ -43,6 +44,7 @@ class Costmap:
         self._keepout_geometry: Optional[GridGeometry] = None
         self._cost: Optional[np.ndarray] = None
         self._keepout_mask: Optional[np.ndarray] = None
+        self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
 
     # ----------------------------------------------------------------- layers
 
@@ -63,6 +65,18 @@ class Costmap:
         self._keepout_geometry = geometry
         self._cost = None
         self._keepout_mask = None
+
+    def add_trap(self, x: float, y: float, until: float) -> None:
+        """Close the spot (x, y) (costmap frame, m) to plans until sim time ``until`` (s): cells within
+        TRAP_RADIUS cost as much as inscribed space (a robot standing there may still plan its way out)."""
+        self.traps.append((x, y, until))
+        self._cost = None
+
+    def expire_traps(self, now: float) -> None:
+        """Reopen the spots whose time is over."""
+        kept = [trap for trap in self.traps if trap[2] > now]
+        if len(kept) != len(self.traps):
+            self.traps, self._cost = kept, None
 
     def keepout_mask(self) -> np.ndarray:
         """Forbidden cells on the costmap's geometry (cached until the map or the keepout changes)."""
@@ -137,6 +151,11 @@ class Costmap:
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
+        if self.traps:
+            centres = self.geometry.centers_of(*np.indices(self.geometry.shape).reshape(2, -1))
+            for x, y, _ in self.traps:
+                near = (np.hypot(centres[:, 0] - x, centres[:, 1] - y) <= TRAP_RADIUS).reshape(self.geometry.shape)
+                cost[near & (cost < INSCRIBED)] = INSCRIBED
         return cost.astype(np.uint8)
 
     def as_occupancy(self) -> np.ndarray:

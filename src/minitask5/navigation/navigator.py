@@ -43,6 +43,7 @@ class NavigatorConfig:
     planner_frequency: float = 1.0  # Hz: re-plan this often while following
     planner_patience: float = 5.0  # s without a plan before recovery, then abort
     progress_timeout: float = 15.0  # s without progress before abort (recovery at half of it)
+    trap_time: float = 120.0  # s a spot where a goal was given up for no progress stays closed to plans (0: never)
     progress_distance: float = 0.1  # m the remaining path must shrink by to count as progress
     recovery_rotate_timeout: float = 8.0  # s
     backoff_distance: float = 0.15  # m
@@ -114,6 +115,7 @@ class Navigator:
 
     def update(self, now: float, pose: Optional[Pose], points: np.ndarray, clearance: float) -> Output:
         """One control cycle. ``points`` (N, 2): obstacles and tile cells in base_footprint (m)."""
+        self.costmap.expire_traps(now)
         goal = self.goal
         if goal is None:
             return Output(0.0, 0.0, Status.IDLE)
@@ -149,6 +151,9 @@ class Navigator:
             goal.best_remaining, goal.progress_at = remaining, now
         stalled = now - goal.progress_at
         if stalled > cfg.progress_timeout:
+            if cfg.trap_time > 0.0:  # wedged (a band too narrow to turn in): plan round this spot for a while
+                self.costmap.add_trap(x, y, now + cfg.trap_time)
+                self.log(f"navigator: ({x:.2f}, {y:.2f}) closed to plans for {cfg.trap_time:.0f} s")
             return self._abort(f"no progress for {stalled:.0f} s (after recovery: "
                                f"{', '.join(goal.recoveries_done) or 'none possible'})")
         if stalled > cfg.progress_timeout / 2.0 and self._start_recovery(goal, now, pose):
