@@ -22,13 +22,11 @@ class CoverageConfig:
     rays: int = 64
 
 
-def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,
-               config: CoverageConfig = CoverageConfig()) -> np.ndarray:
-    """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks."""
-    x, y, yaw = camera
-    angles = yaw + np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
-    step = geometry.resolution * 0.5
-    t = np.arange(step, config.max_range + 1e-9, step)
+def cells_in_sight(occupied: np.ndarray, geometry: GridGeometry, x: float, y: float, angles: np.ndarray,
+                   max_range: float, step: float, where: np.ndarray) -> np.ndarray:
+    """Flat indices of the ``where`` cells (bool grid) that rays from (x, y) (m, map) along ``angles`` (rad)
+    reach within ``max_range`` (m), sampled every ``step`` (m); a ray stops after its first occupied cell."""
+    t = np.arange(step, max_range + 1e-9, step)
     px = x + np.cos(angles)[:, None] * t[None, :]
     py = y + np.sin(angles)[:, None] * t[None, :]
     cols = np.floor((px - geometry.origin_x) / geometry.resolution).astype(np.int64)
@@ -38,8 +36,16 @@ def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, 
     blocked = occupied[r, c] & inside
     # everything after the first occupied sample of a ray is hidden
     hidden = np.cumsum(blocked, axis=1) - blocked > 0
-    visible = inside & ~hidden & known[r, c]
-    return np.unique(r[visible] * geometry.width + c[visible])
+    reached = inside & ~hidden & where[r, c]
+    return np.unique(r[reached] * geometry.width + c[reached])
+
+
+def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,
+               config: CoverageConfig = CoverageConfig()) -> np.ndarray:
+    """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks."""
+    x, y, yaw = camera
+    angles = yaw + np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
+    return cells_in_sight(occupied, geometry, x, y, angles, config.max_range, geometry.resolution * 0.5, known)
 
 
 class CoverageLayer:

@@ -30,6 +30,7 @@ import cv2
 import numpy as np
 
 from minitask5.gridgeom import GridGeometry
+from minitask5.mapping.coverage import cells_in_sight
 
 Point = Tuple[float, float]
 
@@ -204,17 +205,10 @@ def visible_unknown_area(unknown: np.ndarray, occupied: np.ndarray, geometry: Gr
     ``occupied`` first, as :func:`find_frontiers` does). Unknown cells do not block (they may well be free).
     """
     res = geometry.resolution
-    steps = np.arange(1, int(round(radius / res)) + 1, dtype=float)
     rays = max(8, int(np.ceil(2.0 * np.pi * radius / res)))
     angles = np.linspace(0.0, 2.0 * np.pi, rays, endpoint=False)
-    rows = np.floor(cell[0] + 0.5 + np.sin(angles)[:, None] * steps[None, :]).astype(np.int64)
-    cols = np.floor(cell[1] + 0.5 + np.cos(angles)[:, None] * steps[None, :]).astype(np.int64)
-    inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
-    r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
-    blocked = occupied[r, c] & inside
-    hidden = np.cumsum(blocked, axis=1) - blocked > 0
-    visible = inside & ~hidden & unknown[r, c]
-    return float(np.unique(r[visible] * geometry.width + c[visible]).size) * res ** 2
+    x, y = geometry.center_of(*cell)
+    return float(cells_in_sight(occupied, geometry, x, y, angles, radius, res, unknown).size) * res ** 2
 
 
 def _unknown_area_map(unknown: np.ndarray, geometry: GridGeometry, radius: float) -> np.ndarray:
