@@ -151,12 +151,25 @@ class Costmap:
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
-        if self.traps:
-            centres = self.geometry.centers_of(*np.indices(self.geometry.shape).reshape(2, -1))
-            for x, y, _ in self.traps:
-                near = (np.hypot(centres[:, 0] - x, centres[:, 1] - y) <= TRAP_RADIUS).reshape(self.geometry.shape)
-                cost[near & (cost < INSCRIBED)] = INSCRIBED
+        for x, y, _ in self.traps:
+            self._close_disc(cost, x, y, TRAP_RADIUS)
         return cost.astype(np.uint8)
+
+    def _close_disc(self, cost: np.ndarray, x: float, y: float, radius: float) -> None:
+        """Raise the cells whose centres lie within ``radius`` (m) of (x, y) to inscribed cost, in place."""
+        assert self.geometry is not None
+        geometry = self.geometry
+        row, col = geometry.cell_of(x, y)
+        reach = int(np.ceil(radius / geometry.resolution)) + 1
+        r0, r1 = max(0, row - reach), min(geometry.height, row + reach + 1)
+        c0, c1 = max(0, col - reach), min(geometry.width, col + reach + 1)
+        if r0 >= r1 or c0 >= c1:
+            return
+        rows, cols = np.mgrid[r0:r1, c0:c1]
+        centres = geometry.centers_of(rows.ravel(), cols.ravel())
+        near = (np.hypot(centres[:, 0] - x, centres[:, 1] - y) <= radius).reshape(rows.shape)
+        window = cost[r0:r1, c0:c1]
+        window[near & (window < INSCRIBED)] = INSCRIBED
 
     def as_occupancy(self) -> np.ndarray:
         """Costs as nav_msgs/OccupancyGrid values for RViz: 0..98 inflated, 99 inscribed, 100 lethal, -1 unknown."""
