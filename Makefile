@@ -2,13 +2,14 @@
 # workspace in .ws/ (see README.md). 'make setup' is idempotent and quick when nothing is missing.
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
-.PHONY: help setup test unit lint demo clean
+.PHONY: help setup test test-noetic unit lint demo clean
 
 help:
 	@echo "make setup  install Debian packages (if missing) and build the catkin workspace .ws/"
 	@echo "make demo   setup, then run the main job in the embedded simulator"
 	@echo "make test   setup, then lint, rostest and pytest (unit + launch-level); last line: pytest's summary"
 	@echo "make unit   the fast pytest unit tier only (no roscore)"
+	@echo "make test-noetic  the unit tier under Python 3.8 with Ubuntu 20.04's numpy, OpenCV, SciPy, PyYAML"
 	@echo "make clean  remove the workspace .ws/ and out/"
 	@echo "Afterwards: source tools/env.sh (or .ws/devel/setup.bash) to use rosrun/roslaunch."
 
@@ -17,6 +18,9 @@ setup:
 
 test: setup
 	@bash tools/run_tests.sh
+
+test-noetic:
+	@bash tools/test_noetic.sh
 
 unit:
 	@PYENV_VERSION=system /usr/bin/python3 -m pytest -q test/unit

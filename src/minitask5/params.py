@@ -113,8 +113,8 @@ def markdown_table(specs: Iterable[ParamSpec]) -> str:
     """A README table of ``specs``: name, type, unit, default, meaning."""
     rows = ["| parameter | type | unit | default | meaning |", "|---|---|---|---|---|"]
     for spec in specs:
-        default = "`" + (yaml.safe_dump(spec.default, default_flow_style=True).strip().removesuffix("...")
-                         .strip()) + "`"
+        dumped = yaml.safe_dump(spec.default, default_flow_style=True).strip()
+        default = "`" + (dumped[:-3] if dumped.endswith("...") else dumped).strip() + "`"
         limits = ""
         if spec.choices:
             limits = f" One of {', '.join(map(str, spec.choices))}."

@@ -1,14 +1,15 @@
 """Launch files loaded through roslaunch's own parser (nothing is run): arguments reach the nodes."""
 from pathlib import Path
 
+from ros_modules import ros_module
+
 LAUNCH = Path(__file__).resolve().parents[2] / "launch"
 
 
 def load(name, **args):
-    import roslaunch.config
-
+    roslaunch_config = ros_module("roslaunch.config")
     argv = [f"{key}:={value}" for key, value in args.items()]
-    config = roslaunch.config.load_config_default([(str(LAUNCH / name), argv)], None, verbose=False)
+    config = roslaunch_config.load_config_default([(str(LAUNCH / name), argv)], None, verbose=False)
     return {p: v.value for p, v in config.params.items()}, {n.name: n for n in config.nodes}
 
 

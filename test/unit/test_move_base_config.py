@@ -5,6 +5,7 @@ move_base is not installed here: the launch file is loaded (not run) through ros
 from pathlib import Path
 
 import pytest
+from ros_modules import ros_module
 
 from minitask5.robot import WAFFLE
 
@@ -12,10 +13,9 @@ LAUNCH = Path(__file__).resolve().parents[2] / "launch" / "navigation.launch"
 
 
 def navigation_params(**args):
-    import roslaunch.config
-
+    roslaunch_config = ros_module("roslaunch.config")
     argv = [f"{name}:={value}" for name, value in args.items()]
-    config = roslaunch.config.load_config_default([(str(LAUNCH), argv)], None, verbose=False)
+    config = roslaunch_config.load_config_default([(str(LAUNCH), argv)], None, verbose=False)
     return {name: p.value for name, p in config.params.items()}
 
 

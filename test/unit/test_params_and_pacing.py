@@ -3,6 +3,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from ros_modules import ros_module
 
 from minitask5.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
 from minitask5.sim.pacing import Pacer
@@ -106,7 +107,8 @@ def test_fake_move_base_schedule_cycles_through_its_script():
 
 
 def test_live_parameters_make_a_dynamic_reconfigure_config_type():
-    from dynamic_reconfigure.encoding import encode_description, extract_params
+    encoding = ros_module("dynamic_reconfigure.encoding")
+    encode_description, extract_params = encoding.encode_description, encoding.extract_params
     from minitask5.explorer.settings import EXPLORER_PARAMS
     from minitask5.reconfigure import changed_values, config_type
 

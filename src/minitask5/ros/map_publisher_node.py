@@ -12,6 +12,7 @@ Publishes ``map`` (nav_msgs/OccupancyGrid) and ``map_metadata`` (nav_msgs/MapMet
 from __future__ import annotations
 
 import sys
+from typing import Tuple
 
 import rospy
 from nav_msgs.msg import MapMetaData, OccupancyGrid
@@ -21,7 +22,7 @@ from minitask5.ros.conversions import grid_to_occupancy_grid
 from minitask5.world import WorldError, open_world
 
 
-def _load_grid() -> tuple[GridMap, str]:
+def _load_grid() -> Tuple[GridMap, str]:
     map_file = str(rospy.get_param("~map", ""))
     world_name = str(rospy.get_param("~world", ""))
     if bool(map_file) == bool(world_name):
