@@ -23,7 +23,7 @@ test-noetic:
 	@bash tools/test_noetic.sh
 
 unit:
-	@PYENV_VERSION=system /usr/bin/python3 -m pytest -q test/unit
+	@if [ -f .ws/devel/setup.bash ]; then source tools/env.sh; fi; PYENV_VERSION=system /usr/bin/python3 -m pytest -q test/unit
 
 lint: setup
 	@source tools/env.sh && flake8 src test scripts/* tools/*.py && catkin_lint -W2 --strict .ws/src/minitask5
