@@ -16,6 +16,8 @@ robot_base_frame: base_footprint
 move_base_action: move_base
 # A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid from; '' explores from scratch. [-]
 prebuilt_map_topic: ''
+# Whether 0.0 readings mean no return (free up to the range), as the TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), true, or false (a 0.0 is no reading). [-]
+no_return_zero: auto
 # A scan older than this is stale: direct driving stops and the goal is cancelled until a fresh one arrives (never driving blind). [s]
 scan_timeout: 0.6
 # Once the camera has sent 10 usable images, this long without a usable one (none, frozen or dark) stops the robot and cancels the goal until one comes (tiles are seen only by the camera); 0: never. [s]

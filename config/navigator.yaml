@@ -48,6 +48,8 @@ lookahead: 0.35
 safety_horizon: 1.0
 # Clearance kept around the footprint by the safety check. [m]
 safety_margin: 0.03
+# Whether 0.0 readings mean no return (free up to the range), as the TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), true, or false (a 0.0 is no reading). [-]
+no_return_zero: auto
 # A scan older than this is stale: the robot stops (never drives blind). [s]
 scan_timeout: 0.5
 # Rate of ~costmap for RViz (0 disables it). [Hz]

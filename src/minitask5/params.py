@@ -71,6 +71,8 @@ class ParamSpec:
         if self.kind is str:
             if isinstance(value, str):
                 return value
+            if isinstance(value, bool) and self.choices is not None and {"true", "false"} <= set(self.choices):
+                return "true" if value else "false"  # YAML and roslaunch read a bare true/false as a bool
             raise ParamError(f"{label}: must be a string, got {type(value).__name__} {value!r}")
         return value
 

@@ -4,8 +4,14 @@ A reading is a hit when finite and inside [range_min, range_max]; ``+inf`` is "n
 (free up to the maximum range) when it comes in a run of at least ``MIN_NO_RETURN_RUN``
 neighbouring beams: a lone +inf between hits is a dropout (a dark or shiny spot, a glitch), and
 taking it as open space would clear the map through a wall. NaN, values below ``range_min``
-(some drivers send 0.0) and other out-of-range values carry no information. Points are in the
-laser's frame (m).
+and other out-of-range values carry no information.
+
+Real drivers differ on "no return": Gazebo's ray sensor sends +inf, while the TurtleBot3's
+LDS-01 driver (hls_lfcd_lds_driver) sends 0.0, for no return as for a dark or shiny surface.
+With ``zero_no_return`` a 0.0 is read exactly as +inf is (runs of them are no return, a lone one
+is a dropout); :func:`zero_means_no_return` decides it for a scan (``auto``: a scan that holds
+0.0, a value below any real range_min, comes from such a driver). Points are in the laser's
+frame (m).
 """
 from __future__ import annotations
 
@@ -52,6 +58,16 @@ def scan_problem(count: int, angle_min: float, angle_max: float, angle_increment
 
 
 MIN_NO_RETURN_RUN = 3  # beams: shorter runs of +inf are dropouts
+NO_RETURN_ZERO_MODES = ("auto", "true", "false")
+
+
+def zero_means_no_return(ranges: np.ndarray, mode: str) -> bool:
+    """Whether a scan's 0.0 readings mean "no return": ``true``, ``false``, or ``auto`` (the scan holds a 0.0)."""
+    if mode not in NO_RETURN_ZERO_MODES:
+        raise ValueError(f"no_return_zero must be one of {', '.join(NO_RETURN_ZERO_MODES)}, got {mode!r}")
+    if mode == "auto":
+        return bool(np.any(np.asarray(ranges) == 0.0))
+    return mode == "true"
 
 
 def runs_at_least(mask: np.ndarray, length: int) -> np.ndarray:
@@ -68,18 +84,21 @@ def runs_at_least(mask: np.ndarray, length: int) -> np.ndarray:
 
 
 def classify_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_min: float,
-                  range_max: float, beams: int = 0) -> ScanPoints:
+                  range_max: float, beams: int = 0, zero_no_return: bool = False) -> ScanPoints:
     """Split a scan's readings into hits, no-returns and ignored readings (see module doc).
 
     ``beams`` > 0 keeps only that many evenly spaced beams, the first at ``angle_min`` (the
     original design read 16); whether a kept +inf is a dropout is still judged on its neighbours
-    in the full scan.
+    in the full scan. ``zero_no_return``: a 0.0 reading is read as +inf (an LDS-01's no return).
     """
     readings = np.asarray(ranges, dtype=float)
     angles = angle_min + angle_increment * np.arange(readings.size)
     with np.errstate(invalid="ignore"):
         hit = np.isfinite(readings) & (readings >= range_min) & (readings <= range_max)
-    no_return = runs_at_least(np.isposinf(readings), MIN_NO_RETURN_RUN)
+    silent = np.isposinf(readings)
+    if zero_no_return:
+        silent |= readings == 0.0
+    no_return = runs_at_least(silent, MIN_NO_RETURN_RUN)
     if 0 < beams < readings.size:
         kept = np.zeros(readings.size, dtype=bool)
         kept[np.floor(np.arange(beams) * (readings.size / beams)).astype(int)] = True
@@ -94,13 +113,14 @@ def blind_scan(points: ScanPoints, count: int) -> Optional[str]:
     """Why a well-formed scan of ``count`` beams still shows nothing (naming it), or None.
 
     No beam with a range (all 0, NaN or below range_min) is a laser that sees nothing; every beam
-    "no return" (+inf) means nothing within range all round, which a failing driver also sends and
-    which would clear the whole neighbourhood: neither is driven on.
+    "no return" (+inf, or 0.0 from a driver that sends 0.0 for it) means nothing within range all
+    round, which a failing driver also sends and which would clear the whole neighbourhood: neither
+    is driven on.
     """
     if count == 0 or points.hits.shape[0] > 0:
         return None
     if points.no_return_angles.size == count:
-        return f"all {count} ranges are +inf (no return on any beam)"
+        return f"all {count} ranges are no return (+inf, or 0.0 read as no return)"
     if points.no_return_angles.size == 0:
         return f"none of the {count} ranges is a reading (all 0, NaN or below range_min)"
     return None

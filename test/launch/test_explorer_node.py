@@ -154,8 +154,9 @@ def test_a_mission_that_gets_nowhere_ends_as_stuck(nodes, ros_client, tmp_path, 
 
 @pytest.mark.parametrize("ranges, text", [
     ([1.0] * 100, "unusable scan (100 ranges, but"),  # 100 beams where the angles say 360
-    ([float("inf")] * 360, "unusable scan (all 360 ranges are +inf"),
-    ([0.0] * 360, "unusable scan (none of the 360 ranges is a reading"),
+    ([float("inf")] * 360, "unusable scan (all 360 ranges are no return"),
+    ([0.0] * 360, "unusable scan (all 360 ranges are no return"),  # an LDS-01 that sees nothing
+    ([float("nan")] * 360, "unusable scan (none of the 360 ranges is a reading"),
 ])
 def test_a_malformed_or_blind_scan_is_named_and_the_explorer_waits_without_driving(
         ranges, text, nodes, ros_client, tmp_path, clean_params):

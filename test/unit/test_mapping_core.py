@@ -290,9 +290,49 @@ def test_scans_that_show_nothing_are_named():
     def verdict(ranges):
         return blind_scan(classify_scan(np.array(ranges, dtype=float), 0.0, 0.1, 0.12, 3.5), len(ranges))
 
-    assert verdict([np.inf] * 10) == "all 10 ranges are +inf (no return on any beam)"
+    assert verdict([np.inf] * 10) == "all 10 ranges are no return (+inf, or 0.0 read as no return)"
     assert verdict([0.0] * 5 + [np.nan] * 5).startswith("none of the 10 ranges is a reading")
+    zeros = classify_scan(np.zeros(10), 0.0, 0.1, 0.12, 3.5, zero_no_return=True)
+    assert blind_scan(zeros, 10).startswith("all 10 ranges are no return")
     assert verdict([np.inf] * 9 + [1.0]) is None and verdict([np.inf] * 5 + [0.0] * 5) is None
+
+
+def test_lds_zeros_are_no_return_in_runs_and_dropouts_alone():
+    from minitask5.scan import classify_scan, zero_means_no_return
+
+    # the LDS-01 sends 0.0 where a Gazebo laser sends +inf: five open beams, then a wall with a lone dropout
+    ranges = np.array([0.0] * 5 + [1.0, 1.0, 0.0, 1.0, 1.0])
+    gazebo = np.where(ranges == 0.0, np.inf, ranges)
+    assert zero_means_no_return(ranges, "auto") and not zero_means_no_return(gazebo, "auto")
+    assert zero_means_no_return(gazebo, "true") and not zero_means_no_return(ranges, "false")
+    lds = classify_scan(ranges, 0.0, 0.1, 0.12, 3.5, zero_no_return=True)
+    inf = classify_scan(gazebo, 0.0, 0.1, 0.12, 3.5)
+    assert np.allclose(lds.no_return_angles, inf.no_return_angles)
+    assert np.allclose(lds.no_return_angles, 0.1 * np.arange(5))
+    assert np.allclose(lds.hits, inf.hits) and lds.hit_ranges.size == 4  # the lone 0.0 is neither
+    ignored = classify_scan(ranges, 0.0, 0.1, 0.12, 3.5, zero_no_return=False)
+    assert ignored.no_return_angles.size == 0 and ignored.hit_ranges.size == 4
+    with pytest.raises(ValueError, match="no_return_zero must be one of auto, true, false"):
+        zero_means_no_return(ranges, "sometimes")
+
+
+def test_an_lds_scan_with_zeros_maps_the_open_corridor_as_a_gazebo_scan_does():
+    from minitask5.mapping.occupancy import OccupancyGrid
+    from minitask5.scan import classify_scan, zero_means_no_return
+
+    # a corridor 1 m wide and open ahead beyond the laser's range: the far beams are no return
+    angles = np.radians(np.arange(360))
+    with np.errstate(divide="ignore"):
+        side = np.abs(0.5 / np.sin(angles))
+    ranges = np.where(side <= 3.5, side, 0.0)
+    grids = []
+    for mode in ("auto", "false"):
+        grid = OccupancyGrid()
+        grid.update((0.0, 0.0, 0.0), classify_scan(ranges, 0.0, math.radians(1), 0.12, 3.5,
+                                                   zero_no_return=zero_means_no_return(ranges, mode)))
+        grids.append(grid)
+    free_ahead = [int(g.observed[g.geometry.cell_of(3.0, 0.0)]) for g in grids]
+    assert free_ahead == [1, 0]  # read as the LDS-01 means it, the corridor ahead is open
 
 
 def test_scan_matching_takes_out_an_odometry_error():

@@ -47,6 +47,10 @@ def test_validation_names_the_parameter():
         ParamSpec("mode", str, "a", "-", "", choices=("a", "b")).validate("c")
     with pytest.raises(ParamError, match=r"~count: must be an integer"):
         ParamSpec("count", int, 1, "-", "").validate(1.5)
+    tristate = ParamSpec("no_return_zero", str, "auto", "-", "", choices=("auto", "true", "false"))
+    assert tristate.validate(True) == "true" and tristate.validate(False) == "false"  # YAML's bare true/false
+    with pytest.raises(ParamError, match=r"~mode: must be a string, got bool True"):
+        ParamSpec("mode", str, "a", "-", "", choices=("a", "b")).validate(True)
 
 
 def test_read_params_uses_the_getter_and_defaults():

@@ -9,6 +9,7 @@ from minitask5.mapping.coverage import CoverageConfig
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.params import ParamSpec
+from minitask5.scan import NO_RETURN_ZERO_MODES
 from minitask5.perception.blobs import BlobConfig, ColorClass
 from minitask5.perception.objects import MemoryConfig
 
@@ -26,6 +27,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("prebuilt_map_topic", str, "", "-", "A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid "
       "from; '' explores from scratch."),
     # timing
+    P("no_return_zero", str, "auto", "-", "Whether 0.0 readings mean no return (free up to the range), as the "
+      "TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), "
+      "true, or false (a 0.0 is no reading).", choices=NO_RETURN_ZERO_MODES),
     P("scan_timeout", float, 0.6, "s", "A scan older than this is stale: direct driving stops and the goal is "
       "cancelled until a fresh one arrives (never driving blind).", 0.05),
     P("camera_timeout", float, 1.0, "s", "Once the camera has sent 10 usable images, this long without a usable one "

@@ -10,6 +10,7 @@ from minitask5.navigation.navigator import NavigatorConfig
 from minitask5.navigation.planner import PlannerConfig
 from minitask5.navigation.safety import SafetyConfig
 from minitask5.params import ParamSpec
+from minitask5.scan import NO_RETURN_ZERO_MODES
 
 P = ParamSpec
 NAV_PARAMS: Tuple[ParamSpec, ...] = (
@@ -40,6 +41,9 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("safety_horizon", float, 1.0, "s", "How far ahead every command is checked against the scan and tiles.",
       0.1),
     P("safety_margin", float, 0.03, "m", "Clearance kept around the footprint by the safety check.", 0.0),
+    P("no_return_zero", str, "auto", "-", "Whether 0.0 readings mean no return (free up to the range), as the "
+      "TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), "
+      "true, or false (a 0.0 is no reading).", choices=NO_RETURN_ZERO_MODES),
     P("scan_timeout", float, 0.5, "s", "A scan older than this is stale: the robot stops (never drives blind).",
       0.05),
     P("costmap_publish_frequency", float, 1.0, "Hz", "Rate of ~costmap for RViz (0 disables it).", 0.0),

@@ -10,7 +10,7 @@ from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import GridMap
-from minitask5.scan import ScanPoints, blind_scan, classify_scan, scan_problem
+from minitask5.scan import ScanPoints, blind_scan, classify_scan, scan_problem, zero_means_no_return
 
 
 def private_names() -> List[str]:
@@ -61,14 +61,16 @@ def cloud_xyz(points: np.ndarray, z: float, frame_id: str, stamp: rospy.Time) ->
     return msg
 
 
-def classify_laser_scan(msg) -> Tuple[Optional[ScanPoints], Optional[str]]:
+def classify_laser_scan(msg, no_return_zero: str = "auto") -> Tuple[Optional[ScanPoints], Optional[str]]:
     """A sensor_msgs/LaserScan's classified beams, or None and what makes it unusable (naming its
-    fields, or saying that it shows nothing)."""
+    fields, or saying that it shows nothing). ``no_return_zero`` (auto, true, false): whether 0.0
+    readings mean no return (see :func:`minitask5.scan.zero_means_no_return`)."""
     problem = scan_problem(len(msg.ranges), msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min,
                            msg.range_max)
     if problem is not None:
         return None, problem
-    points = classify_scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max)
+    points = classify_scan(msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max,
+                           zero_no_return=zero_means_no_return(msg.ranges, no_return_zero))
     problem = blind_scan(points, len(msg.ranges))
     return (None, problem) if problem is not None else (points, None)
 

@@ -45,7 +45,7 @@ from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
-from minitask5.scan import ScanPoints, classify_scan
+from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
 
 FRONT_HALF_ANGLE = math.radians(25)
 BACK_HALF_ANGLE = math.radians(30)
@@ -164,7 +164,8 @@ class ExplorerNode:
             self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
-        classified, problem = classify_laser_scan(scan) if scan is not None else (None, None)
+        classified, problem = (classify_laser_scan(scan, self.p["no_return_zero"]) if scan is not None
+                               else (None, None))
         if problem is not None:
             rospy.logerr_throttle(5.0, f"explorer: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
                                        f"waiting for a good one")
@@ -248,7 +249,9 @@ class ExplorerNode:
                 stamp, grid_scan = scan.header.stamp.to_sec(), None
                 if self.p["map_beams"] > 0 and self.model.grid_due(stamp):  # thinned only for the grid
                     grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                              scan.range_max, beams=self.p["map_beams"])
+                                              scan.range_max, beams=self.p["map_beams"],
+                                              zero_no_return=zero_means_no_return(scan.ranges,
+                                                                                  self.p["no_return_zero"]))
                 self.model.add_scan(laser_pose, classified, stamp, grid_scan)
 
     def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:

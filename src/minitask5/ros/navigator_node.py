@@ -217,7 +217,7 @@ class NavigatorNode:
         empty = np.zeros((0, 2))
         if scan is None:
             return empty, 0.0, False
-        classified, problem = classify_laser_scan(scan)
+        classified, problem = classify_laser_scan(scan, self.p["no_return_zero"])
         if classified is None:
             rospy.logerr_throttle(5.0, f"navigator: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
                                        f"stopped until a good one")
