@@ -2,6 +2,8 @@
 # from the node's ParamSpecs; a test checks that the two agree.
 # Image topic (camera/color/image_raw on a real TurtleBot3). [-]
 camera_topic: camera/rgb/image_raw
+# How images come: raw (sensor_msgs/Image on ~camera_topic) or compressed (sensor_msgs/CompressedImage on ~camera_topic/compressed, as image_transport and the Waffle Pi's raspicam_node send them). [-]
+camera_transport: raw
 # CameraInfo topic of the camera. [-]
 camera_info_topic: camera/rgb/camera_info
 # Horizontal field of view assumed while no CameraInfo has arrived (the waffle's RealSense R200). [rad]

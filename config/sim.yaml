@@ -30,6 +30,10 @@ camera_width: 640
 camera_height: 480
 # Horizontal field of view (RealSense R200 colour). [rad]
 camera_hfov: 1.085
+# raw: sensor_msgs/Image (rgb8) on camera/rgb/image_raw, as Gazebo's camera; compressed: only sensor_msgs/CompressedImage (JPEG) on camera/rgb/image_raw/compressed, as the Waffle Pi's raspicam_node sends. [-]
+camera_transport: raw
+# JPEG quality of compressed images. [-]
+camera_jpeg_quality: 80
 # Standard deviation of per-pixel Gaussian noise. [0-255]
 camera_noise_std: 0.0
 # Frame brightness varies within +- this fraction. [-]

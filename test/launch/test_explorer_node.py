@@ -228,16 +228,19 @@ def test_unsupported_images_are_named_and_the_explorer_keeps_running(nodes, ros_
                            f"_camera_topic:=/odd_camera_{n}", f"_report_path:={tmp_path / 'r.json'}")
     publisher = ros_client.Publisher(f"/odd_camera_{n}", Image, queue_size=1)
 
-    def send(encoding, width, height, step):
-        image = Image(encoding=encoding, width=width, height=height, step=step, data=bytes(step * height))
+    def send(encoding, width, height, step, size):
+        image = Image(encoding=encoding, width=width, height=height, step=step, data=bytes(size))
         image.header.frame_id, image.header.stamp = "camera_rgb_optical_frame", ros_client.Time.now()
         publisher.publish(image)
 
-    for encoding, width, height, step, text in (("mono16", 64, 48, 128, "unsupported image (mono16, 64x48)"),
-                                                ("bayer_rggb8", 64, 48, 64, "unsupported image (bayer_rggb8"),
-                                                ("rgb8", 0, 0, 0, "unsupported image (rgb8, 0x0)")):
-        assert wait_for(lambda: send(encoding, width, height, step) or text in nodes.output(explorer), 60,
-                        period=0.5), nodes.output(explorer)[-2000:]
+    topic = f"/odd_camera_{n}: image dropped: "
+    for encoding, width, height, step, size, text in (
+            ("mono16", 64, 48, 128, 128 * 48, "field encoding is 'mono16'; need one of rgb8, bgr8"),
+            ("bayer_rggb8", 64, 48, 64, 64 * 48, "field encoding is 'bayer_rggb8'"),
+            ("rgb8", 0, 0, 0, 0, "fields width and height are 0 x 0"),
+            ("rgb8", 640, 480, 1920, 100, "field data holds 100 bytes, but height 480 x step 1920 makes 921600")):
+        assert wait_for(lambda: send(encoding, width, height, step, size) or topic + text in nodes.output(explorer),
+                        60, period=0.5), nodes.output(explorer)[-2000:]
     assert explorer.poll() is None and "mission started" in nodes.output(explorer)
 
 

@@ -17,6 +17,9 @@ P = ParamSpec
 EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     # topics and frames
     P("camera_topic", str, "camera/rgb/image_raw", "-", "Image topic (camera/color/image_raw on a real TurtleBot3)."),
+    P("camera_transport", str, "raw", "-", "How images come: raw (sensor_msgs/Image on ~camera_topic) or compressed "
+      "(sensor_msgs/CompressedImage on ~camera_topic/compressed, as image_transport and the Waffle Pi's "
+      "raspicam_node send them).", choices=("raw", "compressed")),
     P("camera_info_topic", str, "camera/rgb/camera_info", "-", "CameraInfo topic of the camera."),
     P("camera_fov", float, 1.085, "rad", "Horizontal field of view assumed while no CameraInfo has arrived "
       "(the waffle's RealSense R200).", 0.1, 3.1),

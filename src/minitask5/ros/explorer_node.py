@@ -1,6 +1,7 @@
 """Node ``explorer``: the whole search mission, over the explorer core.
 
-Subscribes ``scan``, ``~camera_topic`` + ``~camera_info_topic``; tf ``~global_frame ->
+Subscribes ``scan``, ``~camera_topic`` (sensor_msgs/Image; with ``~camera_transport: compressed``
+``~camera_topic/compressed``, sensor_msgs/CompressedImage) + ``~camera_info_topic``; tf ``~global_frame ->
 ~robot_base_frame`` (falls back to ``~odom_frame``); client of ``~move_base_action``.
 Publishes ``~map`` and ``~keepout`` (OccupancyGrid), ``~objects`` (MarkerArray), ``~found``
 (String), ``cmd_vel`` (only while a behaviour drives directly), ``~heartbeat`` (Header).
@@ -24,7 +25,7 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid
-from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan, PointCloud2
 from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import MarkerArray
@@ -41,6 +42,7 @@ from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_to_grid, occupancy_msg,
                                        private_names, store_latest)
 from minitask5.ros.goal_client import MoveBaseGoals
+from minitask5.ros.images import compressed_to_rgb, raw_to_rgb
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
@@ -68,13 +70,14 @@ class ExplorerNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf)
         self._lock = threading.Lock()
         self._scan: Optional[LaserScan] = None
-        self._image: Optional[Image] = None
+        self._image = None  # the latest Image or CompressedImage
         self._info: Optional[CameraInfo] = None
         self._scan_used = None
         self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
         self._image_ok_at: Optional[float] = None  # sim s of the latest usable image (None: none yet)
         self._images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
         self.frame = p["global_frame"]
+        self.camera_topic = p["camera_topic"] + ("/compressed" if p["camera_transport"] == "compressed" else "")
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
         self.start_pose = None  # (x, y, yaw) in the global frame when the mission started
@@ -100,8 +103,8 @@ class ExplorerNode:
         self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
         self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1),
-            WatchedSubscriber(p["camera_topic"], Image, store_latest(self, self._lock, "_image"), queue_size=1,
-                              buff_size=2 ** 24),
+            WatchedSubscriber(self.camera_topic, CompressedImage if p["camera_transport"] == "compressed" else Image,
+                              store_latest(self, self._lock, "_image"), queue_size=1, buff_size=2 ** 24),
             WatchedSubscriber(p["camera_info_topic"], CameraInfo, store_latest(self, self._lock, "_info"),
                               queue_size=1)])
         self._prebuilt: Optional[OccupancyGrid] = None
@@ -254,34 +257,34 @@ class ExplorerNode:
                                                                                   self.p["no_return_zero"]))
                 self.model.add_scan(laser_pose, classified, stamp, grid_scan)
 
-    def _use_image(self, image: Image, info: Optional[CameraInfo], now: float) -> None:
-        if image.encoding not in ("rgb8", "bgr8") or image.height == 0 or image.width == 0:
-            rospy.logerr_throttle(10.0, f"explorer: {rospy.resolve_name(self.p['camera_topic'])}: unsupported "
-                                        f"image ({image.encoding}, {image.width}x{image.height}); need rgb8 or bgr8")
+    def _use_image(self, image, info: Optional[CameraInfo], now: float) -> None:
+        """Use an Image or CompressedImage (dropped, with a named error, when it does not add up)."""
+        pixels, problem = compressed_to_rgb(image) if isinstance(image, CompressedImage) else raw_to_rgb(image)
+        if pixels is None:
+            rospy.logerr_throttle(10.0, f"explorer: {rospy.resolve_name(self.camera_topic)}: image dropped: "
+                                        f"{problem}")
             return
-        pixels = np.frombuffer(image.data, np.uint8).reshape(image.height, image.step)[:, :image.width * 3]
-        pixels = pixels.reshape(image.height, image.width, 3)
+        height, width = pixels.shape[:2]
         if info is not None and info.K[0] > 0:
-            intrinsics = Intrinsics.from_k(info.K, info.width, info.height).scaled_to(image.width, image.height)
+            intrinsics = Intrinsics.from_k(info.K, info.width, info.height).scaled_to(width, height)
         else:
             topic = rospy.resolve_name(self.p["camera_info_topic"])
             rospy.logwarn_throttle(30.0, f"explorer: no CameraInfo on {topic}; assuming a "
                                          f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
-            intrinsics = Intrinsics.from_fov(image.width, image.height, self.p["camera_fov"])
+            intrinsics = Intrinsics.from_fov(width, height, self.p["camera_fov"])
         camera = self._camera_pose(image.header.frame_id, image.header.stamp)
         if camera is None:
             return
         verdict = self.frame_check.check(pixels, camera)
         if verdict in (FROZEN, DARK):
-            rospy.logwarn_throttle(5.0, f"explorer: {rospy.resolve_name(self.p['camera_topic'])}: {verdict} image "
-                                        f"ignored")
+            rospy.logwarn_throttle(5.0, f"explorer: {rospy.resolve_name(self.camera_topic)}: {verdict} image ignored")
             if self._image_ok_at is not None and now - self._image_ok_at > BLIND_REANCHOR_S:
                 self.frame_check.reanchor(camera)  # stopped this long: a plain view must not hold it for ever
             return
         self._image_ok_at = now
         self._images_ok += 1
         if verdict == FRESH:  # a repeat holds nothing new
-            self.model.add_image(pixels, intrinsics, camera, now, image.encoding)
+            self.model.add_image(pixels, intrinsics, camera, now)
 
     def _camera_blind(self, now: float) -> bool:
         """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
@@ -289,7 +292,7 @@ class ExplorerNode:
         if self._image_ok_at is None or self._images_ok < CAMERA_PRESENT_FRAMES or timeout <= 0 or \
                 now - self._image_ok_at <= timeout:
             return False
-        rospy.logwarn_throttle(5.0, f"explorer: no usable image on {rospy.resolve_name(self.p['camera_topic'])} "
+        rospy.logwarn_throttle(5.0, f"explorer: no usable image on {rospy.resolve_name(self.camera_topic)} "
                                     f"for {now - self._image_ok_at:.1f} s: stopped until one comes (tiles are "
                                     f"seen only by the camera)")
         return True

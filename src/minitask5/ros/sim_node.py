@@ -1,7 +1,8 @@
 """Node ``sim``: the embedded headless simulator, standing in for Gazebo + turtlebot3_gazebo.
 
 Subscribes ``cmd_vel`` (geometry_msgs/Twist). Publishes ``/clock``, ``scan``, ``odom``,
-``camera/rgb/image_raw`` + ``camera/rgb/camera_info``, tf (``map -> odom -> base_footprint``
+``camera/rgb/image_raw`` (or only ``camera/rgb/image_raw/compressed`` with ``~camera_transport:
+compressed``) + ``camera/rgb/camera_info``, tf (``map -> odom -> base_footprint``
 and the waffle's static frames), and for evaluation only ``sim/ground_truth`` and
 ``sim/stats``. Parameters: see :data:`minitask5.sim.settings.SIM_PARAMS` (README table).
 
@@ -17,12 +18,13 @@ import threading
 import time
 from typing import List, Optional, Tuple
 
+import cv2
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Quaternion, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan
 from std_msgs.msg import Header, String
 from tf2_msgs.msg import TFMessage
 
@@ -87,7 +89,10 @@ class SimNode:
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
         self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
-        self.image_pub = rospy.Publisher("camera/rgb/image_raw", Image, queue_size=2)
+        if settings.camera_transport == "compressed":
+            self.image_pub = rospy.Publisher("camera/rgb/image_raw/compressed", CompressedImage, queue_size=2)
+        else:
+            self.image_pub = rospy.Publisher("camera/rgb/image_raw", Image, queue_size=2)
         self.info_pub = rospy.Publisher("camera/rgb/camera_info", CameraInfo, queue_size=2)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=50)
         self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=10)
@@ -221,17 +226,28 @@ class SimNode:
         if pixels is None:
             return  # a dropped frame (fault injection)
         stamp = self._stamp()
-        msg = Image()
+        msg = self._compressed(pixels) if self.settings.camera_transport == "compressed" else self._raw(pixels)
         msg.header.stamp = stamp
         msg.header.frame_id = "camera_rgb_optical_frame"
+        self.image_pub.publish(msg)
+        self.camera_info.header.stamp = stamp
+        self.info_pub.publish(self.camera_info)
+
+    @staticmethod
+    def _raw(pixels) -> Image:
+        msg = Image()
         msg.height, msg.width = pixels.shape[0], pixels.shape[1]
         msg.encoding = "rgb8"
         msg.is_bigendian = 0
         msg.step = msg.width * 3
         msg.data = pixels.tobytes()
-        self.image_pub.publish(msg)
-        self.camera_info.header.stamp = stamp
-        self.info_pub.publish(self.camera_info)
+        return msg
+
+    def _compressed(self, pixels) -> CompressedImage:
+        """A JPEG as image_transport's compressed publisher makes it (raspicam_node's format says "jpeg")."""
+        quality = [cv2.IMWRITE_JPEG_QUALITY, self.settings.camera_jpeg_quality]
+        _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), quality)
+        return CompressedImage(format="rgb8; jpeg compressed bgr8", data=encoded.tobytes())
 
     def _camera_info(self) -> CameraInfo:
         cfg = self.sim.config.camera

@@ -29,6 +29,10 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("camera_width", int, 640, "px", "Image width.", 16, 4096),
     P("camera_height", int, 480, "px", "Image height.", 16, 4096),
     P("camera_hfov", float, 1.085, "rad", "Horizontal field of view (RealSense R200 colour).", 0.1, 3.0),
+    P("camera_transport", str, "raw", "-", "raw: sensor_msgs/Image (rgb8) on camera/rgb/image_raw, as Gazebo's "
+      "camera; compressed: only sensor_msgs/CompressedImage (JPEG) on camera/rgb/image_raw/compressed, as the "
+      "Waffle Pi's raspicam_node sends.", choices=("raw", "compressed")),
+    P("camera_jpeg_quality", int, 80, "-", "JPEG quality of compressed images.", 1, 100),
     P("camera_noise_std", float, 0.0, "0-255", "Standard deviation of per-pixel Gaussian noise.", 0.0),
     P("camera_lighting_variation", float, 0.0, "-", "Frame brightness varies within +- this fraction.",
       0.0, 0.9),
@@ -81,6 +85,8 @@ class NodeSettings:
     odom_rate: float
     laser_rate: float
     camera_rate: float
+    camera_transport: str
+    camera_jpeg_quality: int
     localization: str
     localization_period: float
     stats_path: str
@@ -109,6 +115,7 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
     settings = NodeSettings(
         world=values["world"], speed=values["speed"], time_limit=values["time_limit"],
         odom_rate=values["odom_rate"], laser_rate=values["laser_rate"], camera_rate=values["camera_rate"],
+        camera_transport=values["camera_transport"], camera_jpeg_quality=values["camera_jpeg_quality"],
         localization=values["localization"], localization_period=values["localization_period"],
         stats_path=values["stats_path"],
         sync_topics=[str(t) for t in values["sync_topics"]], sync_lag=values["sync_lag"],
