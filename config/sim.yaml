@@ -20,8 +20,16 @@ laser_range_min: 0.12
 laser_range_max: 3.5
 # Standard deviation of Gaussian range noise. [m]
 laser_noise_std: 0.01
-# Report beams with no return as 0.0 instead of inf. [-]
+# Range noise std as a share of the range, where larger than laser_noise_std (the LDS-01's data sheet: +-3.5 % beyond 0.5 m). [-]
+laser_noise_relative: 0.0
+# Report beams with no return as 0.0 instead of inf (the LDS-01 driver does). [-]
 laser_no_return_zero: false
+# Share of returns lost on any surface (read as no return). [-]
+laser_dropout: 0.0
+# Extra share of returns lost from a black surface at the laser's range, falling with the surface's brightness and the square of the range. [-]
+laser_dark_dropout: 0.0
+# Extra share of returns lost at grazing incidence, rising from 0 at 60 deg off the surface's normal to this at 90 deg. [-]
+laser_grazing_dropout: 0.0
 # Rate of camera images (0 disables the camera). [Hz]
 camera_rate: 10.0
 # Image width. [px]
@@ -50,6 +58,10 @@ odom_linear_noise: 0.01
 odom_angular_noise: 0.02
 # Random-walk yaw drift of odometry while moving. [rad/sqrt(s)]
 odom_yaw_drift: 0.001
+# Odometry counts this share more distance than driven (a wheel radius a little off; real waffles drift 1-3 % of the distance). [-]
+odom_linear_scale_error: 0.0
+# Odometry counts this share more turn than turned (a wheel base a little off: a few degrees per turn). [-]
+odom_angular_scale_error: 0.0
 # perfect: map -> odom corrects drift at once; lagged: every localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift is never corrected); none: no map frame (a robot without a localiser). [-]
 localization: perfect
 # Time between two corrections with localization lagged. [s]

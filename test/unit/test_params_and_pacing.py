@@ -186,6 +186,24 @@ def test_the_fault_files_are_valid_parameters_of_their_node(path, node):
     assert any(name.startswith("fault_") and values[name] for name in values)
 
 
+@pytest.mark.parametrize("path", ["config/sim_noisy.yaml", "config/sim_tb3_real.yaml"])
+def test_the_sim_profiles_are_complete_and_valid(path):
+    import yaml
+
+    given = yaml.safe_load((REPO / path).read_text())
+    read_params(SIM_PARAMS, lambda name, default: given.get(name[1:], default), path, present=given)
+    assert not {s.name for s in SIM_PARAMS} - set(given), f"{path} does not set every parameter"
+
+
+def test_the_real_turtlebot3_profile_is_what_the_real_drivers_send():
+    import yaml
+
+    real = yaml.safe_load((REPO / "config" / "sim_tb3_real.yaml").read_text())
+    assert real["laser_no_return_zero"] and real["camera_transport"] == "compressed"
+    assert (real["camera_width"], real["camera_height"]) == (640, 480) and real["localization"] == "none"
+    assert 0.01 <= real["odom_linear_scale_error"] <= 0.03 and real["laser_dark_dropout"] > 0
+
+
 def test_a_listed_publisher_left_unconnected_for_the_patience_is_subscribed_to_again():
     from minitask5.watch import ConnectionWatch
 

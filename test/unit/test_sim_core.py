@@ -78,6 +78,33 @@ def test_laser_no_return_and_noise_options():
     assert noisy.dtype == np.float32 and np.isinf(noisy[180])
 
 
+def test_an_lds_loses_returns_on_dark_far_surfaces_and_at_grazing_angles():
+    def lost_share(wall_color, distance, beams, **cfg):
+        w = world(walls=[{**box_wall(distance + 0.05, 0.0, 20.0, yaw=math.pi / 2), "color": wall_color}])
+        laser = Laser(build_scene(w), LaserConfig(noise_std=0.0, no_return_zero=True, **cfg))
+        rng = np.random.default_rng(1)
+        scans = np.array([laser.scan(0, 0, 0, rng)[beams] for _ in range(200)])
+        return float(np.mean(scans == 0.0))
+
+    ahead, oblique = np.arange(-5, 6) % 360, np.r_[75:80]  # 0-5 deg and 75-80 deg off the wall's normal
+    lds = dict(dropout=0.01, dark_dropout=0.5, grazing_dropout=0.5)
+    assert lost_share([0.8, 0.8, 0.8], 1.0, ahead) == 0.0  # Gazebo: every return
+    white_near, black_near = lost_share([0.8, 0.8, 0.8], 1.0, ahead, **lds), lost_share([0.05] * 3, 1.0, ahead, **lds)
+    black_far = lost_share([0.05] * 3, 3.0, ahead, **lds)
+    assert white_near < 0.03 and black_near < 0.1 < 0.3 < black_far < 0.5  # dark and far: about 0.5 x 0.95 x 0.73
+    grazing = lost_share([0.8, 0.8, 0.8], 0.5, oblique, **lds)  # 75-80 deg: about half of 0.5 beyond 60 deg
+    assert 0.15 < grazing < 0.45
+
+
+def test_the_lds_noise_grows_with_range():
+    w = world(walls=[box_wall(3.05, 0.0, 20.0, yaw=math.pi / 2), box_wall(-0.45, 0.0, 20.0, yaw=math.pi / 2)])
+    laser = Laser(build_scene(w), LaserConfig(noise_std=0.01, noise_relative=0.0175))
+    rng = np.random.default_rng(2)
+    scans = np.array([laser.scan(0, 0, 0, rng) for _ in range(300)])
+    assert np.std(scans[:, 0]) == pytest.approx(3.0 * 0.0175, rel=0.15)  # 3 m ahead: 5 cm
+    assert np.std(scans[:, 180]) == pytest.approx(0.01, rel=0.15)  # 0.4 m behind: the 1 cm floor
+
+
 # ----------------------------------------------------------------------------- camera
 
 def render(w, x=0.0, y=0.0, yaw=0.0, **cfg):
@@ -231,6 +258,18 @@ def test_odometry_drifts_and_map_to_odom_restores_the_true_pose():
     assert odom_in_map != pytest.approx((sim.body.x, sim.body.y), abs=1e-4)  # it does drift
     assert 0.0 < sim.odom_error() <= sim.max_odom_error
     assert sim.stats()["max_odom_error_m"] == pytest.approx(sim.max_odom_error, abs=1e-3)
+
+
+def test_odometry_scale_errors_drift_with_distance_and_turn():
+    from minitask5.sim.simulator import OdometryNoise
+
+    biased = OdometryNoise(linear=0.0, angular=0.0, yaw_drift=0.0, linear_scale_error=0.02, angular_scale_error=0.03)
+    sim = Simulator(world(), SimConfig(odometry_noise=biased))
+    drive(sim, 0.2, 0.0, 10.0)  # about 2 m straight on
+    assert sim.odom.x == pytest.approx(1.02 * sim.body.x, rel=1e-6)
+    body_start, odom_start = sim.body.yaw, sim.odom.yaw
+    drive(sim, 0.0, 1.0, 1.5)  # a quarter turn on the spot, give or take: odometry counts 3 % more
+    assert sim.odom.yaw - odom_start == pytest.approx(1.03 * (sim.body.yaw - body_start), rel=1e-6)
 
 
 def test_the_lagged_localiser_corrects_every_period_and_holds_in_between():

@@ -24,7 +24,15 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("laser_range_min", float, 0.12, "m", "Nearest range the laser reports.", 0.0),
     P("laser_range_max", float, 3.5, "m", "Farthest range the laser reports.", 0.1),
     P("laser_noise_std", float, 0.01, "m", "Standard deviation of Gaussian range noise.", 0.0),
-    P("laser_no_return_zero", bool, False, "-", "Report beams with no return as 0.0 instead of inf."),
+    P("laser_noise_relative", float, 0.0, "-", "Range noise std as a share of the range, where larger than "
+      "laser_noise_std (the LDS-01's data sheet: +-3.5 % beyond 0.5 m).", 0.0, 0.5),
+    P("laser_no_return_zero", bool, False, "-", "Report beams with no return as 0.0 instead of inf (the LDS-01 "
+      "driver does)."),
+    P("laser_dropout", float, 0.0, "-", "Share of returns lost on any surface (read as no return).", 0.0, 1.0),
+    P("laser_dark_dropout", float, 0.0, "-", "Extra share of returns lost from a black surface at the laser's "
+      "range, falling with the surface's brightness and the square of the range.", 0.0, 1.0),
+    P("laser_grazing_dropout", float, 0.0, "-", "Extra share of returns lost at grazing incidence, rising from "
+      "0 at 60 deg off the surface's normal to this at 90 deg.", 0.0, 1.0),
     P("camera_rate", float, 10.0, "Hz", "Rate of camera images (0 disables the camera).", 0.0, 100.0),
     P("camera_width", int, 640, "px", "Image width.", 16, 4096),
     P("camera_height", int, 480, "px", "Image height.", 16, 4096),
@@ -42,6 +50,10 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("odom_linear_noise", float, 0.01, "-", "Relative noise on each step's distance in odometry.", 0.0),
     P("odom_angular_noise", float, 0.02, "-", "Relative noise on each step's turn in odometry.", 0.0),
     P("odom_yaw_drift", float, 0.001, "rad/sqrt(s)", "Random-walk yaw drift of odometry while moving.", 0.0),
+    P("odom_linear_scale_error", float, 0.0, "-", "Odometry counts this share more distance than driven (a "
+      "wheel radius a little off; real waffles drift 1-3 % of the distance).", -0.5, 0.5),
+    P("odom_angular_scale_error", float, 0.0, "-", "Odometry counts this share more turn than turned (a wheel "
+      "base a little off: a few degrees per turn).", -0.5, 0.5),
     P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift at once; lagged: every "
       "localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift "
       "is never corrected); none: no map frame (a robot without a localiser).",
@@ -99,7 +111,9 @@ class NodeSettings:
 def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
     """Split validated parameter ``values`` into the core's config and the node's settings."""
     laser = LaserConfig(range_min=values["laser_range_min"], range_max=values["laser_range_max"],
-                        noise_std=values["laser_noise_std"], no_return_zero=values["laser_no_return_zero"])
+                        noise_std=values["laser_noise_std"], noise_relative=values["laser_noise_relative"],
+                        no_return_zero=values["laser_no_return_zero"], dropout=values["laser_dropout"],
+                        dark_dropout=values["laser_dark_dropout"], grazing_dropout=values["laser_grazing_dropout"])
     if laser.range_max <= laser.range_min:
         raise ValueError(f"parameter ~laser_range_max ({laser.range_max}) must exceed ~laser_range_min "
                          f"({laser.range_min})")
@@ -108,7 +122,8 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
                           lighting_variation=values["camera_lighting_variation"])
     drive = DriveLimits(linear_accel=values["max_linear_accel"], angular_accel=values["max_angular_accel"],
                         cmd_timeout=values["cmd_vel_timeout"])
-    noise = OdometryNoise(values["odom_linear_noise"], values["odom_angular_noise"], values["odom_yaw_drift"])
+    noise = OdometryNoise(values["odom_linear_noise"], values["odom_angular_noise"], values["odom_yaw_drift"],
+                          values["odom_linear_scale_error"], values["odom_angular_scale_error"])
     faults = FaultConfig(**{name[len("fault_"):]: values[name] for name in values if name.startswith("fault_")})
     config = SimConfig(physics_dt=1.0 / values["physics_rate"], laser=laser, camera=camera, drive=drive,
                        odometry_noise=noise, faults=faults, seed=values["seed"])
