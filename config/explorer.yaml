@@ -8,12 +8,26 @@ camera_transport: raw
 camera_info_topic: camera/rgb/camera_info
 # Horizontal field of view assumed while no CameraInfo has arrived (the waffle's RealSense R200). [rad]
 camera_fov: 1.085
-# Frame of the map; falls back to odom_frame (with a warning) when absent. [-]
+# Frame of the map, of goals and of what is reported (see localise). [-]
 global_frame: map
-# Fallback global frame without a localiser. [-]
+# The odometry frame (the fallback global frame with localise never). [-]
 odom_frame: odom
 # The robot's base frame. [-]
 robot_base_frame: base_footprint
+# Where global_frame -> odom_frame comes from: auto (from tf when another node publishes it within localise_wait, e.g. amcl or SLAM; else the explorer matches each scan to the walls it has mapped and publishes it), always (its own), never (tf only; without it, work in odom_frame). [-]
+localise: auto
+# With localise auto: how long to wait for another node's global frame before localising itself. [s]
+localise_wait: 3.0
+# Own localisation: walls within this of the robot are matched against. [m]
+localise_reach: 4.0
+# Own localisation: where the robot starts in global_frame (as amcl's initial_pose_x). [m]
+initial_pose_x: 0.0
+# Own localisation: likewise, y. [m]
+initial_pose_y: 0.0
+# Own localisation: the robot's starting heading in global_frame. [rad]
+initial_pose_a: 0.0
+# Own localisation: global_frame -> odom_frame is dated this far ahead, so that lookups at the latest time succeed (as amcl's transform_tolerance). [s]
+transform_tolerance: 0.1
 # Name of the move_base action server. [-]
 move_base_action: move_base
 # A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid from; '' explores from scratch. [-]

@@ -6,6 +6,10 @@
   <arg name="scan_topic" default="scan"/>
   <arg name="camera_topic" default="camera/rgb/image_raw" doc="camera/color/image_raw on a real TurtleBot3"/>
   <arg name="camera_info_topic" default="camera/rgb/camera_info"/>
+  <arg name="camera_transport" default="raw" doc="raw (sensor_msgs/Image) or compressed (CompressedImage on camera_topic/compressed, as the Waffle Pi's raspicam_node)"/>
+  <arg name="initial_pose_x" default="0.0" doc="where the robot starts in the map frame, when the explorer localises itself (no amcl, no SLAM)"/>
+  <arg name="initial_pose_y" default="0.0"/>
+  <arg name="initial_pose_a" default="0.0"/>
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends (0: none)"/>
   <arg name="report_path" default="" doc="report JSON ('' = $ROS_HOME/minitask5/report.json)"/>
@@ -15,6 +19,10 @@
     <rosparam file="$(arg overrides)" command="load" if="$(eval arg('overrides') != '')"/>
     <param name="camera_topic" value="$(arg camera_topic)"/>
     <param name="camera_info_topic" value="$(arg camera_info_topic)"/>
+    <param name="camera_transport" value="$(arg camera_transport)"/>
+    <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <param name="initial_pose_a" value="$(arg initial_pose_a)"/>
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="report_path" value="$(arg report_path)"/>
     <param name="prebuilt_map_topic" value="$(arg prebuilt_map_topic)"/>

@@ -4,13 +4,17 @@
   <arg name="world" default="comp4034_training"/>
   <arg name="speed" default="0" doc="real-time factor; 0 = as fast as the nodes keep up"/>
   <arg name="seed" default="0"/>
+  <arg name="profile" default="gazebo" doc="gazebo: the simulator as Gazebo's TurtleBot3; tb3_real: as a real Waffle Pi (config/sim_tb3_real.yaml: LDS zeros, compressed camera, odometry drift, no localiser; the explorer localises itself)"/>
+  <arg name="initial_pose_x" default="0.0" doc="with profile tb3_real: where the robot starts in the explorer's map frame (the world's spawn to report in world coordinates)"/>
+  <arg name="initial_pose_y" default="0.0"/>
+  <arg name="initial_pose_a" default="0.0"/>
   <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends"/>
   <arg name="report_path" default=""/>
   <arg name="stats_path" default=""/>
   <arg name="rviz" default="false"/>
   <arg name="navigator_map" default="" doc="a map_server YAML for the navigator to plan on (served on /map); '' = the explorer's own grid"/>
   <arg name="explorer_overrides" default="" doc="explorer parameters on top of config/explorer.yaml (config/original_design.yaml)"/>
-  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml" doc="sim parameter file (config/sim_noisy.yaml: all noise on; config/faults/sim_faults.yaml: noise and faults)"/>
+  <arg name="sim_params" default="$(eval find('minitask5') + ('/config/sim_tb3_real.yaml' if arg('profile') == 'tb3_real' else '/config/sim.yaml'))" doc="sim parameter file (config/sim_noisy.yaml: all noise on; config/faults/sim_faults.yaml: noise and faults)"/>
   <arg name="navigator_overrides" default="" doc="navigator parameters on top of config/navigator.yaml (config/faults/navigator_faults.yaml)"/>
   <arg name="navigator_respawn" default="false" doc="restart the navigator if it dies"/>
   <include file="$(find minitask5)/launch/sim.launch">
@@ -35,5 +39,9 @@
     <arg name="time_limit" value="$(arg time_limit)"/>
     <arg name="report_path" value="$(arg report_path)"/>
     <arg name="overrides" value="$(arg explorer_overrides)"/>
+    <arg name="camera_transport" value="$(eval 'compressed' if arg('profile') == 'tb3_real' else 'raw')"/>
+    <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
   </include>
 </launch>

@@ -7,12 +7,16 @@
   <arg name="map" default="$(find minitask5)/config/maps/comp4034_training/comp4034_training.yaml" doc="map_server YAML of the world"/>
   <arg name="speed" default="0" doc="real-time factor; 0 = as fast as the nodes keep up"/>
   <arg name="seed" default="0"/>
+  <arg name="profile" default="gazebo" doc="gazebo: the simulator as Gazebo's TurtleBot3; tb3_real: as a real Waffle Pi (config/sim_tb3_real.yaml: LDS zeros, compressed camera, odometry drift, no localiser; the explorer localises itself)"/>
+  <arg name="initial_pose_x" default="-1.5" doc="with profile tb3_real: where the robot starts on the map (the explorer localises itself against it; the default is the training world's spawn)"/>
+  <arg name="initial_pose_y" default="4.2"/>
+  <arg name="initial_pose_a" default="0.0"/>
   <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends"/>
   <arg name="report_path" default=""/>
   <arg name="stats_path" default=""/>
   <arg name="rviz" default="false"/>
   <arg name="explorer_overrides" default="" doc="explorer parameters on top of config/explorer.yaml (config/original_design.yaml)"/>
-  <arg name="sim_params" default="$(find minitask5)/config/sim.yaml"/>
+  <arg name="sim_params" default="$(eval find('minitask5') + ('/config/sim_tb3_real.yaml' if arg('profile') == 'tb3_real' else '/config/sim.yaml'))"/>
   <include file="$(find minitask5)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="speed" value="$(arg speed)"/>
@@ -31,6 +35,10 @@
     <arg name="time_limit" value="$(arg time_limit)"/>
     <arg name="report_path" value="$(arg report_path)"/>
     <arg name="overrides" value="$(arg explorer_overrides)"/>
+    <arg name="camera_transport" value="$(eval 'compressed' if arg('profile') == 'tb3_real' else 'raw')"/>
+    <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
     <arg name="prebuilt_map_topic" value="/map"/>
   </include>
 </launch>

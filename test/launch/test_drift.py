@@ -1,11 +1,14 @@
-"""Odometry drift, corrected by a localiser with a lag, or never corrected.
+"""Odometry drift, corrected by a localiser with a lag, by the explorer itself, or never corrected.
 
-Two missions on the training world with odometry ten to twenty times noisier than the default.
+Missions on the training world with odometry ten to twenty times noisier than the default.
 With the lagged localiser (map -> odom corrected every 2 s, held in between, as AMCL does) the
 explorer works in ``map`` and its objects land where they are in the world, although odometry
-alone is off by more than the match radius. Without any correction the explorer cannot know
-where it is in the world, but it must still keep its promises: no collision, no tile entry
-(both judged from live sensors), and a report on disk.
+alone is off by more than the match radius. With no localiser at all (no map -> odom from anyone,
+a real TurtleBot3 without a map or SLAM) the explorer matches its scans to its own map and
+publishes map -> odom itself: objects land within 0.5 m, none twice. With a map -> odom that
+never corrects anything (fixed at the spawn) the explorer cannot know where it is in the world,
+but it must still keep its promises: no collision, no tile entry (both judged from live
+sensors), and a report on disk.
 """
 import json
 
@@ -20,13 +23,13 @@ from conftest import REPO, run_launch
 DRIFT = {"odom_linear_noise": 0.05, "odom_angular_noise": 0.1, "odom_yaw_drift": 0.03, "seed": 3}
 
 
-def drift_mission(tmp_path_factory, localization: str):
+def drift_mission(tmp_path_factory, localization: str, *args: str):
     out = tmp_path_factory.mktemp(f"drift_{localization}")
     params = yaml.safe_load((REPO / "config" / "sim.yaml").read_text())
     params.update(DRIFT, localization=localization, localization_period=2.0)
     (out / "sim.yaml").write_text(yaml.safe_dump(params))
     run_launch(out / "mission.log", "mission.launch", "seed:=3", "time_limit:=150", f"sim_params:={out / 'sim.yaml'}",
-               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
+               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", *args, timeout=600)
     text = (out / "mission.log").read_text(errors="replace")
     assert (out / "report.json").exists(), text[-3000:]
     return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text
@@ -35,6 +38,13 @@ def drift_mission(tmp_path_factory, localization: str):
 @pytest.fixture(scope="module")
 def lagged(tmp_path_factory):
     return drift_mission(tmp_path_factory, "lagged")
+
+
+@pytest.fixture(scope="module")
+def own(tmp_path_factory):
+    spawn = open_world("comp4034_training").robot_pose
+    return drift_mission(tmp_path_factory, "none", f"initial_pose_x:={spawn.x}", f"initial_pose_y:={spawn.y}",
+                         f"initial_pose_a:={spawn.yaw}")
 
 
 @pytest.fixture(scope="module")
@@ -48,6 +58,15 @@ def test_with_a_lagging_localiser_objects_are_placed_in_the_world_although_odome
     assert len(report["objects"]) >= 2, log[-2000:]
     score = score_objects(open_world("comp4034_training"), report["objects"], match_radius=0.5)
     assert score.false_positives == 0, (report["objects"], score.unmatched_reports)
+    assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
+
+
+def test_without_a_localiser_the_explorer_localises_itself_and_places_objects_once(own):
+    report, stats, log = own
+    assert "localising by scan matching" in log and stats["max_odom_error_m"] > 0.5, stats
+    assert len(report["objects"]) >= 2, log[-2000:]
+    score = score_objects(open_world("comp4034_training"), report["objects"], match_radius=0.5)
+    assert score.false_positives == 0, (report["objects"], score.unmatched_reports)  # none misplaced, none twice
     assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
 
 

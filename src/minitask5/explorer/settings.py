@@ -4,6 +4,7 @@ from __future__ import annotations
 from typing import Any, Dict, Tuple
 
 from minitask5.explorer.behaviours import BehaviourConfig
+from minitask5.explorer.localisation import MODES as LOCALISE_MODES
 from minitask5.explorer.model import ModelConfig
 from minitask5.mapping.coverage import CoverageConfig
 from minitask5.mapping.frontiers import FrontierConfig
@@ -23,9 +24,23 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("camera_info_topic", str, "camera/rgb/camera_info", "-", "CameraInfo topic of the camera."),
     P("camera_fov", float, 1.085, "rad", "Horizontal field of view assumed while no CameraInfo has arrived "
       "(the waffle's RealSense R200).", 0.1, 3.1),
-    P("global_frame", str, "map", "-", "Frame of the map; falls back to odom_frame (with a warning) when absent."),
-    P("odom_frame", str, "odom", "-", "Fallback global frame without a localiser."),
+    P("global_frame", str, "map", "-", "Frame of the map, of goals and of what is reported (see localise)."),
+    P("odom_frame", str, "odom", "-", "The odometry frame (the fallback global frame with localise never)."),
     P("robot_base_frame", str, "base_footprint", "-", "The robot's base frame."),
+    P("localise", str, "auto", "-", "Where global_frame -> odom_frame comes from: auto (from tf when another node "
+      "publishes it within localise_wait, e.g. amcl or SLAM; else the explorer matches each scan to the walls it "
+      "has mapped and publishes it), always (its own), never (tf only; without it, work in odom_frame).",
+      choices=LOCALISE_MODES),
+    P("localise_wait", float, 3.0, "s", "With localise auto: how long to wait for another node's global frame "
+      "before localising itself.", 0.0),
+    P("localise_reach", float, 4.0, "m", "Own localisation: walls within this of the robot are matched against.",
+      0.5),
+    P("initial_pose_x", float, 0.0, "m", "Own localisation: where the robot starts in global_frame (as amcl's "
+      "initial_pose_x)."),
+    P("initial_pose_y", float, 0.0, "m", "Own localisation: likewise, y."),
+    P("initial_pose_a", float, 0.0, "rad", "Own localisation: the robot's starting heading in global_frame."),
+    P("transform_tolerance", float, 0.1, "s", "Own localisation: global_frame -> odom_frame is dated this far "
+      "ahead, so that lookups at the latest time succeed (as amcl's transform_tolerance).", 0.0, 1.0),
     P("move_base_action", str, "move_base", "-", "Name of the move_base action server."),
     P("prebuilt_map_topic", str, "", "-", "A map (nav_msgs/OccupancyGrid, e.g. /map from map_server) to start the grid "
       "from; '' explores from scratch."),

@@ -1,7 +1,10 @@
 """A log-odds occupancy grid updated from every beam of every scan, with vectorised ray tracing.
 
 Each scan lowers the log-odds of every cell a beam crosses (free) and raises it at the cell
-each beam ends in (occupied); a beam with no return clears up to ``max_free_range``. Each
+each beam ends in (occupied); a beam with no return clears up to ``max_free_range``, or up to the
+first cell the grid holds as occupied on its way: a missing return does not prove a wall absent
+(a dark or shiny wall loses returns, and the LDS-01 reads those as no return), while a hit
+beyond a wall does. Each
 cell changes at most once per scan, and a hit beats a crossing. The beams are traced as
 4-connected lines (no diagonal gaps between neighbouring beams), all in one OpenCV call. The grid grows (by whole
 ``grow_step`` metres) to hold whatever a scan reaches, unless its extent is fixed. Exports
@@ -36,6 +39,7 @@ class GridConfig:
     log_odds_min: float = -4.0
     log_odds_max: float = 4.0
     max_free_range: float = 3.5  # m cleared along a beam with no return
+    no_return_stops_at_walls: bool = True  # a beam with no return clears only up to the first occupied cell
     occupied_probability: float = 0.65
     free_probability: float = 0.35
     # Frontier search reads a cell crossed once (and never hit) as open: the band a moving laser
@@ -108,7 +112,10 @@ class OccupancyGrid:
         reach = self.config.max_free_range if max_free_range is None else max_free_range
         angles = np.concatenate((scan.hit_angles, scan.no_return_angles))
         angles += yaw
-        lengths = np.concatenate((scan.hit_ranges, np.full(n_open, reach)))
+        open_lengths = np.full(n_open, reach)
+        if self.config.no_return_stops_at_walls and n_open:
+            open_lengths = self._clear_lengths(x, y, angles[n_hits:], reach)
+        lengths = np.concatenate((scan.hit_ranges, open_lengths))
         end_x = np.cos(angles)
         end_x *= lengths
         end_x += x
@@ -126,6 +133,23 @@ class OccupancyGrid:
         np.minimum(log_odds, self.config.log_odds_max, out=log_odds)
         self.observed[rows, cols] |= labels > 0
         self.version += 1
+
+    def _clear_lengths(self, x: float, y: float, angles: np.ndarray, reach: float) -> np.ndarray:
+        """How far (m) each beam from (x, y) at map ``angles`` runs before a cell the grid holds as
+        occupied (``reach`` where none is): sampled every half cell."""
+        g = self.geometry
+        distances = np.arange(0.5 * g.resolution, reach, 0.5 * g.resolution)
+        px = x + np.cos(angles)[:, None] * distances[None, :]
+        py = y + np.sin(angles)[:, None] * distances[None, :]
+        cols = np.floor((px - g.origin_x) / g.resolution).astype(np.intp)
+        rows = np.floor((py - g.origin_y) / g.resolution).astype(np.intp)
+        inside = (rows >= 0) & (rows < g.height) & (cols >= 0) & (cols < g.width)
+        walls = np.zeros(px.shape, dtype=bool)
+        occupied = self.occupied()
+        walls[inside] = occupied[rows[inside], cols[inside]]
+        first = np.where(walls.any(axis=1), walls.argmax(axis=1), distances.size)
+        stop = np.append(distances, reach)[first] - g.resolution  # end the beam a cell short of the wall
+        return np.clip(stop, 0.0, reach)
 
     def _beam_window(self, origin: Tuple[float, float], end_x: np.ndarray, end_y: np.ndarray, n_hits: int,
                      lo: Tuple[float, float], hi: Tuple[float, float]) -> Tuple[Tuple[int, int], np.ndarray]:

@@ -46,7 +46,8 @@ from minitask5.ros.images import compressed_to_rgb, raw_to_rgb
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
-from minitask5.ros.tf_utils import lookup_pose2, quaternion_of
+from minitask5.ros.localisation import MapFrame
+from minitask5.ros.tf_utils import quaternion_of
 from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
 
 FRONT_HALF_ANGLE = math.radians(25)
@@ -76,7 +77,7 @@ class ExplorerNode:
         self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
         self._image_ok_at: Optional[float] = None  # sim s of the latest usable image (None: none yet)
         self._images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
-        self.frame = p["global_frame"]
+        self.map_frame = MapFrame(self.tf, p)
         self.camera_topic = p["camera_topic"] + ("/compressed" if p["camera_transport"] == "compressed" else "")
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
@@ -118,6 +119,11 @@ class ExplorerNode:
         self.reconfigure_server = serve_live_params(EXPLORER_PARAMS, p, self._on_reconfigure)
         self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
 
+    @property
+    def frame(self) -> str:
+        """The frame the explorer works and reports in (the global frame, or odom without any localiser)."""
+        return self.map_frame.frame
+
     # ----------------------------------------------------------------- callbacks: store only
 
     def _pause(self, _req) -> TriggerResponse:
@@ -154,6 +160,7 @@ class ExplorerNode:
         now = rospy.Time.now()
         t = now.to_sec()
         self.beat_pub.publish(Header(stamp=now))
+        self.map_frame.publish(now)
         if self.finished is not None:
             if self.returning_since is not None:
                 self._watch_return(t)
@@ -228,24 +235,24 @@ class ExplorerNode:
                          f"{len(msg.data)} values, resolution {msg.info.resolution}): ignored")
             return
         self.model.seed_map(occupancy_grid_to_grid(msg))
+        self.map_frame.seed(self.model.grid)
         rospy.loginfo(f"explorer: grid seeded from {topic} ({msg.info.width}x{msg.info.height} cells at "
                       f"{msg.info.resolution:.3f} m)")
 
     def _pose(self):
-        pose, why = lookup_pose2(self.tf, self.frame, self.p["robot_base_frame"])
-        if pose is None and self.frame != self.p["odom_frame"] and self.started is None:
-            odom_pose, _ = lookup_pose2(self.tf, self.p["odom_frame"], self.p["robot_base_frame"])
-            if odom_pose is not None and rospy.get_time() > 5.0:
-                rospy.logwarn(f"explorer: no {self.frame} frame ({why}); using {self.p['odom_frame']}")
-                self.frame = self.p["odom_frame"]
-                return odom_pose
+        """The robot's pose in :attr:`frame`, or None (saying why, throttled) while there is none."""
+        if not self.map_frame.ready(rospy.get_time()):
+            return None
+        pose, why = self.map_frame.pose(self.p["robot_base_frame"])
+        if pose is None:
+            rospy.logwarn_throttle(5.0, f"explorer: no pose: {why}")
         return pose
 
     def _use_scan(self, scan: LaserScan, classified: ScanPoints) -> None:
         """Give a scan (once) to the world model, placed at its stamp."""
         if self._scan_used != scan.header.stamp:
             self._scan_used = scan.header.stamp
-            laser_pose, why = lookup_pose2(self.tf, self.frame, scan.header.frame_id, scan.header.stamp)
+            laser_pose, why = self.map_frame.laser_pose(scan.header.frame_id, scan.header.stamp, classified)
             if laser_pose is None:
                 rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
             else:
@@ -299,21 +306,12 @@ class ExplorerNode:
 
     def _camera_pose(self, frame: str, stamp) -> Optional[CameraPose]:
         """Where the camera was when the image was taken (the latest pose if tf cannot say yet)."""
-        errors = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException)
-        try:
-            tf = self.tf.lookup_transform(self.frame, frame, stamp)
-        except errors:
-            try:  # a frame newer than the latest transform: a turning robot makes this error small
-                tf = self.tf.lookup_transform(self.frame, frame, rospy.Time(0))
-            except errors as err:
-                rospy.logwarn_throttle(5.0, f"explorer: no transform {self.frame} -> {frame}: {err}")
-                return None
-        q, t = tf.transform.rotation, tf.transform.translation
-        # the optical frame looks along its z axis; its direction in the global frame gives the heading
-        zx, zy = 2 * (q.x * q.z + q.w * q.y), 2 * (q.y * q.z - q.w * q.x)
-        if math.hypot(zx, zy) < 1e-6:  # a frame that looks along x (not an optical frame)
-            zx, zy = 1 - 2 * (q.y * q.y + q.z * q.z), 2 * (q.x * q.y + q.w * q.z)
-        return CameraPose(t.x, t.y, math.atan2(zy, zx), t.z)
+        place, why = self.map_frame.camera(frame, stamp)
+        if place is None:
+            rospy.logwarn_throttle(5.0, f"explorer: cannot place the image: {why}")
+            return None
+        x, y, z, heading = place
+        return CameraPose(x, y, heading, z)
 
     def _context(self, t: float, pose, classified, scan: LaserScan) -> Context:
         angles = np.arctan2(np.sin(classified.hit_angles), np.cos(classified.hit_angles))
