@@ -111,3 +111,16 @@ def test_command_line_checks_policies_and_defaults_to_the_training_world():
     with pytest.raises(SystemExit):
         parse_args(["--policy", "no_such_policy"])
     assert math.isclose(parse_args([]).time_limit, 600.0)
+
+
+def test_a_real_turtlebot3_mission_starts_the_explorer_at_the_spawn_and_names_its_profile(tmp_path):
+    from minitask5.evaluation.runner import MissionSpec, launch_command, policy_name
+
+    spec = MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m", profile="tb3_real")
+    command = launch_command(spec, 11311)
+    spawn = WORLD.robot_pose
+    assert "profile:=tb3_real" in command and f"initial_pose_x:={spawn.x}" in command
+    assert f"initial_pose_a:={spawn.yaw}" in command and spec.name == "default@tb3_real"
+    gazebo = launch_command(MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m"), 11311)
+    assert not any(a.startswith(("profile:=", "initial_pose")) for a in gazebo)
+    assert policy_name("original") == "original" and parse_args(["--profile", "tb3_real"]).profile == "tb3_real"

@@ -20,7 +20,8 @@ from typing import Dict, List, Optional
 
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import succeeded
-from minitask5.evaluation.runner import MissionSpec, end_all_running, policy_file, policy_name, run_mission
+from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, policy_file, policy_name,
+                                         run_mission)
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.evaluation.worldgen import generate_world, write_world
 from minitask5.files import write_atomic
@@ -44,6 +45,11 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
                         "config/faults/sim_faults.yaml injects sensor and drive faults)")
     parser.add_argument("--navigator-params", default="", help="navigator parameters on top of config/navigator.yaml "
                         "(config/faults/navigator_faults.yaml: aborts, a late start, a crash); the navigator respawns")
+    parser.add_argument("--profile", choices=PROFILES, default="gazebo",
+                        help="the simulated robot: gazebo (Gazebo's TurtleBot3, a perfect localiser) or tb3_real (a "
+                             "real Waffle Pi: LDS-01 zeros and dropouts, compressed camera, odometry drift, no "
+                             "localiser; the explorer localises itself from the spawn); results name the policy "
+                             "POLICY@tb3_real")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
     parser.add_argument("--resume", action="store_true",
                         help="missions whose folder in --out already holds their result.json are not run again; "
@@ -91,7 +97,7 @@ def earlier_result(spec: MissionSpec) -> Optional[dict]:
     except (OSError, ValueError):
         return None
     same = (result.get("world"), result.get("policy"), result.get("seed")) == \
-        (spec.world.name, policy_name(spec.policy), spec.seed)
+        (spec.world.name, spec.name, spec.seed)
     return result if same else None
 
 
@@ -114,15 +120,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     oracles = {name: oracle_time(world) for name, (world, _) in worlds.items()}
     sim_params = Path(args.sim_params) if args.sim_params else None
     navigator_params = Path(args.navigator_params) if args.navigator_params else None
-    specs = [MissionSpec(world, path, policy, seed, out / name / policy_name(policy) / str(seed), args.time_limit,
-                         args.speed, args.wall_limit, sim_params, navigator_params)
+    specs = [MissionSpec(world, path, policy, seed, out / name / policy_name(policy, args.profile) / str(seed),
+                         args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile)
              for name, (world, path) in worlds.items() for policy in args.policy
              for seed in range(1, args.seeds + 1)]
     results: List[dict] = [r for r in map(earlier_result, specs) if r is not None] if args.resume else []
     if results:
         print(f"evaluate: {len(results)} missions already in {out}: not run again", file=sys.stderr)
     done = {(r["world"], r["policy"], r["seed"]) for r in results}
-    to_run = [s for s in specs if (s.world.name, policy_name(s.policy), s.seed) not in done]
+    to_run = [s for s in specs if (s.world.name, s.name, s.seed) not in done]
     started = time.monotonic()
     _progress(len(results), len(specs), results, started)
     pool = ThreadPoolExecutor(max_workers=args.jobs)
@@ -139,7 +145,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     pool.shutdown(wait=True)
     if not results:
         return 130
-    order = {(s.world.name, policy_name(s.policy), s.seed): i for i, s in enumerate(specs)}
+    order = {(s.world.name, s.name, s.seed): i for i, s in enumerate(specs)}
     results.sort(key=lambda r: order[(r["world"], r["policy"], r["seed"])])
     summary = summarise(results)
     summary["command"] = "rosrun minitask5 evaluate " + " ".join(shlex.quote(a) for a in (argv or sys.argv[1:]))

@@ -43,8 +43,13 @@ def policy_file(policy: str) -> Optional[Path]:
     return path.resolve()
 
 
-def policy_name(policy: str) -> str:
-    return policy if policy in POLICY_FILES else Path(policy).stem
+PROFILES = ("gazebo", "tb3_real")  # mission.launch's robot profiles (config/sim.yaml, config/sim_tb3_real.yaml)
+
+
+def policy_name(policy: str, profile: str = "gazebo") -> str:
+    """A policy's name in results, with the robot profile when it is not Gazebo's (``default@tb3_real``)."""
+    name = policy if policy in POLICY_FILES else Path(policy).stem
+    return name if profile == "gazebo" else f"{name}@{profile}"
 
 
 @dataclass(frozen=True)
@@ -61,6 +66,12 @@ class MissionSpec:
     wall_limit: float = 1200.0
     sim_params: Optional[Path] = None
     navigator_params: Optional[Path] = None  # on top of config/navigator.yaml (faults); the navigator respawns
+    profile: str = "gazebo"  # or tb3_real: a real Waffle Pi's sensors, no localiser (the explorer localises itself)
+
+    @property
+    def name(self) -> str:
+        """The policy as results name it."""
+        return policy_name(self.policy, self.profile)
 
 
 def free_port() -> int:
@@ -79,6 +90,10 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
         command.append(f"explorer_overrides:={overrides}")
     if spec.policy in PREBUILT_MAP_POLICIES:
         command.append(f"navigator_map:={save_map(rasterize_world(spec.world, 0.05), folder, 'navigator_map')}")
+    if spec.profile != "gazebo":  # the explorer starts where the robot spawns, as a user gives amcl its start
+        spawn = spec.world.robot_pose
+        command += [f"profile:={spec.profile}", f"initial_pose_x:={spawn.x}", f"initial_pose_y:={spawn.y}",
+                    f"initial_pose_a:={spawn.yaw}"]
     if spec.sim_params is not None:
         command.append(f"sim_params:={spec.sim_params.resolve()}")
     if spec.navigator_params is not None:
@@ -150,7 +165,7 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     if error is None and not (spec.folder / "report.json").exists():
         tail = (spec.folder / "mission.log").read_text(errors="replace").strip().splitlines()[-5:]
         error = f"roslaunch exited with {proc.returncode} and no report: " + " / ".join(tail)
-    result = mission_result(spec.world, policy_name(spec.policy), spec.seed, spec.folder, wall, oracle_s, error,
+    result = mission_result(spec.world, spec.name, spec.seed, spec.folder, wall, oracle_s, error,
                             spec.time_limit)
     write_atomic(spec.folder / "result.json", json.dumps(result, indent=2) + "\n")
     _write_picture(spec)
