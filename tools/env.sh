@@ -8,7 +8,12 @@ export ROS_IP="${ROS_IP:-127.0.0.1}"
 export ROS_PYTHON_VERSION=3
 _minitask5_u=$(set +o | grep nounset)
 set +u
+# A workspace sourced before (the navigation stack built from source, say) is kept: --extend
+_minitask5_extend=""
+if [ -n "${ROS_PACKAGE_PATH:-}" ] && [[ ":$ROS_PACKAGE_PATH:" != *":$_minitask5_repo/.ws/src:"* ]]; then
+  _minitask5_extend="--extend"
+fi
 # shellcheck disable=SC1091
-source "$_minitask5_repo/.ws/devel/setup.bash"
+source "$_minitask5_repo/.ws/devel/setup.bash" $_minitask5_extend
 eval "$_minitask5_u"
-unset _minitask5_u _minitask5_repo
+unset _minitask5_u _minitask5_repo _minitask5_extend

@@ -33,3 +33,29 @@ def test_generated_worlds_are_valid_reachable_and_uncluttered(seed, tmp_path):
 def test_the_same_seed_gives_the_same_world_and_another_seed_another():
     first = generate_world(1)[1]
     assert generate_world(1)[1] == first and generate_world(2)[1] != first
+
+
+def test_passage_worlds_lay_a_tile_beside_a_door_jamb_leaving_half_a_metre_to_pass():
+    from minitask5.evaluation.worldgen import STYLES
+
+    world, _ = generate_world(2, "passages_2", STYLES["passages"])
+    assert generate_world(2, "generated_2")[1]["tiles"] != [t for t in world.tiles]  # default worlds unchanged
+    walls = [w for w in world.walls if w.height > 0]
+
+    def gap_beside(tile):
+        """Free floor (m) between the tile's edge and the jamb it leaves open (a wall end within 1 m of it)."""
+        best = -math.inf
+        for wall in walls:
+            c, s = math.cos(wall.yaw), math.sin(wall.yaw)
+            half = wall.size[0] / 2
+            for end in (-half, half):
+                ex, ey = wall.center[0] + c * end, wall.center[1] + s * end
+                along = abs((tile.center[0] - ex) * c + (tile.center[1] - ey) * s) - tile.size[0] / 2
+                across = abs(-(tile.center[0] - ex) * s + (tile.center[1] - ey) * c)
+                if across < 0.5 and along < 1.0:
+                    best = max(best, along)
+        return best
+
+    gaps = [gap_beside(t) for t in world.tiles]
+    assert any(0.45 <= g <= 0.65 for g in gaps), gaps
+    assert oracle_tour_length(world, OracleConfig(body_radius=0.27)) is not None

@@ -23,7 +23,7 @@ from minitask5.evaluation.results import succeeded
 from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, policy_file, policy_name,
                                          run_mission)
 from minitask5.evaluation.summary import markdown, summarise
-from minitask5.evaluation.worldgen import generate_world, write_world
+from minitask5.evaluation.worldgen import STYLES, generate_world, style_world_name, write_world
 from minitask5.files import write_atomic
 from minitask5.world import WorldError, open_world, resolve_world_path
 
@@ -34,6 +34,9 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--world", action="append", default=[], help="world name or path (repeatable)")
     parser.add_argument("--random", type=int, default=0, metavar="N", help="also N generated worlds")
     parser.add_argument("--random-seed", type=int, default=1, metavar="S", help="seed of the first generated world")
+    parser.add_argument("--random-style", choices=sorted(STYLES), default="default",
+                        help="generated worlds: default, or passages (a tile beside a jamb of one or two doors, "
+                             "leaving 0.5-0.6 m); named STYLE_SEED")
     parser.add_argument("--seeds", type=int, default=1, metavar="K", help="missions per world and policy (seeds 1..K)")
     parser.add_argument("--policy", action="append", default=[],
                         help="default, original, explore_lite or an explorer parameter YAML (repeatable)")
@@ -75,7 +78,8 @@ def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:
         world = open_world(name)
         worlds[world.name] = (world, resolve_world_path(name))
     for i in range(args.random):
-        world, data = generate_world(args.random_seed + i)
+        seed = args.random_seed + i
+        world, data = generate_world(seed, style_world_name(args.random_style, seed), STYLES[args.random_style])
         worlds[world.name] = (world, write_world(data, out / "worlds" / f"{world.name}.yaml"))
     return worlds
 

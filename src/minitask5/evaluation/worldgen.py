@@ -40,9 +40,22 @@ class WorldGenConfig:
     reds: Tuple[int, int] = (1, 3)
     greens: Tuple[int, int] = (1, 3)
     tiles: Tuple[int, int] = (2, 4)
+    door_tiles: Tuple[int, int] = (0, 0)  # tiles laid just inside a door, beside one jamb (a passage beside a tile)
+    door_tile_gap: Tuple[float, float] = (0.5, 0.6)  # m of floor they leave between their edge and the other jamb
     obstacles: Tuple[int, int] = (1, 3)
     clearance: float = 0.55  # m kept between placed things (and from walls and doors)
     attempts: int = 200  # placements tried before giving up on a layout
+
+
+# named generator settings: ``evaluate --random-style NAME`` (worlds are named NAME_SEED, generated_SEED by default)
+STYLES: Dict[str, WorldGenConfig] = {
+    "default": WorldGenConfig(),
+    "passages": WorldGenConfig(door_tiles=(1, 2)),  # one or two doors with a tile beside a jamb
+}
+
+
+def style_world_name(style: str, seed: int) -> str:
+    return f"generated_{seed}" if style == "default" else f"{style}_{seed}"
 
 
 def _between(rng: np.random.Generator, bounds: Tuple[float, float]) -> float:
@@ -53,9 +66,12 @@ def _count(rng: np.random.Generator, bounds: Tuple[int, int]) -> int:
     return int(rng.integers(bounds[0], bounds[1] + 1))
 
 
+Door = Tuple[float, float, bool]  # centre (m) and whether the wall runs along y (a wall across x)
+
+
 def _walls(rng: np.random.Generator, width: float, x_splits: List[float], y_splits: List[float],
-           corridor: bool) -> Tuple[List[Dict[str, Any]], List[Tuple[float, float]]]:
-    """The outer walls and inner walls with one door per room side; returns the walls and the door centres.
+           corridor: bool) -> Tuple[List[Dict[str, Any]], List[Door]]:
+    """The outer walls and inner walls with one door per room side; returns the walls and the doors.
 
     ``x_splits`` and ``y_splits`` are the room boundaries including the outer ones; with ``corridor``
     the first row is one corridor across the whole width (no walls across it).
@@ -68,11 +84,11 @@ def _walls(rng: np.random.Generator, width: float, x_splits: List[float], y_spli
         {"center": [0.0, depth / 2], "size": [depth, WALL_THICKNESS], "yaw": math.pi / 2, "color": color},
         {"center": [width, depth / 2], "size": [depth, WALL_THICKNESS], "yaw": math.pi / 2, "color": color},
     ]
-    doors: List[Tuple[float, float]] = []
+    doors: List[Door] = []
 
     def wall_with_door(fixed: float, low: float, high: float, across_x: bool) -> None:
         door = float(rng.uniform(low + 0.4 + DOOR_WIDTH / 2, high - 0.4 - DOOR_WIDTH / 2))
-        doors.append((fixed, door) if across_x else (door, fixed))
+        doors.append((fixed, door, True) if across_x else (door, fixed, False))
         for a, b in ((low, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, high)):
             if b - a > 0.05:
                 middle = (a + b) / 2
@@ -96,10 +112,10 @@ class _Placer:
     """Free spots in the arena, away from walls, doors and what was placed before."""
 
     def __init__(self, rng: np.random.Generator, x_splits: List[float], y_splits: List[float],
-                 doors: List[Tuple[float, float]], clearance: float):
+                 doors: List[Door], clearance: float):
         self.rng, self.width, self.depth = rng, x_splits[-1], y_splits[-1]
         self.x_walls, self.y_walls = x_splits[1:-1], y_splits[1:-1]
-        self.taken: List[Tuple[float, float, float]] = [(x, y, DOOR_WIDTH) for x, y in doors]
+        self.taken: List[Tuple[float, float, float]] = [(x, y, DOOR_WIDTH) for x, y, _ in doors]
         self.clearance = clearance
 
     def spot(self, radius: float) -> Optional[Tuple[float, float]]:
@@ -118,6 +134,21 @@ class _Placer:
         return any(abs(x - wx) < margin for wx in self.x_walls) or any(abs(y - wy) < margin for wy in self.y_walls)
 
 
+def _door_tiles(rng: np.random.Generator, doors: List[Door], count: int, gap: Tuple[float, float]
+                ) -> List[Dict[str, Any]]:
+    """Tiles just inside ``count`` doors, beside one jamb: the way through is the strip of ``gap`` m left
+    between the tile's edge and the other jamb."""
+    tiles: List[Dict[str, Any]] = []
+    for index in rng.permutation(len(doors))[:count]:
+        x, y, along_y = doors[int(index)]
+        side, jamb, width = float(rng.choice([-1.0, 1.0])), float(rng.choice([-1.0, 1.0])), _between(rng, gap)
+        off_wall = side * (WALL_THICKNESS / 2 + 0.25 + 0.02)  # the tile's near edge 2 cm off the wall's face
+        along = jamb * (DOOR_WIDTH / 2 - width - 0.25)  # its edge ``width`` m in from the jamb on the ``jamb`` side
+        centre = [x + off_wall, y + along] if along_y else [x + along, y + off_wall]
+        tiles.append({"center": centre, "size": [0.5, 0.5], "yaw": 0.0})
+    return tiles
+
+
 def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Optional[Dict[str, Any]]:
     width, depth = round(_between(rng, config.width), 2), round(_between(rng, config.depth), 2)
     columns, rows = _count(rng, config.room_columns), _count(rng, config.room_rows)
@@ -130,12 +161,14 @@ def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Opti
         y_splits = [depth * j / rows for j in range(rows + 1)]
     walls, doors = _walls(rng, width, x_splits, y_splits, corridor)
     placer = _Placer(rng, x_splits, y_splits, doors, config.clearance)
+    door_tiles = _door_tiles(rng, doors, _count(rng, config.door_tiles), config.door_tile_gap) \
+        if config.door_tiles[1] > 0 else []
     spawn = placer.spot(0.35)
     if spawn is None:
         return None
     pose = [spawn[0], spawn[1], float(rng.uniform(-math.pi, math.pi))]
     data: Dict[str, Any] = {"name": name, "robot": {"pose": pose}, "walls": walls, "obstacles": [], "objects": [],
-                            "tiles": []}
+                            "tiles": door_tiles}
     for i in range(_count(rng, config.reds)):
         at = placer.spot(0.15)
         if at is None:
