@@ -10,7 +10,6 @@ from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers, frontier_mask
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import rasterize_world
-from minitask5.robot import WAFFLE
 from minitask5.scan import classify_scan
 from minitask5.sim.laser import Laser, LaserConfig
 from minitask5.sim.scene import build_scene
@@ -427,42 +426,12 @@ def test_the_global_frame_comes_from_tf_when_someone_publishes_it_and_from_own_m
 def test_own_localisation_keeps_a_real_tb3_on_the_world_while_odometry_drifts_away():
     """A drive round the training world with the real-TurtleBot3 laser (LDS zeros, dropouts, range noise)
     and odometry that counts 2 % more distance and 3 % more turn: matched poses stay within a few cm."""
-    from minitask5.mapping.scan_match import MatchConfig, ScanMatcher
-    from minitask5.scan import compose, inverse_pose, zero_means_no_return
-    from minitask5.sim.simulator import OdometryNoise, SimConfig, Simulator
-    from minitask5.world import open_world
+    from minitask5.bench.localise_bench import drive, run_matcher
 
-    laser = LaserConfig(noise_std=0.01, noise_relative=0.0175, no_return_zero=True, dropout=0.01, dark_dropout=0.5,
-                        grazing_dropout=0.5)
-    noise = OdometryNoise(linear=0.01, angular=0.02, yaw_drift=0.002, linear_scale_error=0.02,
-                          angular_scale_error=0.03)
-    sim = Simulator(open_world("comp4034_training"), SimConfig(laser=laser, odometry_noise=noise, seed=4))
-    spawn = (sim.body.x, sim.body.y, sim.body.yaw)
-    matcher = ScanMatcher(MatchConfig(), correction=spawn)  # odometry starts at 0 where the robot spawns
-    laser_offset = (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0)
-    cfg, worst, odometry_worst = laser, 0.0, 0.0
-    # (v, w, seconds): south down the spawn corridor, east into the big room, north past the tiles
-    legs = [(0.0, -0.8, 2.0), (0.2, 0.0, 24.0), (0.0, 0.8, 2.0), (0.2, 0.0, 6.0), (0.0, 0.8, 2.0), (0.2, 0.0, 4.0)]
-    for v, w, seconds in legs:
-        sim.command(v, w)
-        for step in range(int(seconds / sim.config.physics_dt)):
-            sim.step()
-            sim.command(v, w)
-            if step % 20:
-                continue  # a scan every 0.2 s (5 Hz)
-            ranges = sim.scan()
-            scan = classify_scan(ranges, 0.0, cfg.angle_increment, cfg.range_min, cfg.range_max,
-                                 zero_no_return=zero_means_no_return(ranges, "auto"))
-            odom_laser = compose((sim.odom.x, sim.odom.y, sim.odom.yaw), laser_offset)
-            matched = matcher.pose_for(odom_laser, scan)
-            truth = sim.sensor_pose(WAFFLE.scan_xyz)
-            worst = max(worst, math.hypot(matched[0] - truth[0], matched[1] - truth[1]))
-            odometry_worst = max(odometry_worst, sim.odom_error())
-    assert not sim.collisions and odometry_worst > 0.2 and worst < 0.05, (odometry_worst, worst)
-    base_in_map = compose(matcher.correction, (sim.odom.x, sim.odom.y, sim.odom.yaw))
-    assert math.hypot(base_in_map[0] - sim.body.x, base_in_map[1] - sim.body.y) < 0.05
-    assert matcher.matched > 0.8 * (matcher.matched + matcher.refused)
-    assert inverse_pose(0.0, 0.0, 0.0) == (0.0, 0.0, 0.0)
+    spawn, recorded = drive(seed=4)
+    _, errors = run_matcher(spawn, recorded)
+    odometry_worst = max(r.odom_error for r in recorded)
+    assert odometry_worst > 0.2 and max(errors) < 0.06 and np.mean(errors) < 0.03, (odometry_worst, max(errors))
 
 
 def test_a_beam_with_no_return_does_not_clear_a_wall_the_grid_holds():

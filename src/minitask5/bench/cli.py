@@ -95,6 +95,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     sub.add_parser("nav", help="planning time for long paths against a pure-Python A* baseline")
     sub.add_parser("core", help="grid update, frontier extraction and blob detection against baselines")
     sub.add_parser("bags", help="half-vs-half map agreement on the real corridor bag, for several time offsets")
+    sub.add_parser("localise", help="the explorer's own localiser on real-TurtleBot3 sensors: ms per scan, error")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
@@ -104,4 +105,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         bench_core()
     elif args.what == "bags":
         bench_bags()
+    elif args.what == "localise":
+        from minitask5.bench.localise_bench import bench_localise
+
+        bench_localise()
     return 0
