@@ -26,7 +26,7 @@ from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan, PointCloud2
-from std_msgs.msg import Header, String
+from std_msgs.msg import String
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import MarkerArray
 
@@ -42,6 +42,7 @@ from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_to_grid, occupancy_msg,
                                        private_names, store_latest)
 from minitask5.ros.goal_client import MoveBaseGoals
+from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.images import compressed_to_rgb, raw_to_rgb
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
@@ -101,7 +102,7 @@ class ExplorerNode:
         self.found_pub = rospy.Publisher("~found", String, queue_size=10)
         self.behaviour_pub = rospy.Publisher("~behaviour", String, queue_size=10, latch=True)
         self._behaviour_name = ""
-        self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
+        self.heartbeat = Heartbeat()
         self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1),
             WatchedSubscriber(self.camera_topic, CompressedImage if p["camera_transport"] == "compressed" else Image,
@@ -118,6 +119,7 @@ class ExplorerNode:
         rospy.on_shutdown(self._on_shutdown)
         self.reconfigure_server = serve_live_params(EXPLORER_PARAMS, p, self._on_reconfigure)
         self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
+        self.heartbeat.start()
 
     @property
     def frame(self) -> str:
@@ -159,7 +161,7 @@ class ExplorerNode:
     def _cycle(self, _event) -> None:
         now = rospy.Time.now()
         t = now.to_sec()
-        self.beat_pub.publish(Header(stamp=now))
+        self.heartbeat.beat(now)
         self.map_frame.publish(now)
         if self.finished is not None:
             if self.returning_since is not None:

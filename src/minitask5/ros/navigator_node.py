@@ -22,7 +22,6 @@ from geometry_msgs.msg import PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseGoal, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid, Path
 from sensor_msgs.msg import LaserScan
-from std_msgs.msg import Header
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.navigation.costmap import Costmap
@@ -31,6 +30,7 @@ from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
 from minitask5.ros.conversions import classify_laser_scan, occupancy_msg, private_names, store_latest
+from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import compose, inverse_pose, transform_points
@@ -72,7 +72,7 @@ class NavigatorNode:
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
         self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1, latch=True)
-        self.beat_pub = rospy.Publisher("~heartbeat", Header, queue_size=1)
+        self.heartbeat = Heartbeat()
         self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber(values["map_topic"], OccupancyGrid, store_latest(self, self._lock, "_map"),
                               queue_size=1),
@@ -89,6 +89,7 @@ class NavigatorNode:
         self._serving = self._held_back = False
         self._start_server(rospy.Time.now())
         self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
+        self.heartbeat.start()
 
     def _start_server(self, now: rospy.Time) -> None:
         if self._serving:
@@ -178,7 +179,7 @@ class NavigatorNode:
             if out.status in (Status.SUCCEEDED, Status.ABORTED):
                 self._finish(out.status, out.message)
         self._maybe_publish_costmap(now)
-        self.beat_pub.publish(Header(stamp=now))
+        self.heartbeat.beat(now)
 
     def _start_goal(self, target: PoseStamped, now: rospy.Time) -> None:
         frame = target.header.frame_id or self.p["global_frame"]
