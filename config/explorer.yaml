@@ -128,6 +128,8 @@ spin_every_distance: 0.0
 reachable_targets_only: true
 # When a blob is an object already found: distance (near a found one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the original design did). [-]
 known_object_rule: distance
+# Injected fault: a decision cycle raises an exception every this many s of sim time, to see that the mission goes on (0: never). [s]
+fault_error_every: 0.0
 # Red is hue 0..this (the low end of the hue circle). [hue]
 red_hue_low_max: 5
 # Red is also hue this..180 (the high end). [hue]

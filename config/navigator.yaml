@@ -62,5 +62,7 @@ fault_abort_share: 0.0
 fault_abort_after: 2.0
 # Sim time before the action server starts (a move_base that is late). [s]
 fault_start_delay: 0.0
+# A control cycle raises an exception every this many s of sim time, to see that the node goes on (0: never). [s]
+fault_error_every: 0.0
 # > 0: the node exits with an error at this sim time, once (roslaunch respawn brings it back; the restarted node does not exit again). [s]
 fault_exit_after: 0.0

@@ -92,6 +92,8 @@ fault_slip_every: 0.0
 fault_slip_duration: 1.0
 # Share of the commanded motion the body makes while slipping. [-]
 fault_slip_factor: 0.3
+# A step of the node's loop raises an exception every this many s of sim time, to see that the simulation goes on (0: never). [s]
+fault_error_every: 0.0
 # Where to write the final statistics JSON on shutdown ('' for nowhere). [-]
 stats_path: ''
 # std_msgs/Header heartbeat topics of the nodes that sim time must not outrun (each node's decision cycle). [-]

@@ -46,6 +46,7 @@ fault_camera_dark_factor: 0.15
 fault_slip_every: 0.0
 fault_slip_duration: 1.0
 fault_slip_factor: 0.3
+fault_error_every: 0.0
 stats_path: ''
 sync_topics: []
 sync_lag: 0.25

@@ -99,6 +99,9 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
         "max_localisation_error_m": None if not score.localisation_errors else round(score.max_error, 3),
         "time_to_all_objects_s": time_to_all,
         "oracle_time_s": None if oracle_s is None else round(oracle_s, 1),
+        "errors": {"explorer": (report.get("errors") or {}).get("count", 0),
+                   "sim": (stats.get("errors") or {}).get("count", 0),
+                   "last": (report.get("errors") or {}).get("last") or (stats.get("errors") or {}).get("last")},
     }
 
 

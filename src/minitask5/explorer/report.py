@@ -24,11 +24,13 @@ def default_report_path() -> Path:
 
 
 def report_data(model: WorldModel, reason: Optional[str], elapsed: float,
-                returned_home: Optional[bool] = None) -> Dict[str, Any]:
-    """The report: ``returned_home`` is None when no return was tried (~return_home off, or not over yet)."""
+                returned_home: Optional[bool] = None, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+    """The report: ``returned_home`` is None when no return was tried (~return_home off, or not over yet);
+    ``errors``: how many decision cycles failed and the latest failure (see minitask5.guard)."""
     return {
         "finished": reason,
         "returned_home": returned_home,
+        "errors": errors or {"count": 0, "last": None},
         "elapsed_s": round(elapsed, 2),
         "path_length_m": round(model.path_length, 2),
         "camera_coverage": round(model.camera_coverage(), 4),
@@ -89,10 +91,10 @@ def map_image(model: WorldModel, scale: int = 4) -> np.ndarray:
 
 
 def write_report(model: WorldModel, path: Path, reason: Optional[str], elapsed: float,
-                 returned_home: Optional[bool] = None) -> Dict[str, Any]:
+                 returned_home: Optional[bool] = None, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
     """Write the JSON report, its PNG and the grid (map_server files ``<stem>_map.yaml/.pgm``) beside it,
     each atomically; returns the report."""
-    data = report_data(model, reason, elapsed, returned_home)
+    data = report_data(model, reason, elapsed, returned_home, errors)
     write_atomic(path, _report_json(data))
     save_map(trinary_map(model), path.parent, f"{path.stem}_map")
     ok, png = cv2.imencode(".png", map_image(model))

@@ -128,6 +128,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("known_object_rule", str, "distance", "-", "When a blob is an object already found: distance (near a found "
       "one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the "
       "original design did).", choices=("distance", "cardinal")),
+    # testing
+    P("fault_error_every", float, 0.0, "s", "Injected fault: a decision cycle raises an exception every this many "
+      "s of sim time, to see that the mission goes on (0: never).", 0.0),
     # colour thresholds, OpenCV HSV: hue 0..180 (red wraps around 0), saturation and value 0..255
     P("red_hue_low_max", int, 5, "hue", "Red is hue 0..this (the low end of the hue circle).", 0, 180, live=True),
     P("red_hue_high_min", int, 172, "hue", "Red is also hue this..180 (the high end).", 0, 180, live=True),

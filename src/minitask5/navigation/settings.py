@@ -54,6 +54,8 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("fault_abort_after", float, 2.0, "s", "When a goal picked for an injected abort is aborted.", 0.0),
     P("fault_start_delay", float, 0.0, "s", "Sim time before the action server starts (a move_base that is late).",
       0.0),
+    P("fault_error_every", float, 0.0, "s", "A control cycle raises an exception every this many s of sim time, to "
+      "see that the node goes on (0: never).", 0.0),
     P("fault_exit_after", float, 0.0, "s", "> 0: the node exits with an error at this sim time, once (roslaunch "
       "respawn brings it back; the restarted node does not exit again).", 0.0),
 )

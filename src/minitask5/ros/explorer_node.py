@@ -35,6 +35,7 @@ from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
 from minitask5.explorer.report import default_report_path, write_report
 from minitask5.explorer.settings import EXPLORER_PARAMS, behaviour_config, blob_config, model_config
+from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
@@ -63,6 +64,7 @@ STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.
 class ExplorerNode:
     def __init__(self, p: dict):
         self.p = p
+        self.guard = CycleGuard("explorer", rospy.logerr, on_error=self._hold_still)
         self.model = WorldModel(model_config(p), on_found=self._on_found)
         self.arbiter = Arbiter(default_behaviours(behaviour_config(p), rospy.loginfo))
         self._live_changes: dict = {}
@@ -118,7 +120,8 @@ class ExplorerNode:
         rospy.Service("~report", Trigger, self._report)
         rospy.on_shutdown(self._on_shutdown)
         self.reconfigure_server = serve_live_params(EXPLORER_PARAMS, p, self._on_reconfigure)
-        self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), self._cycle)
+        self.injected_errors = InjectedErrors(p["fault_error_every"])
+        self.timer = rospy.Timer(rospy.Duration(1.0 / p["rate"]), lambda event: self.guard.run(self._cycle, event))
         self.heartbeat.start()
 
     @property
@@ -167,12 +170,14 @@ class ExplorerNode:
             if self.returning_since is not None:
                 self._watch_return(t)
             return
+        self.injected_errors.check(t)
         self._apply_live_changes()
         self.watched_subscribers.check()
         with self._lock:
             scan, image, info, prebuilt = self._scan, self._image, self._info, self._prebuilt
             self._image, self._prebuilt = None, None
         if prebuilt is not None:
+            self.guard.working_on = f"the map on {rospy.resolve_name(self.p['prebuilt_map_topic'])}"
             self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
@@ -197,9 +202,12 @@ class ExplorerNode:
             self.started, self.start_pose = t, pose
             rospy.loginfo(f"explorer: mission started in frame {self.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
         self.model.add_pose(pose)
+        self.guard.working_on = f"the scan on {rospy.resolve_name('scan')} stamped {scan.header.stamp.to_sec():.2f}"
         self._use_scan(scan, classified)
         if image is not None:
+            self.guard.working_on = f"the image on {rospy.resolve_name(self.camera_topic)}"
             self._use_image(image, info, t)
+        self.guard.working_on = "choosing what to do"
         if self._camera_blind(t):
             self._hold_still()
             return
@@ -407,7 +415,8 @@ class ExplorerNode:
 
     def _write_report(self, reason: Optional[str] = None) -> dict:
         elapsed = rospy.get_time() - self.started if self.started is not None else 0.0
-        return write_report(self.model, self.report_path, reason or self.finished, elapsed, self.returned_home)
+        return write_report(self.model, self.report_path, reason or self.finished, elapsed, self.returned_home,
+                            self.guard.summary())
 
     def _finish(self, reason: str) -> None:
         self.finished = reason

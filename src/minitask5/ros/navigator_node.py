@@ -24,6 +24,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from sensor_msgs.msg import LaserScan
 
 from minitask5.gridgeom import GridGeometry
+from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.faults import NavFaults
@@ -88,7 +89,10 @@ class NavigatorNode:
         self.exit_code = 0
         self._serving = self._held_back = False
         self._start_server(rospy.Time.now())
-        self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]), self._cycle)
+        self.guard = CycleGuard("navigator", rospy.logerr, on_error=lambda: self._publish_command(0.0, 0.0))
+        self.injected_errors = InjectedErrors(values["fault_error_every"])
+        self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]),
+                                 lambda event: self.guard.run(self._cycle, event))
         self.heartbeat.start()
 
     def _start_server(self, now: rospy.Time) -> None:
@@ -140,6 +144,8 @@ class NavigatorNode:
         now = rospy.Time.now()
         if not self._inject_faults(now):
             return
+        self.heartbeat.beat(now)  # first: a cycle that fails further on has still run
+        self.injected_errors.check(now.to_sec())
         self.watched_subscribers.check()
         with self._lock:
             map_msg, self._map = self._map, None
@@ -149,9 +155,12 @@ class NavigatorNode:
             simple, self._pending_simple = self._pending_simple, None
             preempt, self._preempt = self._preempt, False
         if map_msg is not None:
+            self.guard.working_on = f"the map on {rospy.resolve_name(self.p['map_topic'])}"
             self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
         if keepout_msg is not None:
+            self.guard.working_on = f"the keepout grid on {rospy.resolve_name(self.p['keepout_topic'])}"
             self.costmap.set_keepout(grid_data(keepout_msg), geometry_of(keepout_msg))
+        self.guard.working_on = "the goal"
         pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
         if simple is not None:
             if self.server.is_active():
@@ -162,7 +171,9 @@ class NavigatorNode:
         if preempt and self._active:
             self.core.cancel()
             self._finish(Status.IDLE, "preempted")
+        self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
         points, clearance, scan_ok = self._use_scan(scan, now, pose)
+        self.guard.working_on = "following the plan"
         if self._active and pose is None:
             rospy.logwarn_throttle(5.0, f"navigator: waiting for the robot's pose: {why}")
         out = self.core.update(now.to_sec(), pose, points, clearance)
@@ -179,7 +190,6 @@ class NavigatorNode:
             if out.status in (Status.SUCCEEDED, Status.ABORTED):
                 self._finish(out.status, out.message)
         self._maybe_publish_costmap(now)
-        self.heartbeat.beat(now)
 
     def _start_goal(self, target: PoseStamped, now: rospy.Time) -> None:
         frame = target.header.frame_id or self.p["global_frame"]

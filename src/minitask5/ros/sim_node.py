@@ -29,6 +29,7 @@ from std_msgs.msg import Header, String
 from tf2_msgs.msg import TFMessage
 
 from minitask5.files import write_atomic
+from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.params import ParamError, read_params
 from minitask5.robot import WAFFLE
 from minitask5.ros.conversions import private_names
@@ -105,6 +106,8 @@ class SimNode:
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
         self.camera_info = self._camera_info()
         self._stats_written = False
+        self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0))
+        self.injected_errors = InjectedErrors(sim.config.faults.error_every)
 
     # ----------------------------------------------------------------- callbacks: store only
 
@@ -131,19 +134,25 @@ class SimNode:
                 rospy.loginfo(f"sim: time limit {self.settings.time_limit} s reached")
                 break
             self._wait_until_due(self.sim.time + dt)
-            with self._lock:
-                pending, self._pending_cmd = self._pending_cmd, None
-            if pending is not None:
-                self.sim.command(*pending)
-            self.sim.step()
-            self._publish_clock()
-            now = self.sim.time + 1e-9
-            for name, handler in (("odom", self._publish_odometry), ("scan", self._publish_scan),
-                                  ("camera", self._publish_camera), ("stats", self._publish_stats)):
-                if now >= due[name]:
-                    handler()
-                    due[name] += periods[name] * max(1, math.floor((now - due[name]) / periods[name]) + 1)
+            self.guard.run(self._step, due, periods)
         self.write_stats()
+
+    def _step(self, due: dict, periods: dict) -> None:
+        """One physics step, then every output that is due (guarded: a failure stops the robot, not the loop)."""
+        with self._lock:
+            pending, self._pending_cmd = self._pending_cmd, None
+        if pending is not None:
+            self.sim.command(*pending)
+        self.sim.step()
+        self._publish_clock()
+        self.injected_errors.check(self.sim.time)
+        now = self.sim.time + 1e-9
+        for name, handler in (("odom", self._publish_odometry), ("scan", self._publish_scan),
+                              ("camera", self._publish_camera), ("stats", self._publish_stats)):
+            if now >= due[name]:
+                due[name] += periods[name] * max(1, math.floor((now - due[name]) / periods[name]) + 1)
+                self.guard.working_on = f"publishing {name}"
+                handler()
 
     def _wait_until_due(self, sim_time: float) -> None:
         wait = self.pacer.realtime_wait(sim_time, time.monotonic())
@@ -261,15 +270,18 @@ class SimNode:
         info.P = [cfg.fx, 0.0, cfg.cx, 0.0, 0.0, cfg.fx, cfg.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
         return info
 
+    def _stats(self) -> dict:
+        return {**self.sim.stats(), "errors": self.guard.summary()}
+
     def _publish_stats(self) -> None:
-        self.stats_pub.publish(String(data=json.dumps(self.sim.stats())))
+        self.stats_pub.publish(String(data=json.dumps(self._stats())))
 
     def write_stats(self) -> None:
         """Publish the final statistics and write them to ``~stats_path`` (once, atomically)."""
         if self._stats_written:
             return
         self._stats_written = True
-        stats = self.sim.stats()
+        stats = self._stats()
         self.stats_pub.publish(String(data=json.dumps(stats)))
         if self.settings.stats_path:
             write_atomic(self.settings.stats_path, json.dumps(stats, indent=2) + "\n")

@@ -35,6 +35,7 @@ class FaultConfig:
     slip_every: float = 0.0  # s between wheel slips
     slip_duration: float = 1.0  # s
     slip_factor: float = 0.3  # share of the commanded motion the body makes while slipping
+    error_every: float = 0.0  # s between exceptions raised in the node's loop on purpose (0: never)
 
     def any(self) -> bool:
         """Whether any fault is switched on."""

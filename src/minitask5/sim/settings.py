@@ -76,6 +76,8 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
       "0: never).", 0.0),
     P("fault_slip_duration", float, 1.0, "s", "Length of a wheel slip.", 0.0),
     P("fault_slip_factor", float, 0.3, "-", "Share of the commanded motion the body makes while slipping.", 0.0, 1.0),
+    P("fault_error_every", float, 0.0, "s", "A step of the node's loop raises an exception every this many s of "
+      "sim time, to see that the simulation goes on (0: never).", 0.0),
     P("stats_path", str, "", "-", "Where to write the final statistics JSON on shutdown ('' for nowhere)."),
     P("sync_topics", list, [], "-", "std_msgs/Header heartbeat topics of the nodes that sim time must not "
       "outrun (each node's decision cycle)."),
