@@ -11,7 +11,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -28,6 +28,26 @@ PGM_FREE, PGM_UNKNOWN, PGM_OCCUPIED = 254, 205, 0
 
 class MapFileError(ValueError):
     """A map_server YAML or image is missing or invalid; the message names the file and field."""
+
+
+def grid_layout_problem(width: int, height: int, data_size: int, resolution: float, origin_x: float,
+                        origin_y: float, origin_yaw: float = 0.0) -> Optional[str]:
+    """What makes a nav_msgs/OccupancyGrid unusable, naming the field, or None.
+
+    ``data_size`` is len(data); ``origin_yaw`` the heading of info.origin (only an unrotated grid is read).
+    """
+    if width <= 0 or height <= 0:
+        return f"fields info.width and info.height are {width} x {height}; need at least 1 x 1"
+    if data_size != width * height:
+        return f"field data holds {data_size} values, but info.width {width} x info.height {height} makes " \
+               f"{width * height}"
+    if not math.isfinite(resolution) or resolution <= 0:
+        return f"field info.resolution is {resolution}; must be a positive number of metres"
+    if not (math.isfinite(origin_x) and math.isfinite(origin_y) and math.isfinite(origin_yaw)):
+        return f"field info.origin is not finite ({origin_x}, {origin_y}, yaw {origin_yaw})"
+    if abs(math.atan2(math.sin(origin_yaw), math.cos(origin_yaw))) > 1e-3:
+        return f"field info.origin is rotated by {origin_yaw:.3f} rad; only unrotated grids are read"
+    return None
 
 
 @dataclass

@@ -40,10 +40,13 @@ class MatchConfig:
 
     sigma: float = 0.03  # m: spread of a hit about its wall
     max_pair_distance: float = 0.3  # m: a hit farther than this from every wall point is not paired
-    prior_xy: float = 0.02  # m: spread of the odometry prediction's error over one scan, standing still
-    prior_yaw: float = 0.01  # rad
-    prior_per_metre: float = 0.2  # m of spread added per m odometry moved since the last scan
-    prior_per_radian: float = 0.2  # rad of spread added per rad odometry turned
+    # The prior is tight (a real waffle's odometry is off by a few % of each step): where the walls do not
+    # constrain the pose (along a corridor), scan noise must not move it; where they do, hundreds of hits
+    # outweigh it. A loose prior (2 cm + 20 % of the step) let the pose wander 10-20 cm along corridors.
+    prior_xy: float = 0.005  # m: spread of the odometry prediction's error over one scan, standing still
+    prior_yaw: float = 0.002  # rad
+    prior_per_metre: float = 0.05  # m of spread added per m odometry moved since the last scan
+    prior_per_radian: float = 0.05  # rad of spread added per rad odometry turned
     map_every_xy: float = 0.1  # m the laser moves between two scans whose walls are added
     map_every_yaw: float = 0.1  # rad
     max_step_xy: float = 0.3  # m: a fit farther than this from the prediction is refused
@@ -52,24 +55,29 @@ class MatchConfig:
     max_hits: int = 180  # hits used per scan, evenly spaced (all when fewer)
     voxel: float = 0.03  # m: one wall point per square of this size
     neighbour_gap: float = 0.15  # m: neighbouring hits nearer than this give a hit its wall's normal
+    normal_span: int = 2  # neighbours on either side of a hit that its wall's normal is fitted to
     min_map_points: int = 50  # wall points the map needs before scans are matched against it
     min_hits: int = 30  # hits a scan needs to be matched
     min_inliers: int = 30  # hits that must end within 2 sigma of a wall for a fit to count
 
 
-def hit_normals(hits: np.ndarray, max_gap: float) -> Tuple[np.ndarray, np.ndarray]:
-    """Unit normals (N, 2) of the walls under ``hits`` (N, 2, in beam order) from their two neighbours,
-    and which hits have both neighbours nearer than ``max_gap`` (m) (the others have no normal)."""
+def hit_normals(hits: np.ndarray, max_gap: float, span: int = 2) -> Tuple[np.ndarray, np.ndarray]:
+    """Unit normals (N, 2) of the walls under ``hits`` (N, 2, in beam order), each the least-squares
+    line through the hit and its ``span`` neighbours on either side, and which hits have them all
+    within ``max_gap`` (m) of the next (the others have no normal)."""
     n = hits.shape[0]
-    if n < 3:
+    if n < 2 * span + 1:
         return np.zeros((n, 2)), np.zeros(n, dtype=bool)
-    before, after = np.roll(hits, 1, axis=0), np.roll(hits, -1, axis=0)
-    near = (np.hypot(*(hits - before).T) < max_gap) & (np.hypot(*(after - hits).T) < max_gap)
-    tangent = after - before
-    length = np.hypot(tangent[:, 0], tangent[:, 1])
-    ok = near & (length > 1e-6)
-    normals = np.zeros((n, 2))
-    normals[ok] = np.stack([-tangent[ok, 1], tangent[ok, 0]], axis=1) / length[ok, None]
+    shifts = [np.roll(hits, k, axis=0) for k in range(-span, span + 1)]  # (2 span + 1) x (N, 2)
+    window = np.stack(shifts, axis=1)  # (N, 2 span + 1, 2), beam order
+    gaps = np.hypot(*(window[:, 1:] - window[:, :-1]).transpose(2, 0, 1))
+    ok = np.all(gaps < max_gap, axis=1)
+    centred = window - window.mean(axis=1, keepdims=True)
+    sxx, syy = np.sum(centred[..., 0] ** 2, axis=1), np.sum(centred[..., 1] ** 2, axis=1)
+    sxy = np.sum(centred[..., 0] * centred[..., 1], axis=1)
+    along = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)  # the direction of the line through the window
+    normals = np.stack([-np.sin(along), np.cos(along)], axis=1)
+    normals[~ok] = 0.0
     return normals, ok
 
 
@@ -212,7 +220,7 @@ class ScanMatcher:
         return pose
 
     def _add_walls(self, hits: np.ndarray, pose: Pose) -> None:
-        normals, ok = hit_normals(hits, self.config.neighbour_gap)
+        normals, ok = hit_normals(hits, self.config.neighbour_gap, self.config.normal_span)
         if ok.any():
             c, s = math.cos(pose[2]), math.sin(pose[2])
             turned = np.stack([c * normals[ok, 0] - s * normals[ok, 1], s * normals[ok, 0] + c * normals[ok, 1]],

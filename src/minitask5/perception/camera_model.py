@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -27,6 +27,21 @@ class Intrinsics:
     def from_fov(width: int, height: int, hfov: float) -> "Intrinsics":
         f = (width / 2.0) / math.tan(hfov / 2.0)
         return Intrinsics(f, f, width / 2.0, height / 2.0, width, height)
+
+    @staticmethod
+    def problem_with(k, width: int, height: int) -> Optional[str]:
+        """What makes CameraInfo's K (9 values, row-major) and its width x height unusable, naming the field."""
+        if len(k) != 9:
+            return f"field K holds {len(k)} values, not 9"
+        values = {"fx (K[0])": k[0], "fy (K[4])": k[4], "cx (K[2])": k[2], "cy (K[5])": k[5]}
+        bad = [name for name, value in values.items() if not math.isfinite(float(value))]
+        if bad:
+            return f"field K: {', '.join(bad)} not finite"
+        if k[0] <= 0 or k[4] <= 0:
+            return f"field K: focal lengths fx {k[0]} and fy {k[4]} must be positive"
+        if width <= 0 or height <= 0:
+            return f"fields width and height are {width} x {height}; need the calibrated image size"
+        return None
 
     @staticmethod
     def from_k(k, width: int, height: int) -> "Intrinsics":

@@ -1,6 +1,7 @@
 """Conversions between core types and ROS messages."""
 from __future__ import annotations
 
+import math
 from typing import List, Optional, Tuple
 
 import numpy as np
@@ -9,7 +10,7 @@ from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import PointCloud2, PointField
 
 from minitask5.gridgeom import GridGeometry
-from minitask5.maps import GridMap
+from minitask5.maps import GridMap, grid_layout_problem
 from minitask5.scan import ScanPoints, blind_scan, classify_scan, scan_problem, zero_means_no_return
 
 
@@ -23,6 +24,28 @@ def grid_to_occupancy_grid(grid: GridMap, frame_id: str, stamp: rospy.Time) -> O
     """A nav_msgs/OccupancyGrid of ``grid`` in ``frame_id``."""
     geometry = GridGeometry(grid.resolution, grid.origin[0], grid.origin[1], grid.width, grid.height)
     return occupancy_msg(grid.data, geometry, frame_id, stamp)
+
+
+def occupancy_grid_problem(msg: OccupancyGrid) -> Optional[str]:
+    """What makes a nav_msgs/OccupancyGrid unusable (naming the field), or None."""
+    info = msg.info
+    q = info.origin.orientation
+    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    return grid_layout_problem(info.width, info.height, len(msg.data), info.resolution, info.origin.position.x,
+                               info.origin.position.y, yaw)
+
+
+def pose_problem(pose) -> Optional[str]:
+    """What makes a geometry_msgs/Pose unusable as a planar goal (naming the field), or None."""
+    p, q = pose.position, pose.orientation
+    if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
+        return f"field pose.position is not finite ({p.x}, {p.y}, {p.z})"
+    values = (q.x, q.y, q.z, q.w)
+    if not all(math.isfinite(v) for v in values):
+        return f"field pose.orientation is not finite {values}"
+    if math.sqrt(sum(v * v for v in values)) < 1e-3:
+        return "field pose.orientation is a zero quaternion (no heading)"
+    return None
 
 
 def occupancy_grid_to_grid(msg: OccupancyGrid) -> GridMap:

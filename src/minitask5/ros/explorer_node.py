@@ -40,8 +40,8 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
-from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_to_grid, occupancy_msg,
-                                       private_names, store_latest)
+from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_problem, occupancy_grid_to_grid,
+                                       occupancy_msg, private_names, store_latest)
 from minitask5.ros.goal_client import MoveBaseGoals
 from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.images import compressed_to_rgb, raw_to_rgb
@@ -240,9 +240,9 @@ class ExplorerNode:
         if msg.header.frame_id.lstrip("/") not in ("", self.frame):
             rospy.logerr(f"explorer: {topic}: map in frame {msg.header.frame_id!r}, not {self.frame!r}: ignored")
             return
-        if msg.info.width * msg.info.height != len(msg.data) or msg.info.resolution <= 0:
-            rospy.logerr(f"explorer: {topic}: malformed map ({msg.info.width}x{msg.info.height} cells, "
-                         f"{len(msg.data)} values, resolution {msg.info.resolution}): ignored")
+        problem = occupancy_grid_problem(msg)
+        if problem is not None:
+            rospy.logerr(f"explorer: {topic}: map ignored: {problem}")
             return
         self.model.seed_map(occupancy_grid_to_grid(msg))
         self.map_frame.seed(self.model.grid)
@@ -281,14 +281,7 @@ class ExplorerNode:
             rospy.logerr_throttle(10.0, f"explorer: {rospy.resolve_name(self.camera_topic)}: image dropped: "
                                         f"{problem}")
             return
-        height, width = pixels.shape[:2]
-        if info is not None and info.K[0] > 0:
-            intrinsics = Intrinsics.from_k(info.K, info.width, info.height).scaled_to(width, height)
-        else:
-            topic = rospy.resolve_name(self.p["camera_info_topic"])
-            rospy.logwarn_throttle(30.0, f"explorer: no CameraInfo on {topic}; assuming a "
-                                         f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
-            intrinsics = Intrinsics.from_fov(width, height, self.p["camera_fov"])
+        intrinsics = self._intrinsics(info, *pixels.shape[1::-1])
         camera = self._camera_pose(image.header.frame_id, image.header.stamp)
         if camera is None:
             return
@@ -302,6 +295,20 @@ class ExplorerNode:
         self._images_ok += 1
         if verdict == FRESH:  # a repeat holds nothing new
             self.model.add_image(pixels, intrinsics, camera, now)
+
+    def _intrinsics(self, info: Optional[CameraInfo], width: int, height: int) -> Intrinsics:
+        """The camera model from CameraInfo, or from ~camera_fov while there is none or it does not add up."""
+        topic = rospy.resolve_name(self.p["camera_info_topic"])
+        problem = Intrinsics.problem_with(info.K, info.width, info.height) if info is not None else None
+        if info is not None and problem is None:
+            return Intrinsics.from_k(info.K, info.width, info.height).scaled_to(width, height)
+        if problem is not None:
+            rospy.logerr_throttle(30.0, f"explorer: {topic}: CameraInfo ignored: {problem}; assuming a "
+                                        f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
+        else:
+            rospy.logwarn_throttle(30.0, f"explorer: no CameraInfo on {topic}; assuming a "
+                                         f"{self.p['camera_fov']:.3f} rad field of view (~camera_fov)")
+        return Intrinsics.from_fov(width, height, self.p["camera_fov"])
 
     def _camera_blind(self, now: float) -> bool:
         """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""

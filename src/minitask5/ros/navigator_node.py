@@ -30,7 +30,8 @@ from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import classify_laser_scan, occupancy_msg, private_names, store_latest
+from minitask5.ros.conversions import (classify_laser_scan, occupancy_grid_problem, occupancy_msg, pose_problem,
+                                       private_names, store_latest)
 from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
@@ -154,10 +155,10 @@ class NavigatorNode:
             pending, self._pending_goal = self._pending_goal, None
             simple, self._pending_simple = self._pending_simple, None
             preempt, self._preempt = self._preempt, False
-        if map_msg is not None:
+        if map_msg is not None and self._usable_grid(map_msg, self.p["map_topic"]):
             self.guard.working_on = f"the map on {rospy.resolve_name(self.p['map_topic'])}"
             self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
-        if keepout_msg is not None:
+        if keepout_msg is not None and self._usable_grid(keepout_msg, self.p["keepout_topic"]):
             self.guard.working_on = f"the keepout grid on {rospy.resolve_name(self.p['keepout_topic'])}"
             self.costmap.set_keepout(grid_data(keepout_msg), geometry_of(keepout_msg))
         self.guard.working_on = "the goal"
@@ -191,7 +192,19 @@ class NavigatorNode:
                 self._finish(out.status, out.message)
         self._maybe_publish_costmap(now)
 
+    @staticmethod
+    def _usable_grid(msg: OccupancyGrid, topic: str) -> bool:
+        problem = occupancy_grid_problem(msg)
+        if problem is not None:
+            rospy.logerr_throttle(10.0, f"navigator: {rospy.resolve_name(topic)}: grid ignored: {problem}")
+        return problem is None
+
     def _start_goal(self, target: PoseStamped, now: rospy.Time) -> None:
+        problem = pose_problem(target.pose)
+        if problem is not None:
+            self._active = True
+            self._finish(Status.ABORTED, f"goal refused: {problem}")
+            return
         frame = target.header.frame_id or self.p["global_frame"]
         goal = pose2_of(target.pose)
         if frame != self.p["global_frame"]:
