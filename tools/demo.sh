@@ -11,8 +11,9 @@ export ROS_MASTER_URI="http://127.0.0.1:$port"
 out="$repo/out/demo"
 mkdir -p "$out"
 echo "[demo] mission on comp4034_training: simulator + navigator + explorer, as fast as they keep up"
+echo "[demo] starting a roscore on port $port and the three nodes (a few seconds)"
 SECONDS=0
 roslaunch -p "$port" minitask5 mission.launch report_path:="$out/report.json" stats_path:="$out/sim_stats.json" 2>&1 \
-  | grep --line-buffered -E "explorer: (Found|mission over)|^  (red|green) object|^  (report|no objects)|\[FATAL\]|sim: [0-9]" \
+  | grep --line-buffered -E "explorer: (Found|mission (started|over)|[0-9]+ s, camera coverage)|^  (red|green) object|^  (report|no objects)|\[(ERROR|FATAL)\]|sim: ([0-9]|world)|navigator: serving" \
   || true
 echo "[demo] done in $SECONDS s of wall time; report: $out/report.json, map: $out/report.png, sim: $out/sim_stats.json"
