@@ -10,6 +10,9 @@ obstacle_layer:
 # no laser clears (the laser passes over tiles and would clear them). The cloud is in the map frame,
 # so obstacle_range is measured from the map origin: keep it larger than the world.
 tile_layer:
+  # an obstacle layer clears the cells under the footprint by default: a body already touching a tile
+  # (or a map -> odom correction moving the tiles under it) would see the tile vanish there and drive on
+  footprint_clearing_enabled: false
   observation_sources: tiles
   tiles: {sensor_frame: map, data_type: PointCloud2, topic: /explorer/keepout_cloud, marking: true, clearing: false,
           min_obstacle_height: 0.0, max_obstacle_height: 0.5, obstacle_range: 100.0, expected_update_rate: 0.0}

@@ -33,6 +33,7 @@ def test_navigation_launch_wires_the_keepout_grid_and_cloud(model):
     tiles = {name[len(prefix):]: value for name, value in p.items() if name.startswith(prefix)}
     assert tiles["topic"] == "/explorer/keepout_cloud" and tiles["marking"] and not tiles["clearing"]
     assert tiles["data_type"] == "PointCloud2" and tiles["max_obstacle_height"] > 0.1  # explorer's z default
+    assert p["/move_base/local_costmap/tile_layer/footprint_clearing_enabled"] is False  # nothing clears tiles
     speed_limit = 0.22 if model == "burger" else WAFFLE.max_linear_speed
     assert p["/move_base/DWAPlannerROS/max_vel_x"] <= speed_limit
 
