@@ -123,7 +123,8 @@ def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up
     assert wait_for(lambda: GoalStatus.PREEMPTED in statuses, 10)
 
 
-def test_without_a_map_frame_the_explorer_works_in_odom(nodes, ros_client, tmp_path, clean_params):
+def test_without_a_map_frame_and_localise_never_the_explorer_works_in_odom(nodes, ros_client, tmp_path,
+                                                                          clean_params):
     from nav_msgs.msg import OccupancyGrid
 
     clean_params("/use_sim_time", True)
@@ -131,12 +132,36 @@ def test_without_a_map_frame_the_explorer_works_in_odom(nodes, ros_client, tmp_p
     nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_o{n}", "_speed:=3.0", "_localization:=none",
                 "_camera_width:=160", "_camera_height:=120")
     nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
-    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_o{n}",
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_o{n}", "_localise:=never",
                            f"_report_path:={tmp_path / 'r.json'}")
-    assert wait_for(lambda: "using odom" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
+    assert wait_for(lambda: "working in odom" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
     assert "mission started in frame odom" in nodes.output(explorer)
     grid = ros_client.wait_for_message(f"/explorer_o{n}/map", OccupancyGrid, timeout=30)
     assert grid.header.frame_id == "odom"
+
+
+def test_without_a_map_frame_the_explorer_localises_itself_and_publishes_map_to_odom(nodes, ros_client, tmp_path,
+                                                                                    clean_params):
+    import tf2_ros
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_l{n}", "_speed:=3.0", "_localization:=none",
+                "_camera_width:=160", "_camera_height:=120")
+    nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
+    explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_l{n}", "_initial_pose_x:=-1.5",
+                           "_initial_pose_y:=4.2", f"_report_path:={tmp_path / 'r.json'}")
+    assert wait_for(lambda: "localising by scan matching" in nodes.output(explorer), 60), \
+        nodes.output(explorer)[-2000:]
+    assert "mission started in frame map at (-1.50, 4.20)" in nodes.output(explorer)
+    buffer = tf2_ros.Buffer()
+    listener = tf2_ros.TransformListener(buffer)
+    try:
+        assert wait_for(lambda: buffer.can_transform("map", "odom", ros_client.Time(0)), 30)
+        t = buffer.lookup_transform("map", "odom", ros_client.Time(0)).transform.translation
+        assert (round(t.x, 1), round(t.y, 1)) == (-1.5, 4.2)  # odometry starts at 0 where the robot starts
+    finally:
+        listener.unregister()
 
 
 def test_a_mission_that_gets_nowhere_ends_as_stuck(nodes, ros_client, tmp_path, clean_params):

@@ -61,3 +61,38 @@ def _check_blind_then_good(nodes, navigator, ros_client, n, drives, blind):
     blind["on"] = False
     assert wait_for(lambda: any(d != (0.0, 0.0) for d in drives), 30), nodes.output(navigator)[-2000:]
     client.cancel_all_goals()
+
+
+def test_goals_are_taken_in_the_order_they_arrive_and_a_malformed_one_leaves_the_active_goal_alone(
+        nodes, ros_client, clean_params):
+    """With actionlib's SimpleActionServer one goal stamped far ahead (a client on wall time under sim time)
+    made every later goal 'older' and cancelled on arrival: the robot never drove again."""
+    import actionlib
+    from actionlib_msgs.msg import GoalStatus
+    from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+
+    clean_params("/use_sim_time", True)
+    n = next(NAMES)
+    nodes.start("rosrun", "minitask5", "serve_map", str(MAP), f"__name:=map_server_g{n}", f"map:=/map_g{n}")
+    nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_g{n}", "_speed:=1.0", "_camera_rate:=0.0")
+    navigator = nodes.start("rosrun", "minitask5", "navigator", f"__name:=navigator_g{n}", f"move_base:=/mb_g{n}",
+                            f"_map_topic:=/map_g{n}", f"_keepout_topic:=/none_g{n}")
+    client = actionlib.ActionClient(f"/mb_g{n}", MoveBaseAction)
+    assert client.wait_for_server(ros_client.Duration(30)), nodes.output(navigator)[-2000:]
+
+    def goal(x, y, stamp, w=1.0):
+        g = MoveBaseGoal()
+        g.target_pose.header.frame_id, g.target_pose.header.stamp = "map", stamp
+        g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+        g.target_pose.pose.orientation.w = w
+        return client.send_goal(g)
+
+    ahead = goal(-1.5, 3.2, ros_client.Time.from_sec(2e9))  # stamped decades ahead
+    assert wait_for(lambda: ahead.get_goal_status() == GoalStatus.ACTIVE, 20)
+    later = goal(-1.5, 3.4, ros_client.Time(1))  # stamped long before it: it still replaces it
+    assert wait_for(lambda: later.get_goal_status() == GoalStatus.ACTIVE, 20), later.get_goal_status()
+    assert wait_for(lambda: ahead.get_goal_status() == GoalStatus.PREEMPTED, 5)
+    broken = goal(float("nan"), 3.0, ros_client.Time(2), w=0.0)
+    assert wait_for(lambda: broken.get_goal_status() == GoalStatus.REJECTED, 20), broken.get_goal_status()
+    assert later.get_goal_status() == GoalStatus.ACTIVE  # the malformed goal disturbed nothing
+    assert wait_for(lambda: later.get_goal_status() == GoalStatus.SUCCEEDED, 60), nodes.output(navigator)[-2000:]

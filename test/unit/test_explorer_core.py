@@ -279,6 +279,13 @@ def test_a_prebuilt_map_leaves_only_camera_targets():
     pose = (world.robot_pose.x, world.robot_pose.y, world.robot_pose.yaw)
     targets = model.targets(pose, blacklist=[])
     assert targets and {t.kind for t in targets} == {"unseen"}  # no laser frontier is left to explore
+    # the floor is one unseen area of about 50 m^2: cut into 2 m squares, each a target of its own, so that
+    # reaching the nearest (at the robot's own cell) and giving it up leaves the others
+    assert len(targets) >= 10 and max(t.gain_m2 for t in targets) <= 4.0 + 1e-9
+    blacklist = [(targets[0].x, targets[0].y)]
+    after = model.targets(pose, blacklist=blacklist)
+    assert len(after) >= len(targets) - 1
+    assert all(math.hypot(t.x - blacklist[0][0], t.y - blacklist[0][1]) > 0.4 for t in after)
 
 
 def test_original_design_goal_loop_cancels_each_goal_after_the_hold_time_and_sends_again():

@@ -40,6 +40,7 @@ class ModelConfig:
     memory: MemoryConfig = field(default_factory=MemoryConfig)
     tiles: TileConfig = field(default_factory=TileConfig)
     min_unseen_area: float = 0.3  # m^2
+    unseen_chunk: float = 2.0  # m: unseen areas larger than this squared are cut into squares of this side
     robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
     keepout_radius: float = 0.27  # m: kept off tiles, as the planner's
     turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there
@@ -347,34 +348,84 @@ class WorldModel:
 
     def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray, blacklist
                         ) -> List[Target]:
-        """Reachable clusters of drivable cells the camera has not seen, as targets facing into them."""
+        """Reachable areas of drivable cells the camera has not seen, as targets facing into them.
+
+        Areas larger than ``unseen_chunk`` squared are cut into squares of that side, each a target of its
+        own: with a prebuilt map the whole floor is one unseen area, and one target for it (reached at
+        once, at the robot's own cell) ended the mission. Each target's goal is its cheapest reachable cell
+        (a roomy one where there is one) that is not near a goal already given up.
+        """
         geometry = self.grid.geometry
         res = geometry.resolution
-        unseen = (drivable & ~self.coverage.seen & np.isfinite(costs)).astype(np.uint8)
-        count, labels, stats, centroids = cv2.connectedComponentsWithStats(unseen, connectivity=8)
+        unseen = drivable & ~self.coverage.seen & np.isfinite(costs)
+        labels, count = self._unseen_areas(unseen)
+        allowed = ~self._near_blacklist(blacklist)
         min_cells = self.config.min_unseen_area / res ** 2
+        cells_of = _cells_by_label(labels, count)
         out: List[Target] = []
         for label in range(1, count):
-            cells = stats[label, cv2.CC_STAT_AREA]
-            if cells < min_cells:
+            rows, cols = cells_of[label]
+            if rows.size < min_cells:
                 continue
-            rows, cols = np.nonzero(labels == label)
-            roomy = goal_costs[rows, cols]
-            pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows, cols]))
-            gx, gy = geometry.center_of(int(rows[pick]), int(cols[pick]))
-            if self._blacklisted(gx, gy, blacklist):
+            free_to_try = allowed[rows, cols]
+            if not free_to_try.any():
                 continue
-            cx = geometry.origin_x + (centroids[label][0] + 0.5) * res
-            cy = geometry.origin_y + (centroids[label][1] + 0.5) * res
-            area = cells * res ** 2
-            path = float(costs[rows[pick], cols[pick]])
+            rows_ok, cols_ok = rows[free_to_try], cols[free_to_try]
+            roomy = goal_costs[rows_ok, cols_ok]
+            pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows_ok, cols_ok]))
+            gx, gy = geometry.center_of(int(rows_ok[pick]), int(cols_ok[pick]))
+            cx = geometry.origin_x + (cols.mean() + 0.5) * res
+            cy = geometry.origin_y + (rows.mean() + 0.5) * res
+            area = rows.size * res ** 2
+            path = float(costs[rows_ok[pick], cols_ok[pick]])
             score = path - self.config.frontiers.gain_weight * area
-            out.append(Target(gx, gy, math.atan2(cy - gy, cx - gx), "unseen", score, path, area))
+            yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
+            out.append(Target(gx, gy, yaw, "unseen", score, path, area))
         return out
+
+    def _unseen_areas(self, unseen: np.ndarray) -> Tuple[np.ndarray, int]:
+        """Labels (int32 grid, 0 none) of connected unseen areas, large ones cut into unseen_chunk squares."""
+        count, labels = cv2.connectedComponents(unseen.astype(np.uint8), connectivity=8)
+        side = max(1, int(round(self.config.unseen_chunk / self.grid.geometry.resolution)))
+        rows, cols = np.nonzero(labels)
+        if rows.size == 0:
+            return labels, count
+        sizes = np.bincount(labels[rows, cols], minlength=count)
+        large = sizes[labels[rows, cols]] > side * side
+        if not large.any():
+            return labels, count
+        squares = (rows // side) * (labels.shape[1] // side + 1) + cols // side
+        key = np.where(large, labels[rows, cols].astype(np.int64) * (squares.max() + 1) + squares,
+                       -labels[rows, cols].astype(np.int64))
+        _, relabelled = np.unique(key, return_inverse=True)
+        out = np.zeros_like(labels)
+        out[rows, cols] = relabelled + 1
+        return out, int(relabelled.max()) + 2
+
+    def _near_blacklist(self, blacklist: List[Tuple[float, float]]) -> np.ndarray:
+        """Cells within blacklist_tolerance of a goal already given up (bool grid)."""
+        near = np.zeros(self.grid.geometry.shape, dtype=bool)
+        if not blacklist:
+            return near
+        geometry = self.grid.geometry
+        radius = int(np.ceil(self.config.frontiers.blacklist_tolerance / geometry.resolution))
+        for bx, by in blacklist:
+            row, col = geometry.cell_of(bx, by)
+            cv2.circle(near.view(np.uint8), (col, row), radius, 1, -1)
+        return near
 
     def camera_coverage(self) -> float:
         """Share (0..1) of the drivable area the camera has seen."""
         return self.coverage.fraction_of(self._drivable())
+
+
+def _cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:
+    """(rows, cols) of the cells of each label 0..count-1, from one sort of the grid."""
+    flat = labels.ravel()
+    order = np.argsort(flat, kind="stable")
+    bounds = np.searchsorted(flat[order], np.arange(count + 1))
+    width = labels.shape[1]
+    return [(order[bounds[k]:bounds[k + 1]] // width, order[bounds[k]:bounds[k + 1]] % width) for k in range(count)]
 
 
 def _quadrant(camera: CameraPose, x: float, y: float) -> int:

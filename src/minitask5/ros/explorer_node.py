@@ -40,13 +40,14 @@ from minitask5.params import ParamError, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
-from minitask5.ros.conversions import (classify_laser_scan, cloud_xyz, occupancy_grid_problem, occupancy_grid_to_grid,
+from minitask5.ros.conversions import (cloud_xyz, occupancy_grid_problem, occupancy_grid_to_grid,
                                        occupancy_msg, private_names, store_latest)
 from minitask5.ros.goal_client import MoveBaseGoals
 from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.images import compressed_to_rgb, raw_to_rgb
 from minitask5.ros.markers import object_markers, target_markers
 from minitask5.ros.reconfigure import serve_live_params
+from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.localisation import MapFrame
 from minitask5.ros.tf_utils import quaternion_of
@@ -77,6 +78,7 @@ class ExplorerNode:
         self._image = None  # the latest Image or CompressedImage
         self._info: Optional[CameraInfo] = None
         self._scan_used = None
+        self.scans = LatestGoodScan(p["no_return_zero"])
         self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
         self._image_ok_at: Optional[float] = None  # sim s of the latest usable image (None: none yet)
         self._images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
@@ -181,11 +183,12 @@ class ExplorerNode:
             self._seed(prebuilt)
         pose = self._pose()
         self._pose_now = pose
-        classified, problem = (classify_laser_scan(scan, self.p["no_return_zero"]) if scan is not None
-                               else (None, None))
+        self.scans.update(scan, now.to_sec())
+        scan, classified, problem = self.scans.scan, self.scans.points, self.scans.problem
         if problem is not None:
             rospy.logerr_throttle(5.0, f"explorer: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
-                                       f"waiting for a good one")
+                                       + ("dropped" if scan is not None else "waiting for a good one"))
+        if scan is None and problem is not None:
             self._apply(Command(drive=(0.0, 0.0)))  # never drive blind
             return
         if pose is None or scan is None or classified is None:

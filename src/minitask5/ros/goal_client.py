@@ -19,11 +19,25 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 _SETTLED = {GoalStatus.PREEMPTING: GoalStatus.ACTIVE, GoalStatus.RECALLING: GoalStatus.PENDING}
 
 
+class _ServerOnlyClient(actionlib.ActionClient):
+    """An ActionClient that reads status only from the action server it sends goals to.
+
+    A status message from another publisher (a second server, a stray node) does not list the
+    explorer's goal, and actionlib would take the goal for lost (and the server for gone): the explorer
+    would send it again and again, and the robot never get anywhere.
+    """
+
+    def _status_cb(self, msg) -> None:
+        publisher = msg._connection_header.get("callerid", "") if hasattr(msg, "_connection_header") else ""
+        if self.pub_goal.impl.has_connection(publisher):
+            super()._status_cb(msg)
+
+
 class MoveBaseGoals:
     """The explorer's one move_base goal: send (cancelling the one before), cancel, and read its status."""
 
     def __init__(self, action_name: str):
-        self._client = actionlib.ActionClient(action_name, MoveBaseAction)
+        self._client = _ServerOnlyClient(action_name, MoveBaseAction)
         self._handle: Optional[actionlib.ClientGoalHandle] = None
 
     def server_ready(self, timeout_s: float = 0.001) -> bool:

@@ -14,12 +14,11 @@ import sys
 import threading
 from typing import Optional, Tuple
 
-import actionlib
 import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, Twist
-from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseGoal, MoveBaseResult
+from move_base_msgs.msg import MoveBaseFeedback, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid, Path
 from sensor_msgs.msg import LaserScan
 
@@ -30,9 +29,11 @@ from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import (classify_laser_scan, occupancy_grid_problem, occupancy_msg, pose_problem,
+from minitask5.ros.conversions import (occupancy_grid_problem, occupancy_msg, pose_problem,
                                        private_names, store_latest)
+from minitask5.ros.goal_server import GoalServer
 from minitask5.ros.heartbeat import Heartbeat
+from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
 from minitask5.scan import compose, inverse_pose, transform_points
@@ -70,6 +71,7 @@ class NavigatorNode:
         self._was_moving = False
         self._last_costmap_pub = rospy.Time(0)
         self._scan_used: Optional[rospy.Time] = None
+        self.scans = LatestGoodScan(values["no_return_zero"])
         self._scan_in_base: Optional[Tuple[float, float, float]] = None
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
@@ -82,9 +84,7 @@ class NavigatorNode:
                               queue_size=1),
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)])
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
-        self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
-        self.server.register_goal_callback(self._on_goal)
-        self.server.register_preempt_callback(self._on_preempt)
+        self.server = GoalServer("move_base", self._on_goal, self._on_preempt)
         self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
                                 exited_before=bool(rospy.get_param("~fault_exited", False)))
         self.exit_code = 0
@@ -126,10 +126,9 @@ class NavigatorNode:
 
     # ----------------------------------------------------------------- callbacks: store only
 
-    def _on_goal(self) -> None:
-        goal: MoveBaseGoal = self.server.accept_new_goal()  # a running goal becomes PREEMPTED
-        with self._lock:
-            self._pending_goal, self._preempt = goal.target_pose, False
+    def _on_goal(self, target: PoseStamped) -> None:
+        with self._lock:  # the goal it replaces was preempted by the server
+            self._pending_goal, self._preempt = target, False
 
     def _on_preempt(self) -> None:
         with self._lock:
@@ -241,10 +240,12 @@ class NavigatorNode:
         empty = np.zeros((0, 2))
         if scan is None:
             return empty, 0.0, False
-        classified, problem = classify_laser_scan(scan, self.p["no_return_zero"])
-        if classified is None:
+        self.scans.update(scan, now.to_sec())
+        scan, classified, problem = self.scans.scan, self.scans.points, self.scans.problem
+        if problem is not None:
             rospy.logerr_throttle(5.0, f"navigator: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
-                                       f"stopped until a good one")
+                                       + ("dropped" if scan is not None else "stopped until a good one"))
+        if scan is None or classified is None:
             return empty, 0.0, False
         fresh = (now - scan.header.stamp).to_sec() <= self.p["scan_timeout"]
         if self._scan_in_base is None:
