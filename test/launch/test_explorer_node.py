@@ -123,8 +123,8 @@ def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up
     assert wait_for(lambda: GoalStatus.PREEMPTED in statuses, 10)
 
 
-def test_without_a_map_frame_and_localise_never_the_explorer_works_in_odom(nodes, ros_client, tmp_path,
-                                                                          clean_params):
+def test_without_a_map_frame_and_localise_never_the_explorer_works_in_odom(
+        nodes, ros_client, tmp_path, clean_params):
     from nav_msgs.msg import OccupancyGrid
 
     clean_params("/use_sim_time", True)
@@ -140,8 +140,8 @@ def test_without_a_map_frame_and_localise_never_the_explorer_works_in_odom(nodes
     assert grid.header.frame_id == "odom"
 
 
-def test_without_a_map_frame_the_explorer_localises_itself_and_publishes_map_to_odom(nodes, ros_client, tmp_path,
-                                                                                    clean_params):
+def test_without_a_map_frame_the_explorer_localises_itself_and_publishes_map_to_odom(
+        nodes, ros_client, tmp_path, clean_params):
     import tf2_ros
 
     clean_params("/use_sim_time", True)
