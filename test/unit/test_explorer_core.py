@@ -261,6 +261,43 @@ def test_with_no_room_to_turn_the_robot_eases_back_before_turning():
     assert arb.step(ctx)[0].drive == (0.0, -0.8)  # keeps its side: no dithering
 
 
+def test_a_robot_that_can_neither_turn_nor_back_straight_takes_a_way_out():
+    """The wedge of issue 15: a wall in front, no room to swing the body round, a tile behind that forbids
+    backing straight off: it used to ask for a turn the safety filter stopped, for ever."""
+    arb = arbiter()
+    ctx = context(front=0.25)
+    ctx.turn_room = lambda angle: (False, False)
+    ctx.drive_ok = lambda v, w: False  # straight back is refused (a tile would end up in the turning circle)
+    ctx.escape = lambda: (-0.05, 0.4)  # backing along the way it came
+    command, behaviour = arb.step(ctx)
+    assert behaviour.name == "avoid obstacle" and command.drive == (-0.05, 0.4) and command.escaping
+    ctx.escape = lambda: None  # every way blocked: it asks for the turn and waits (the filter holds it)
+    assert arb.step(ctx)[0].drive[0] == 0.0
+
+
+def test_the_way_out_backs_along_the_path_it_came_by_even_toward_a_tile():
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    for i in range(20):  # it drove north-east up to the origin
+        model.add_pose((-0.5 + 0.025 * i, -0.5 + 0.025 * i, math.pi / 4))
+    model.add_pose((0.0, 0.0, math.pi / 4))
+    model.laser_points = np.array([[0.25 + 0.02 * k, 0.25 - 0.02 * k] for k in range(-8, 9)])  # a wall ahead
+    pose = (0.0, 0.0, math.pi / 4)
+    v, w = model.escape_command(pose)
+    assert v < 0.0 and abs(w) < 0.2  # straight back the way it came, near enough
+    xs, ys = np.meshgrid(np.linspace(-0.6, -0.3, 7), np.linspace(-0.1, 0.1, 5))  # a tile beside the way back
+    model.keepout.add(np.stack([xs.ravel(), ys.ravel()], axis=1))
+    assert not model.drive_ok(pose, -0.05, 0.0) or model.escape_command(pose) is not None
+    assert model.safe_drive(pose, v, w, escaping=True)[0] < 0.0  # the escape is only checked for its sweep
+    # boxed in on every side: things all round the footprint, 4 cm off it
+    x0, x1 = WAFFLE.footprint_center_x - WAFFLE.length / 2 - 0.04, WAFFLE.footprint_center_x + WAFFLE.length / 2 + 0.04
+    half = WAFFLE.width / 2 + 0.04
+    ring = [(x, y) for x in np.linspace(x0, x1, 30) for y in (-half, half)]
+    ring += [(x, y) for x in (x0, x1) for y in np.linspace(-half, half, 30)]
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    model.laser_points = np.array([[c * x - s * y, s * x + c * y] for x, y in ring])
+    assert model.escape_command(pose) is None
+
+
 def test_the_model_knows_when_a_turn_on_the_spot_would_hit_something():
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
     model.laser_points = np.array([[0.2, y] for y in np.linspace(-0.15, 0.05, 9)])  # a crate's face 0.2 m ahead

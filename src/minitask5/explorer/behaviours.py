@@ -20,6 +20,7 @@ HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot le
 HOLD_MIN_TURN = 0.2  # rad: and turned it less, is unreachable
 PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
+EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
 
 
 @dataclass
@@ -39,6 +40,10 @@ class Context:
     targets: Callable[[List[Tuple[float, float]]], List[Target]]
     # whether a turn on the spot by this angle (rad) to the left, and to the right, keeps the body clear
     turn_room: Callable[[float], Tuple[bool, bool]] = lambda angle: (True, True)
+    # whether a direct drive (v, w) would go through the safety filter unchanged
+    drive_ok: Callable[[float, float], bool] = lambda v, w: True
+    # a way out (v, w) when the body can neither turn on the spot nor back straight off (None: none)
+    escape: Callable[[], Optional[Tuple[float, float]]] = lambda: None
     path_length: float = 0.0  # m driven since the mission started
 
 
@@ -50,6 +55,7 @@ class Command:
     goal: Optional[Tuple[float, float, float]] = None
     cancel: bool = False
     done: Optional[str] = None  # the mission is over, with this reason
+    escaping: bool = False  # ``drive`` is a way out of a tight spot: the safety filter only checks the sweep
 
 
 @dataclass(frozen=True)
@@ -116,8 +122,13 @@ class AvoidObstacle(Behaviour):
             # this side has no room to swing the body round but the other has: switch, once (no dithering)
             self.turning, self.start_yaw, self.switched, room = -self.turning, yaw, True, True
         cramped = ctx.front_range < 0.5 * self.config.obstacle_distance or not room
-        if cramped and ctx.back_range > self.config.back_obstacle_distance:
-            return Command(drive=(-0.05, 0.0), cancel=True)  # no room to turn on the spot: ease back first
+        if cramped:
+            if ctx.back_range > self.config.back_obstacle_distance and ctx.drive_ok(-EASE_BACK_SPEED, 0.0):
+                return Command(drive=(-EASE_BACK_SPEED, 0.0), cancel=True)  # no room to turn on the spot: ease back
+            if not room:  # nor to back straight off: back along the way it came, or the first arc that is free
+                way_out = ctx.escape()
+                if way_out is not None:
+                    return Command(drive=way_out, cancel=True, escaping=True)
         return Command(drive=(0.0, self.turning * self.config.turn_speed), cancel=True)
 
     def suppress(self) -> Command:

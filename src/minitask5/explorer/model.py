@@ -28,6 +28,12 @@ from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
 Pose = Tuple[float, float, float]
+ESCAPE_SPEED = 0.05  # m/s of the ways out of a spot where the body can neither turn nor back straight
+ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
+RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
+# short arcs (m/s, rad/s) tried for a way out, in order: backing while turning, then creeping forward while turning
+ESCAPE_ARCS = ((-ESCAPE_SPEED, 0.5), (-ESCAPE_SPEED, -0.5), (ESCAPE_SPEED, 0.5), (ESCAPE_SPEED, -0.5),
+               (ESCAPE_SPEED, 0.0))
 
 
 @dataclass(frozen=True)
@@ -212,15 +218,53 @@ class WorldModel:
         sweep = replace(config, horizon=angle / w)
         return is_safe(points, 0.0, w, sweep), is_safe(points, 0.0, -w, sweep)
 
-    def safe_drive(self, pose: Pose, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> Tuple[float, float]:
+    def drive_ok(self, pose: Pose, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> bool:
+        """Whether (v, w) held for the safety horizon is one ``safe_drive`` would let through unchanged."""
+        if v != 0.0 and self._boxed_in_by_tiles(pose, v, w, config):
+            return False
+        return is_safe(self.nearby_points(pose), v, w, config)
+
+    def escape_command(self, pose: Pose, config: SafetyConfig = SafetyConfig()) -> Optional[Tuple[float, float]]:
+        """A way out for a robot that can neither turn on the spot nor back straight off: back along the
+        way it came (its body was there a moment ago), else the first of ``ESCAPE_ARCS`` whose swept
+        footprint touches nothing the laser sees and no tile. None when every way is blocked."""
+        points = self.nearby_points(pose)
+        back = self._retrace(pose)
+        if back is not None and is_safe(points, *back, config):
+            return back
+        return next(((v, w) for v, w in ESCAPE_ARCS if is_safe(points, v, w, config)), None)
+
+    def _retrace(self, pose: Pose, distance: float = RETRACE_DISTANCE) -> Optional[Tuple[float, float]]:
+        """Reverse pure pursuit toward the point ``distance`` m back along the driven path (None: no such
+        point behind the robot)."""
+        walked, target = 0.0, None
+        for (x0, y0), (x1, y1) in zip(reversed(self.path[:-1]), reversed(self.path[1:])):
+            walked += math.hypot(x1 - x0, y1 - y0)
+            if walked >= distance:
+                target = (x0, y0)
+                break
+        if target is None:
+            return None
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        dx, dy = target[0] - pose[0], target[1] - pose[1]
+        ahead, left = c * dx + s * dy, -s * dx + c * dy
+        if ahead > -0.05:  # not behind: backing up does not lead there
+            return None
+        curvature = 2.0 * left / (ahead * ahead + left * left)
+        v = -ESCAPE_SPEED
+        return v, max(-ESCAPE_TURN, min(ESCAPE_TURN, v * curvature))
+
+    def safe_drive(self, pose: Pose, v: float, w: float, config: SafetyConfig = SafetyConfig(),
+                   escaping: bool = False) -> Tuple[float, float]:
         """A direct command made safe: the footprint, rolled forward, must touch no obstacle and no tile.
 
         A turn on the spot that has to be slowed or stopped is turned the other way instead when that
         way is free, and keeps turning that way while the same turn is asked for (no dithering), until
-        that way is blocked in turn and the first one is free again.
+        that way is blocked in turn and the first one is free again. ``escaping`` (a way out chosen by
+        :meth:`escape_command`) may move toward a tile: only the swept footprint is checked.
         """
         points = self.nearby_points(pose)
-        if v != 0.0 and self._boxed_in_by_tiles(pose, v, w, config):
+        if v != 0.0 and not escaping and self._boxed_in_by_tiles(pose, v, w, config):
             v = 0.0  # never drive into a spot next to a tile where the robot could not turn round
         turn_on_spot = v == 0.0 and w != 0.0
         if not turn_on_spot:

@@ -350,7 +350,8 @@ class ExplorerNode:
             tile_ahead=self.model.tile_ahead(pose), tile_side=self.model.tile_side(pose),
             objects=self.model.objects_in_view, goal_state=self._goal_state(),
             targets=lambda blacklist: self.model.targets(pose, blacklist),
-            turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length)
+            turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length,
+            drive_ok=lambda v, w: self.model.drive_ok(pose, v, w), escape=lambda: self.model.escape_command(pose))
 
     def _goal_state(self) -> str:
         if not self.move_base.server_ready():
@@ -377,7 +378,7 @@ class ExplorerNode:
             self.move_base.send(goal)
             self._goal_active = True
         if command.drive is not None and self._pose_now is not None:
-            command.drive = self.model.safe_drive(self._pose_now, *command.drive)
+            command.drive = self.model.safe_drive(self._pose_now, *command.drive, escaping=command.escaping)
         if command.drive is not None and (command.drive != (0.0, 0.0) or self._drove):
             cmd = Twist()
             cmd.linear.x, cmd.angular.z = command.drive
