@@ -28,42 +28,39 @@ class FakeMoveBase:
         self._goal: Optional[PoseStamped] = None
         self._received = 0.0
         self._count = -1
-        self._preempt = False
         self.received_pub = rospy.Publisher("~received", PoseStamped, queue_size=10)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
         self.server.register_goal_callback(self._on_goal)
-        self.server.register_preempt_callback(self._on_preempt)
         self.server.start()
         rospy.Timer(rospy.Duration(1.0 / rate), self._cycle)
 
     def _on_goal(self) -> None:
         goal = self.server.accept_new_goal()
         with self._lock:
-            self._goal, self._received, self._preempt = goal.target_pose, rospy.Time.now().to_sec(), False
+            self._goal, self._received = goal.target_pose, rospy.Time.now().to_sec()
             self._count += 1
         self.received_pub.publish(goal.target_pose)
 
-    def _on_preempt(self) -> None:
-        with self._lock:
-            self._preempt = True
-
     def _cycle(self, _event) -> None:
-        with self._lock:
-            goal, received, count, preempt = self._goal, self._received, self._count, self._preempt
-            self._preempt = False
-        if goal is None or not self.server.is_active():
-            return
-        if preempt:
-            self.server.set_preempted(MoveBaseResult(), "cancelled")
-            return
-        feedback = MoveBaseFeedback()
-        feedback.base_position = goal
-        self.server.publish_feedback(feedback)
-        outcome = self.schedule.result_due(count, received, rospy.Time.now().to_sec())
-        if outcome == "succeeded":
-            self.server.set_succeeded(MoveBaseResult(), "fake_move_base: succeeded as scripted")
-        elif outcome == "aborted":
-            self.server.set_aborted(MoveBaseResult(), "fake_move_base: aborted as scripted")
+        # Under the server's locks (in its order), so that a goal arriving meanwhile cannot be the one
+        # preempted or finished here: a cancel of the goal before, read just before the next goal was
+        # accepted, preempted the new goal at once.
+        with self.server.action_server.lock, self.server.lock:
+            with self._lock:
+                goal, received, count = self._goal, self._received, self._count
+            if goal is None or not self.server.is_active():
+                return
+            if self.server.is_preempt_requested():
+                self.server.set_preempted(MoveBaseResult(), "cancelled")
+                return
+            feedback = MoveBaseFeedback()
+            feedback.base_position = goal
+            self.server.publish_feedback(feedback)
+            outcome = self.schedule.result_due(count, received, rospy.Time.now().to_sec())
+            if outcome == "succeeded":
+                self.server.set_succeeded(MoveBaseResult(), "fake_move_base: succeeded as scripted")
+            elif outcome == "aborted":
+                self.server.set_aborted(MoveBaseResult(), "fake_move_base: aborted as scripted")
 
 
 def main() -> None:

@@ -64,10 +64,9 @@ class NavigatorNode:
         self._map: Optional[OccupancyGrid] = None
         self._keepout: Optional[OccupancyGrid] = None
         self._scan: Optional[LaserScan] = None
-        self._pending_goal: Optional[PoseStamped] = None
         self._pending_simple: Optional[PoseStamped] = None
-        self._preempt = False
         self._active = False
+        self._goal_id: Optional[str] = None  # the action goal being driven to; None for a simple goal
         self._was_moving = False
         self._last_costmap_pub = rospy.Time(0)
         self._scan_used: Optional[rospy.Time] = None
@@ -84,7 +83,7 @@ class NavigatorNode:
                               queue_size=1),
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)])
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
-        self.server = GoalServer("move_base", self._on_goal, self._on_preempt)
+        self.server = GoalServer("move_base")
         self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
                                 exited_before=bool(rospy.get_param("~fault_exited", False)))
         self.exit_code = 0
@@ -126,14 +125,6 @@ class NavigatorNode:
 
     # ----------------------------------------------------------------- callbacks: store only
 
-    def _on_goal(self, target: PoseStamped) -> None:
-        with self._lock:  # the goal it replaces was preempted by the server
-            self._pending_goal, self._preempt = target, False
-
-    def _on_preempt(self) -> None:
-        with self._lock:
-            self._preempt = True
-
     def _on_simple_goal(self, msg: PoseStamped) -> None:
         with self._lock:
             self._pending_simple = msg
@@ -151,9 +142,8 @@ class NavigatorNode:
             map_msg, self._map = self._map, None
             keepout_msg, self._keepout = self._keepout, None
             scan = self._scan
-            pending, self._pending_goal = self._pending_goal, None
             simple, self._pending_simple = self._pending_simple, None
-            preempt, self._preempt = self._preempt, False
+        pending = self.server.take_new_goal()
         if map_msg is not None and self._usable_grid(map_msg, self.p["map_topic"]):
             self.guard.working_on = f"the map on {rospy.resolve_name(self.p['map_topic'])}"
             self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
@@ -163,12 +153,11 @@ class NavigatorNode:
         self.guard.working_on = "the goal"
         pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
         if simple is not None:
-            if self.server.is_active():
-                self.server.set_preempted(MoveBaseResult(), "replaced by a goal on move_base_simple/goal")
-            self._start_goal(simple, now)
+            self.server.set_preempted(self._goal_id, MoveBaseResult(), "replaced by a goal on move_base_simple/goal")
+            self._start_goal(simple, now, None)
         if pending is not None:
-            self._start_goal(pending, now)
-        if preempt and self._active:
+            self._start_goal(pending[1], now, pending[0])
+        if self._active and self.server.cancel_requested(self._goal_id):
             self.core.cancel()
             self._finish(Status.IDLE, "preempted")
         self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
@@ -198,7 +187,8 @@ class NavigatorNode:
             rospy.logerr_throttle(10.0, f"navigator: {rospy.resolve_name(topic)}: grid ignored: {problem}")
         return problem is None
 
-    def _start_goal(self, target: PoseStamped, now: rospy.Time) -> None:
+    def _start_goal(self, target: PoseStamped, now: rospy.Time, goal_id: Optional[str]) -> None:
+        self._goal_id = goal_id
         problem = pose_problem(target.pose)
         if problem is not None:
             self._active = True
@@ -222,15 +212,16 @@ class NavigatorNode:
         self._publish_command(0.0, 0.0)
         self._active = False
         self.faults.goal_ended()
-        if not self.server.is_active():
+        if status == Status.ABORTED:
+            rospy.logwarn(f"navigator: goal aborted: {message}")
+        if not self.server.is_active(self._goal_id):
             return
         if status == Status.SUCCEEDED:
-            self.server.set_succeeded(MoveBaseResult(), message)
+            self.server.set_succeeded(self._goal_id, MoveBaseResult(), message)
         elif status == Status.ABORTED:
-            rospy.logwarn(f"navigator: goal aborted: {message}")
-            self.server.set_aborted(MoveBaseResult(), message)
+            self.server.set_aborted(self._goal_id, MoveBaseResult(), message)
         else:
-            self.server.set_preempted(MoveBaseResult(), message)
+            self.server.set_preempted(self._goal_id, MoveBaseResult(), message)
 
     # ----------------------------------------------------------------- scan handling
 
@@ -297,7 +288,7 @@ class NavigatorNode:
         feedback.base_position.header.frame_id = self.p["global_frame"]
         feedback.base_position.pose.position.x, feedback.base_position.pose.position.y = pose[0], pose[1]
         feedback.base_position.pose.orientation = quaternion_of(pose[2])
-        self.server.publish_feedback(feedback)
+        self.server.publish_feedback(self._goal_id, feedback)
 
     def _publish_plan(self, now: rospy.Time) -> None:
         goal = self.core.goal

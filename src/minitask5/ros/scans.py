@@ -31,10 +31,11 @@ class LatestGoodScan:
         if msg is None or msg is self._seen:
             return
         self._seen = msg
+        points, self.problem = classify_laser_scan(msg, self.no_return_zero)
+        if points is None:
+            return  # what is wrong with the ranges is named before the stamp
         ahead = msg.header.stamp.to_sec() - now
         if ahead > MAX_AHEAD:
             self.problem = f"header.stamp is {ahead:.1f} s ahead of this node's clock"
             return
-        points, self.problem = classify_laser_scan(msg, self.no_return_zero)
-        if points is not None:
-            self.scan, self.points = msg, points
+        self.scan, self.points = msg, points
