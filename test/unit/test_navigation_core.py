@@ -261,7 +261,7 @@ def test_navigator_aborts_when_it_reaches_the_goal_but_cannot_turn_to_its_headin
     _, grid, geometry = room()
     nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))
     nav.set_goal(-1.5, 0.0, math.pi, now=0.0)
-    walls = np.array([[0.12, 0.19], [0.12, -0.19], [-0.1, 0.2], [-0.1, -0.2]])  # boxed in: no room to turn
+    walls = np.array([[0.12, 0.19], [0.12, -0.19], [-0.1, 0.2], [-0.1, -0.2], [0.1, 0.0], [-0.23, 0.0]])  # boxed in
     t, out = 0.0, None
     while t < 30.0:
         out = nav.update(t, (-1.5, 0.0, 0.0), walls, clearance=0.2)

@@ -7,7 +7,10 @@ tolerances; it is ABORTED when no plan can be found for ``planner_patience`` sec
 when the robot has made no progress for ``progress_timeout`` seconds, after the recovery
 behaviours (clear the laser marks and rotate in place; back off) have been tried, as
 move_base does: the first starts after half the timeout, each is followed by a quarter
-timeout of path following. A logger (any callable taking a string) is handed in by the ROS layer.
+timeout of path following. Backing off is the short drive, forward or back, straight or on an
+arc, that best frees the body to turn (navigation/escape.py); where turning on the spot is not
+possible it comes first, and a robot at its goal that cannot turn to the goal's heading tries it
+before giving the goal up. A logger (any callable taking a string) is handed in by the ROS layer.
 """
 from __future__ import annotations
 
@@ -21,10 +24,12 @@ import numpy as np
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
                                              path_heading_error, turn_to, wrap)
 from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.escape import EscapeConfig, EscapeMove, best_escape, drive_poses, turn_room
 from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
-from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
+from minitask5.navigation.safety import SafetyConfig, footprint_hits, is_safe, safe_command
 
 Pose = Tuple[float, float, float]
+MAX_ESCAPE_STEPS = 4  # back-off drives in one recovery, each chosen from where the last one ended
 
 
 class Status(Enum):
@@ -46,8 +51,7 @@ class NavigatorConfig:
     trap_time: float = 120.0  # s a spot where a goal was given up for no progress stays closed to plans (0: never)
     progress_distance: float = 0.1  # m the remaining path must shrink by to count as progress
     recovery_rotate_timeout: float = 8.0  # s
-    backoff_distance: float = 0.15  # m
-    backoff_speed: float = 0.08  # m/s
+    escape: EscapeConfig = field(default_factory=EscapeConfig)  # the back-off drive
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
@@ -82,7 +86,8 @@ class _Goal:
     recovery_started: float = 0.0
     recovery_start_pose: Optional[Pose] = None
     recovery_turned: float = 0.0
-    recovery_direction: float = 0.0  # -1 backing off, +1 creeping forward, 0 not chosen yet
+    escape: Optional[EscapeMove] = None  # the back-off drive under way
+    escape_steps: int = 0  # back-off drives made in this recovery
     last_yaw: Optional[float] = None
     goal_used: Optional[Tuple[float, float]] = None
     turning_since: Optional[float] = None
@@ -123,6 +128,8 @@ class Navigator:
             return Output(0.0, 0.0, Status.ACTIVE, "waiting for the robot's pose")
         cfg = self.config
         x, y, yaw = pose
+        if goal.recovery is not None:
+            return self._recover(goal, now, pose, points)
         if math.hypot(goal.x - x, goal.y - y) <= cfg.xy_goal_tolerance:
             error = abs(wrap(goal.yaw - yaw))
             if error <= cfg.yaw_goal_tolerance:
@@ -131,14 +138,15 @@ class Navigator:
             if goal.turning_since is None or error < goal.best_yaw_error - 0.1:
                 goal.turning_since = goal.turning_since if goal.turning_since is not None else now
                 goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
+            if now - goal.yaw_progress_at > cfg.progress_timeout / 4.0 and "backoff" not in goal.recoveries_done:
+                self._start_recovery(goal, now, pose, ("backoff",), points)  # room to turn, if a drive gives it
+                return self._recover(goal, now, pose, points)
             if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
                 return self._abort(f"at the goal but cannot turn to its heading (blocked for "
                                    f"{now - goal.yaw_progress_at:.0f} s)")
             if now - goal.turning_since > 2.0 * cfg.progress_timeout:
                 return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
             return self._turn_to_heading(goal, now, yaw, points)
-        if goal.recovery is not None:
-            return self._recover(goal, now, pose, points)
         new_plan = False
         if goal.plan is None or now - goal.planned_at >= 1.0 / cfg.planner_frequency or self._blocked(goal):
             new_plan = self._replan(goal, now, pose)
@@ -156,8 +164,10 @@ class Navigator:
                 self.log(f"navigator: ({x:.2f}, {y:.2f}) closed to plans for {cfg.trap_time:.0f} s")
             return self._abort(f"no progress for {stalled:.0f} s (after recovery: "
                                f"{', '.join(goal.recoveries_done) or 'none possible'})")
-        if stalled > cfg.progress_timeout / 2.0 and self._start_recovery(goal, now, pose):
-            return self._recover(goal, now, pose, points)
+        if stalled > cfg.progress_timeout / 2.0:
+            order = ("rotate", "backoff") if is_safe(points, 0.0, 1.0, cfg.safety) else ("backoff", "rotate")
+            if self._start_recovery(goal, now, pose, order, points):
+                return self._recover(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
         turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
         if v == 0.0 and w != 0.0 and not self._turn_clear(points, w, turn):
@@ -255,15 +265,19 @@ class Navigator:
 
     # ----------------------------------------------------------------- recovery
 
-    def _start_recovery(self, goal: _Goal, now: float, pose: Pose) -> bool:
-        for name in ("rotate", "backoff"):
+    def _start_recovery(self, goal: _Goal, now: float, pose: Pose, order: Tuple[str, ...],
+                        points: np.ndarray) -> bool:
+        for name in order:
             if name not in goal.recoveries_done:
                 goal.recoveries_done.append(name)
                 goal.recovery, goal.recovery_started = name, now
                 goal.recovery_start_pose, goal.recovery_turned, goal.last_yaw = pose, 0.0, pose[2]
                 if name == "rotate":
                     self.costmap.clear_obstacles(np.array(pose[:2]), keep_radius=1.0)
-                self.log(f"navigator: no progress for {now - goal.progress_at:.0f} s; recovery: {name}")
+                else:
+                    goal.escape, goal.escape_steps = best_escape(points, self.config.escape), 0
+                self.log(f"navigator: no progress for {now - min(goal.progress_at, goal.yaw_progress_at):.0f} s; "
+                         f"recovery: {name}")
                 return True
         return False
 
@@ -277,23 +291,46 @@ class Navigator:
             if goal.recovery_turned < 2.0 * math.pi and elapsed < cfg.recovery_rotate_timeout:
                 if is_safe(points, 0.0, 1.0, cfg.safety):
                     return Output(0.0, 1.0, Status.ACTIVE, "recovery: rotating")
-        else:
-            moved = math.hypot(pose[0] - goal.recovery_start_pose[0], pose[1] - goal.recovery_start_pose[1])
-            if moved < cfg.backoff_distance and elapsed < 3.0 * cfg.backoff_distance / cfg.backoff_speed:
-                # back off; where the way back is blocked, creep forward instead (half of a three-point turn);
-                # the way is chosen once, so that it does not rock back and forth
-                if goal.recovery_direction == 0.0:
-                    goal.recovery_direction = next((d for d in (-1.0, 1.0)
-                                                    if is_safe(points, d * cfg.backoff_speed, 0.0, cfg.safety)), 0.0)
-                v = goal.recovery_direction * cfg.backoff_speed
-                if v and is_safe(points, v, 0.0, cfg.safety):
-                    what = "backing off" if v < 0 else "creeping forward"
-                    return Output(v, 0.0, Status.ACTIVE, f"recovery: {what}")
-        goal.recovery = None
+        elif goal.escape is not None:
+            out = self._escape_step(goal, now, pose, points)
+            if out is not None:
+                return out
+            goal.yaw_progress_at = max(goal.yaw_progress_at, now)  # a new chance to turn to the goal's heading
+        goal.recovery, goal.escape = None, None
         goal.plan = None  # plan afresh after a recovery
         # the recovery's own time does not count: follow the new plan a quarter timeout before the next
         goal.progress_at = max(goal.progress_at, now - cfg.progress_timeout / 4.0)
         return Output(0.0, 0.0, Status.ACTIVE, "recovery done")
+
+    def _escape_step(self, goal: _Goal, now: float, pose: Pose, points: np.ndarray) -> Optional[Output]:
+        """The command of the back-off drive under way; when it is done (or blocked), the next drive
+        of at most ``MAX_ESCAPE_STEPS`` while turning is still not possible; None when finished."""
+        move = goal.escape
+        assert move is not None and goal.recovery_start_pose is not None
+        rest = self._escape_rest(goal, pose, now)
+        if rest > 0.0 and not footprint_hits(points, drive_poses(move.v, move.w, rest, 4), self.config.escape.margin):
+            what = "turning" if move.v == 0.0 else "backing off" if move.v < 0 else "creeping forward"
+            return Output(move.v, move.w, Status.ACTIVE, f"recovery: {what}")
+        goal.escape_steps += 1
+        here = float(turn_room(points, np.zeros((1, 3)))[0]) if len(points) else math.inf
+        following = best_escape(points, self.config.escape) if here < 0.0 else None
+        if following is None or goal.escape_steps >= MAX_ESCAPE_STEPS:
+            return None
+        goal.escape, goal.recovery_start_pose, goal.recovery_started = following, pose, now
+        return self._escape_step(goal, now, pose, points)
+
+    @staticmethod
+    def _escape_rest(goal: _Goal, pose: Pose, now: float) -> float:
+        """Seconds of the back-off drive still to go, from how far the robot has got (0: done or overdue)."""
+        move, start = goal.escape, goal.recovery_start_pose
+        assert move is not None and start is not None
+        if now - goal.recovery_started > 2.0 * move.duration:
+            return 0.0
+        if move.v != 0.0:
+            done = math.hypot(pose[0] - start[0], pose[1] - start[1]) / (abs(move.v) * move.duration)
+        else:
+            done = abs(wrap(pose[2] - start[2])) / (abs(move.w) * move.duration)
+        return max(0.0, (1.0 - done) * move.duration)
 
     # ----------------------------------------------------------------- safety
 
