@@ -106,8 +106,12 @@ gain_radius: 1.5
 min_unknown_pocket: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]
 min_unseen_area: 0.3
-# A goal this near a failed one is not tried again. [m]
+# A goal this near a reached or failed one is the same goal. [m]
 blacklist_tolerance: 0.4
+# A failed goal (aborted, timed out, stalled) is tried again this many times, after other targets, before it is given up for good; one still given up at the end makes the mission end 'unreachable', naming it in the report. [-]
+goal_retries: 2
+# A failed goal is kept out this long after its first failure, twice as long after its second, and so on (tried at once when nothing else is left). [s]
+goal_retry_after: 60.0
 # How often the active goal is checked for still being useful. [s]
 goal_reselect_period: 2.0
 # A goal active this long is cancelled and blacklisted (a hung move_base). [s]

@@ -86,19 +86,61 @@ def test_the_approach_ends_when_the_object_is_announced_and_exploring_resumes():
     assert behaviour.name == "explore"  # blobs where an approach ended are not approached again
 
 
-def test_aborted_goals_are_blacklisted_and_the_mission_ends_when_nothing_is_left():
+def test_a_failed_goal_waits_while_others_are_left_and_the_mission_ends_when_nothing_is_left():
     arb = arbiter()
     targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]
     command, _ = arb.step(context(targets=targets))
     assert command.goal[:2] == (2.0, 0.0)
     command, _ = arb.step(context(now=1.0, goal_state="aborted", targets=targets))
-    assert command.goal[:2] == (0.0, 3.0)
-    command, _ = arb.step(context(now=2.0, goal_state="succeeded", targets=targets))
-    assert command.goal is None and command.done is None  # both visited or failed: nothing left to send
-    command, _ = arb.step(context(now=2.1, goal_state="idle", targets=[]))
-    assert command.done is None
-    command, _ = arb.step(context(now=5.5, goal_state="idle", targets=[]))
-    assert command.done == "explored"
+    assert command.goal[:2] == (0.0, 3.0)  # the failed one waits: another target first
+    command, _ = arb.step(context(now=2.0, goal_state="active", targets=[targets[1]]))
+    assert command.goal is None and command.done is None  # driving to it
+    command, _ = arb.step(context(now=4.0, goal_state="succeeded", targets=[]))  # (2, 0) gone: seen meanwhile
+    assert command.goal is None and command.done is None
+    command, _ = arb.step(context(now=7.5, goal_state="idle", targets=[]))
+    assert command.done == "explored" and arb.behaviours[-1].unreached == []
+
+
+def test_a_goal_that_fails_is_tried_again_with_back_off_then_given_up_and_the_mission_ends_unreachable():
+    from minitask5.explorer.behaviours import Explore
+
+    messages = []
+    explore = Explore(BehaviourConfig(goal_retries=2, goal_retry_after=60.0), messages.append)
+    there = Target(2.0, 0.0, 0.0, "frontier", 1.0, gain_m2=3.0)
+    elsewhere = Target(0.0, 3.0, 1.57, "unseen", 2.0)
+    assert explore.act(context(now=0.0, targets=[there, elsewhere])).goal[:2] == (2.0, 0.0)
+    assert explore.act(context(now=1.0, goal_state="aborted", targets=[there, elsewhere])).goal[:2] == (0.0, 3.0)
+    assert any("tried again in 60 s" in m for m in messages)
+    # the other target is still being driven to at 61 s: the back-off is over, the first is better again
+    command = explore.act(context(now=62.0, goal_state="aborted", targets=[there, elsewhere]))
+    assert command.goal[:2] == (2.0, 0.0)  # (0, 3) failed in turn; (2, 0) is back after its 60 s
+    command = explore.act(context(now=63.0, goal_state="aborted", targets=[there, elsewhere]))
+    assert command.goal[:2] == (2.0, 0.0)  # second failure: 120 s of back-off, but nothing else is left
+    assert any("trying the goals given up for a while again" in m for m in messages)
+    for now in (64.0, 65.0):  # (0, 3) comes back once more, then (2, 0) fails a third time: for good
+        command = explore.act(context(now=now, goal_state="aborted", targets=[there, elsewhere]))
+    assert any("(2.00, 0.00): move_base aborted it: given up after 3 tries" in m for m in messages), messages
+    for now in range(66, 90):
+        command = explore.act(context(now=float(now), goal_state="aborted", targets=[there, elsewhere]))
+        if command.done:
+            break
+    assert command.done == "unreachable"
+    assert [(u.x, u.y, u.area_m2, u.why) for u in explore.unreached] == [(2.0, 0.0, 3.0, "move_base aborted it")] \
+        or (2.0, 0.0, 3.0, "move_base aborted it") in [(u.x, u.y, u.area_m2, u.why) for u in explore.unreached]
+
+
+def test_given_up_goals_come_back_after_a_doubling_back_off_then_stay_out():
+    from minitask5.explorer.giveup import GivenUp, RetryConfig
+
+    given_up = GivenUp(RetryConfig(tolerance=0.4, retries=2, retry_after=10.0))
+    given_up.visit(5.0, 5.0)
+    assert given_up.fail(1.0, 1.0, "aborted", now=0.0).retry_at == 10.0
+    assert (1.0, 1.0) in given_up.kept_out(5.0) and (1.0, 1.0) not in given_up.kept_out(10.0)
+    assert given_up.fail(1.1, 1.0, "stalled", now=12.0).retry_at == 32.0  # the same goal: 20 s now
+    assert given_up.retry_now(15.0) and (1.0, 1.0) not in given_up.kept_out(15.0)
+    entry = given_up.fail(1.0, 1.1, "aborted again", now=16.0)
+    assert entry.failures == 3 and entry.retry_at == float("inf") and not given_up.retry_now(17.0)
+    assert given_up.reason_at(1.0, 1.0) == "aborted again" and (5.0, 5.0) in given_up.kept_out(1e9)
 
 
 def test_model_maps_sees_and_finds_a_hydrant_in_the_simulated_training_world():
@@ -208,12 +250,12 @@ def blocked_every_3_s(t):
 
 def test_a_target_interrupted_again_and_again_without_getting_nearer_is_given_up():
     logs = []
-    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=3), logs.append))
+    arb = Arbiter(default_behaviours(BehaviourConfig(goal_max_interruptions=3, goal_retries=0), logs.append))
     sent = _run(arb, 60.0, TIGHT, front=blocked_every_3_s)
     tight = [when for when, goal in sent if goal == (2.0, 0.0)]
     assert len(tight) == 3 and tight[-1] < 15.0  # first send + 2 re-sends; the 3rd interruption gives up
     assert sent[-1][1] == (0.0, 3.0)
-    assert any("(2.00, 0.00) interrupted 3 times without getting nearer: blacklisted" in line for line in logs), logs
+    assert any("(2.00, 0.00): interrupted 3 times without getting nearer: given up" in line for line in logs), logs
 
 
 def test_interruptions_while_the_robot_gets_nearer_or_drops_from_outside_do_not_give_a_target_up():
@@ -421,6 +463,34 @@ def test_the_report_keeps_the_path_and_the_grid_beside_it(tmp_path):
     saved = load_map(tmp_path / "report_map.yaml")
     assert (saved.data == 100).sum() > 100 and (saved.data == 0).sum() > 1000  # the ring wall and the floor
     assert (tmp_path / "report.png").exists()
+
+
+def test_the_report_picture_has_a_title_a_scale_bar_a_legend_and_the_unreached_regions(tmp_path):
+    import json
+
+    import cv2
+
+    from minitask5.explorer.giveup import Unreached
+    from minitask5.explorer.report import map_image, write_report
+
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    model.add_pose((0.0, 0.0, 0.0))
+    for _ in range(3):
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(np.full(360, 1.5), 0.0, math.radians(1), 0.1, 3.5))
+    away = Unreached(1.0, -1.0, 2.0, "frontier", "move_base aborted it")
+    data = write_report(model, tmp_path / "report.json", "unreachable", 42.0, unreached=[away])
+    assert json.loads((tmp_path / "report.json").read_text())["unreached"] == [
+        {"x": 1.0, "y": -1.0, "area_m2": 2.0, "kind": "frontier", "why": "move_base aborted it"}]
+    picture = cv2.imread(str(tmp_path / "report.png"))
+    plain = map_image(model)
+    assert picture.shape[1] == plain.shape[1] and picture.shape[0] >= plain.shape[0]
+    assert data["finished"] == "unreachable"
+    map_only = (model.grid.geometry.height * 4, model.grid.geometry.width * 4)
+    assert plain.shape[0] > map_only[0] + 26  # the title band and the legend
+    ringed = picture[26:26 + map_only[0]]
+    assert np.any(np.all(ringed == (0, 140, 255), axis=2))  # the unreached region's ring, in orange
+    corner = ringed[-40:, :120]
+    assert np.count_nonzero(np.all(corner == (0, 0, 0), axis=2)) > 40  # the black 1 m bar and its label
 
 
 def test_goals_keep_room_to_turn_where_the_area_allows():

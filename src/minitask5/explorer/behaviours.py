@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
+from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
 from minitask5.explorer.model import ObjectInView, Target
 
 Pose = Tuple[float, float, float]
@@ -78,6 +79,8 @@ class BehaviourConfig:
     goal_max_interruptions: int = 4  # fruitless interruptions of one target before it is given up
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
+    goal_retries: int = 2  # times a failed goal is tried again before it is given up for good
+    goal_retry_after: float = 60.0  # s a failed goal is kept out after its first failure (doubled each time)
     goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
     spin_every_distance: float = 0.0  # m: > 0 turns a full circle on the spot after driving this far
 
@@ -300,7 +303,8 @@ class Explore(Behaviour):
         self.fruitless = 0  # interruptions of last_target after which the robot was no nearer to it
         self.distance_at_send = math.inf  # m from the robot to last_target at its latest send
         self.checked_at = -math.inf
-        self.blacklist: List[Tuple[float, float]] = []
+        self.given_up = GivenUp(RetryConfig(config.blacklist_tolerance, config.goal_retries, config.goal_retry_after))
+        self.unreached: List[Unreached] = []  # set when the mission ends: targets left, given up for good
         self.nothing_since: Optional[float] = None
         self.goals_sent = 0
         self.last_send = -math.inf  # sim s of the latest send of the current goal
@@ -320,42 +324,39 @@ class Explore(Behaviour):
         if self.goal is not None and self.sent:
             if ctx.goal_state == "succeeded":
                 # been there and looked: what is still unseen or unknown there cannot be seen from there
-                self.blacklist.append((self.goal.x, self.goal.y))
+                self.given_up.visit(self.goal.x, self.goal.y)
                 self.goal = None
             elif ctx.goal_state == "aborted":
-                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) aborted: blacklisted")
-                self.blacklist.append((self.goal.x, self.goal.y))
+                self._fail(self.goal.x, self.goal.y, "move_base aborted it", ctx.now)
                 self.goal = None
             elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
-                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}) still active after "
-                         f"{cfg.goal_timeout:.0f} s: cancelled and blacklisted")
-                self.blacklist.append((self.goal.x, self.goal.y))
+                self._fail(self.goal.x, self.goal.y, f"still active after {cfg.goal_timeout:.0f} s", ctx.now)
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif self._stalled(ctx):
-                self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}): the robot has not moved for "
-                         f"{cfg.goal_stall_time:.0f} s: cancelled and blacklisted")
-                self.blacklist.append((self.goal.x, self.goal.y))
+                self._fail(self.goal.x, self.goal.y, f"the robot did not move for {cfg.goal_stall_time:.0f} s",
+                           ctx.now)
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
                 if not self._moved_since_send(ctx):  # as the original did: unreachable
-                    self.log(f"explorer: goal ({self.goal.x:.2f}, {self.goal.y:.2f}): no movement in "
-                             f"{cfg.goal_hold_time:.1f} s: marked unreachable")
-                    self.blacklist.append((self.goal.x, self.goal.y))
+                    self._fail(self.goal.x, self.goal.y, f"no movement in {cfg.goal_hold_time:.1f} s", ctx.now)
                 self.goal, self.sent = None, False  # run for a while, cancel, choose again
                 return Command(cancel=True)
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
-        targets = [t for t in ctx.targets(self.blacklist)  # never a target it has given up, whatever the source
-                   if all(math.hypot(t.x - x, t.y - y) > cfg.blacklist_tolerance for x, y in self.blacklist)]
+        targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
+        if not targets and self.given_up.retry_now(ctx.now):  # nothing else left: the waiting ones, at once
+            self.log("explorer: nothing else left: trying the goals given up for a while again")
+            targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
         if not targets:
             self.goal = None
             if self.nothing_since is None:
                 self.nothing_since = ctx.now
             if ctx.now - self.nothing_since >= cfg.done_patience:
-                return Command(cancel=True, done="explored")
+                self.unreached = self._unreached(ctx)
+                return Command(cancel=True, done="unreachable" if self.unreached else "explored")
             return Command(cancel=self.sent)
         self.nothing_since = None
         if self.goal is not None and self.sent and _still_useful(self.goal, targets, cfg.blacklist_tolerance):
@@ -370,9 +371,8 @@ class Explore(Behaviour):
         elif self.interrupted:
             self.fruitless = self.fruitless + 1 if distance > self.distance_at_send - PROGRESS_DISTANCE else 0
             if self.fruitless >= cfg.goal_max_interruptions:
-                self.log(f"explorer: goal ({chosen.x:.2f}, {chosen.y:.2f}) interrupted {self.fruitless} times "
-                         f"without getting nearer: blacklisted")
-                self.blacklist.append((chosen.x, chosen.y))
+                self._fail(chosen.x, chosen.y, f"interrupted {self.fruitless} times without getting nearer",
+                           ctx.now)
                 self.goal, self.sent, self.last_target, self.interrupted = None, False, None, False
                 return Command(cancel=True)
         self.interrupted, self.distance_at_send = False, distance
@@ -381,6 +381,33 @@ class Explore(Behaviour):
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+
+    @property
+    def blacklist(self) -> List[Tuple[float, float]]:
+        """Goals kept out of the choice: visited ones, and failed ones given up or waiting for a retry."""
+        return self.given_up.visited + [(f.x, f.y) for f in self.given_up.failed]
+
+    def _targets(self, ctx: Context, kept_out: List[Tuple[float, float]]) -> List[Target]:
+        tolerance = self.config.blacklist_tolerance
+        return [t for t in ctx.targets(kept_out)  # never a target kept out, whatever the source
+                if all(math.hypot(t.x - x, t.y - y) > tolerance for x, y in kept_out)]
+
+    def _fail(self, x: float, y: float, why: str, now: float) -> None:
+        entry = self.given_up.fail(x, y, why, now)
+        later = (f"tried again in {entry.retry_at - now:.0f} s at the earliest" if math.isfinite(entry.retry_at)
+                 else "given up" if entry.failures == 1 else f"given up after {entry.failures} tries")
+        self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")
+
+    def _unreached(self, ctx: Context) -> List[Unreached]:
+        """The targets still there that were given up for good: where, how much, why."""
+        found = self._targets(ctx, self.given_up.visited)
+        unreached = []
+        for target in found:
+            why = next((f.why for f in self.given_up.for_good()
+                        if math.hypot(f.x - target.x, f.y - target.y) <= self.config.blacklist_tolerance), None)
+            if why is not None:
+                unreached.append(Unreached(target.x, target.y, target.gain_m2, target.kind, why))
+        return unreached
 
     def _moved_since_send(self, ctx: Context) -> bool:
         """Whether the robot drove HOLD_MIN_MOTION or turned HOLD_MIN_TURN since the latest send."""

@@ -106,7 +106,12 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_unknown_pocket", float, 0.25, "m^2", "Frontiers that border only enclosed pockets of unknown smaller than "
       "this (specks the laser missed, ringed by mapped cells) are ignored.", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
-    P("blacklist_tolerance", float, 0.4, "m", "A goal this near a failed one is not tried again.", 0.0),
+    P("blacklist_tolerance", float, 0.4, "m", "A goal this near a reached or failed one is the same goal.", 0.0),
+    P("goal_retries", int, 2, "-", "A failed goal (aborted, timed out, stalled) is tried again this many times, "
+      "after other targets, before it is given up for good; one still given up at the end makes the mission "
+      "end 'unreachable', naming it in the report.", 0),
+    P("goal_retry_after", float, 60.0, "s", "A failed goal is kept out this long after its first failure, twice "
+      "as long after its second, and so on (tried at once when nothing else is left).", 0.0),
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
@@ -193,4 +198,5 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
         goal_stall_time=p["goal_stall_time"], goal_max_interruptions=p["goal_max_interruptions"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
+        goal_retries=p["goal_retries"], goal_retry_after=p["goal_retry_after"],
         goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])

@@ -6,7 +6,8 @@ it can drive into (straight, or on a gentle arc) it may be unable to turn round,
 turning nor backing straight off frees it when a corner of the body is near a box or a wall.
 :func:`best_escape` rolls a fan of short arcs, forward and backward, and small turns on the
 spot, two in a row, checks each one's swept footprint against the points the laser sees (and tile
-cells), and picks the first drive of the pair that ends where the most room to turn is. Points and poses in base_footprint (m, rad), speeds in m/s and rad/s.
+cells), and picks the first drive of the pair that ends where the most room to turn is. Points
+and poses in base_footprint (m, rad), speeds in m/s and rad/s.
 """
 from __future__ import annotations
 

@@ -426,8 +426,9 @@ class ExplorerNode:
 
     def _write_report(self, reason: Optional[str] = None) -> dict:
         elapsed = rospy.get_time() - self.started if self.started is not None else 0.0
+        explore = self.arbiter.behaviours[-1]
         return write_report(self.model, self.report_path, reason or self.finished, elapsed, self.returned_home,
-                            self.guard.summary())
+                            self.guard.summary(), getattr(explore, "unreached", ()))
 
     def _finish(self, reason: str) -> None:
         self.finished = reason
@@ -438,6 +439,8 @@ class ExplorerNode:
         lines += [f"  {o['class']} object {o['number']} at ({o['x']:.2f}, {o['y']:.2f})" for o in report["objects"]]
         if not report["objects"]:
             lines.append("  no objects found")
+        lines += [f"  unreached: {u['kind']} at ({u['x']:.2f}, {u['y']:.2f}), {u['area_m2']:.1f} m^2 ({u['why']})"
+                  for u in report["unreached"]]
         lines.append(f"  report: {self.report_path} (map: {self.report_path.with_suffix('.png')})")
         rospy.loginfo("\n".join(lines))
         if self.p["return_home"] and self.start_pose is not None:

@@ -1,0 +1,94 @@
+"""Goals the explorer has stopped choosing: visited for good, failed for a while.
+
+A goal that was reached is not chosen again: what is still unseen there cannot be seen from there.
+A goal that failed (aborted by move_base, timed out, stalled, interrupted without getting nearer)
+may fail for a passing reason - a band closed by a tile seen from the wrong side, a wedge, a
+recovery that ran out of time - so it is kept out only for a back-off that doubles at each
+failure (``retry_after`` s, then twice that, ...), and for good after ``retries`` retries. When
+nothing else is left, the ones waiting are tried at once. Positions in the global frame (m), times
+in sim seconds.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+
+@dataclass
+class FailedGoal:
+    x: float  # m
+    y: float  # m
+    why: str  # what the last failure was
+    failures: int = 1
+    retry_at: float = math.inf  # s: chosen again from then on (inf: given up for good)
+
+
+@dataclass(frozen=True)
+class RetryConfig:
+    tolerance: float = 0.4  # m: a goal this near a given-up one is the same goal
+    retries: int = 2  # times a failed goal is tried again before it is given up for good
+    retry_after: float = 60.0  # s kept out after its first failure, doubled at each further one
+
+
+class GivenUp:
+    """The visited and the failed goals, and which of them are kept out now."""
+
+    def __init__(self, config: RetryConfig = RetryConfig()):
+        self.config = config
+        self.visited: List[Tuple[float, float]] = []
+        self.failed: List[FailedGoal] = []
+
+    def visit(self, x: float, y: float) -> None:
+        self.visited.append((x, y))
+
+    def fail(self, x: float, y: float, why: str, now: float) -> FailedGoal:
+        """Record a failure of the goal at (x, y); returns its entry (``retry_at`` says when it comes back)."""
+        entry = self._entry(x, y)
+        if entry is None:
+            entry = FailedGoal(x, y, why)
+            self.failed.append(entry)
+        else:
+            entry.failures, entry.why = entry.failures + 1, why
+        cfg = self.config
+        entry.retry_at = (now + cfg.retry_after * 2.0 ** (entry.failures - 1)
+                          if entry.failures <= cfg.retries else math.inf)
+        return entry
+
+    def kept_out(self, now: float) -> List[Tuple[float, float]]:
+        """Goals not to choose now: every visited one and each failed one still in its back-off."""
+        return self.visited + [(f.x, f.y) for f in self.failed if now < f.retry_at]
+
+    def waiting(self, now: float) -> List[FailedGoal]:
+        """Failed goals that will be tried again, later."""
+        return [f for f in self.failed if now < f.retry_at < math.inf]
+
+    def retry_now(self, now: float) -> bool:
+        """End the back-off of every waiting goal (nothing else is left); False when none was waiting."""
+        waiting = self.waiting(now)
+        for entry in waiting:
+            entry.retry_at = now
+        return bool(waiting)
+
+    def for_good(self) -> List[FailedGoal]:
+        return [f for f in self.failed if math.isinf(f.retry_at)]
+
+    def reason_at(self, x: float, y: float) -> Optional[str]:
+        """Why the goal near (x, y) was given up for good, or None."""
+        entry = self._entry(x, y)
+        return entry.why if entry is not None and math.isinf(entry.retry_at) else None
+
+    def _entry(self, x: float, y: float) -> Optional[FailedGoal]:
+        tolerance = self.config.tolerance
+        return next((f for f in self.failed if math.hypot(f.x - x, f.y - y) <= tolerance), None)
+
+
+@dataclass(frozen=True)
+class Unreached:
+    """A region left unexplored at the end: a target given up for good (global frame, m and m^2)."""
+
+    x: float
+    y: float
+    area_m2: float  # what it would have revealed
+    kind: str  # "frontier" (unknown floor) or "unseen" (floor the camera has not seen)
+    why: str
