@@ -69,6 +69,33 @@ def test_laser_coverage_counts_the_reachable_free_area_seen():
     assert laser_coverage(WORLD, None) == 0.0
 
 
+def test_a_mission_that_ends_by_itself_with_floor_unseen_is_a_premature_end_listed_apart(tmp_path):
+    from minitask5.maps import GridMap
+
+    truth = rasterize_world(WORLD, 0.05)
+    half = truth.data.copy()
+    half[:, : half.shape[1] // 2] = -1  # the west half never seen by the laser
+    folder = mission_folder(tmp_path / "early", true_reports(), explored=False)
+    save_map(GridMap(half, truth.resolution, truth.origin), folder, "report_map")
+    early = mission_result(WORLD, "default", 1, folder, 100.0, 50.0)
+    assert early["unseen_laser_m2"] > 5.0 and early["premature"] and not succeeded(early)  # all found, yet failed
+    limited = mission_result(WORLD, "default", 2, mission_folder(tmp_path / "limit", true_reports(),
+                                                                 finished="time_limit", explored=False), 100.0, 50.0)
+    save_map(GridMap(half, truth.resolution, truth.origin), tmp_path / "limit", "report_map")
+    assert not mission_result(WORLD, "default", 2, tmp_path / "limit", 100.0, 50.0)["premature"]  # stopped, not ended
+    full = mission_result(WORLD, "default", 3, mission_folder(tmp_path / "full", true_reports()), 100.0, 50.0)
+    assert full["unseen_laser_m2"] < 1.0 and not full["premature"]
+    blind = json.loads((tmp_path / "full" / "report.json").read_text())
+    blind.update(camera_coverage=0.5, mapped_free_m2=40.0)  # the camera missed 20 m^2 of mapped floor
+    (tmp_path / "full" / "report.json").write_text(json.dumps(blind))
+    camera = mission_result(WORLD, "default", 4, tmp_path / "full", 100.0, 50.0)
+    assert camera["unseen_camera_m2"] == 20.0 and camera["premature"]
+    summary = summarise([early, limited, full, camera])
+    assert [(e["seed"], e["finished"]) for e in summary["premature"]] == [(1, "explored"), (4, "explored")]
+    text = markdown(summary)
+    assert "## Premature ends" in text and "| comp4034_training | default | 4 | explored |" in text
+
+
 def test_summary_compares_policies_with_the_original_and_the_oracle(tmp_path):
     results = []
     for policy, times in (("default", (40.0, 50.0, 60.0, 70.0)), ("original", (60.0, 80.0, 100.0, 140.0))):

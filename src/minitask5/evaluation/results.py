@@ -20,6 +20,8 @@ from minitask5.robot import WAFFLE
 from minitask5.world import World
 
 MATCH_RADIUS = 0.5  # m: a report farther than this from every true object of its class is false
+PREMATURE_M2 = 1.0  # m^2: a mission that ends by itself with more reachable floor unseen than this ended too soon
+SELF_ENDS = ("explored", "unreachable", "stuck")  # how a mission ends by itself (not at its time limit)
 
 
 def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
@@ -51,15 +53,43 @@ def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
 def laser_coverage(world: World, explored: Optional[GridMap]) -> float:
     """Share (0..1) of the floor the robot can reach (:func:`reachable_floor`) that the explored grid
     holds as observed."""
+    reachable, observed, _ = _reachable_and_observed(world, explored)
+    if not reachable.any():
+        return 0.0
+    return float((observed & reachable).sum()) / float(reachable.sum())
+
+
+def unseen_floor_m2(world: World, explored: Optional[GridMap]) -> float:
+    """Area (m^2) of the floor the robot can reach that the explored grid never observed."""
+    reachable, observed, resolution = _reachable_and_observed(world, explored)
+    return float((reachable & ~observed).sum()) * resolution ** 2
+
+
+def _reachable_and_observed(world: World, explored: Optional[GridMap]):
+    """Reachable floor and observed cells (bool grids on the true map's geometry), and its resolution (m)."""
     truth = reachable_floor(world)
     reachable = truth.data == FREE
-    if explored is None or not reachable.any():
-        return 0.0
+    if explored is None:
+        return reachable, np.zeros_like(reachable), truth.resolution
     source = GridGeometry(explored.resolution, explored.origin[0], explored.origin[1], explored.width,
                           explored.height)
     target = GridGeometry(truth.resolution, truth.origin[0], truth.origin[1], truth.width, truth.height)
     observed = resample_nearest(explored.data, source, target, UNKNOWN) != UNKNOWN
-    return float((observed & reachable).sum()) / float(reachable.sum())
+    return reachable, observed, truth.resolution
+
+
+def camera_unseen_m2(report: Dict[str, Any]) -> Optional[float]:
+    """Mapped floor (m^2) the explorer's camera never saw, from the report's own figures (None: not in it)."""
+    coverage, mapped = report.get("camera_coverage"), report.get("mapped_free_m2")
+    if coverage is None or mapped is None:
+        return None
+    return round((1.0 - float(coverage)) * float(mapped), 2)
+
+
+def premature(finished: Optional[str], laser_unseen: float, camera_unseen: Optional[float]) -> bool:
+    """Whether a mission that ended by itself left over PREMATURE_M2 of reachable floor unseen by the
+    laser or by the camera."""
+    return finished in SELF_ENDS and (laser_unseen > PREMATURE_M2 or (camera_unseen or 0.0) > PREMATURE_M2)
 
 
 def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: float,
@@ -85,14 +115,19 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
     found_times = [reported[r]["found_at_s"] for r, _, _ in score.matches]
     all_found = score.all_found and bool(found_times)
     time_to_all = max(found_times) if all_found else None
+    finished = "error" if problem else report.get("finished")
+    laser_unseen, camera_unseen = round(unseen_floor_m2(world, explored), 2), camera_unseen_m2(report)
     return {
         "world": world.name, "policy": policy, "seed": seed,
-        "finished": "error" if problem else report.get("finished"), "error": problem,
+        "finished": finished, "error": problem,
         "sim_time_s": report.get("elapsed_s"), "wall_time_s": round(wall_s, 1), "time_limit_s": time_limit_s,
         "path_length_m": report.get("path_length_m"),
         "collisions": stats.get("collisions"), "tile_entries": stats.get("tile_entries"),
         "coverage": round(laser_coverage(world, explored), 4),
         "camera_coverage": report.get("camera_coverage"),
+        "unseen_laser_m2": laser_unseen, "unseen_camera_m2": camera_unseen,
+        "premature": premature(finished, laser_unseen, camera_unseen),
+        "unreached": report.get("unreached", []),
         "objects_total": score.objects_total, "objects_found": score.objects_found,
         "false_positives": score.false_positives, "repeats": score.repeats,
         "localisation_errors_m": [round(e, 3) for e in score.localisation_errors],
@@ -114,9 +149,10 @@ def time_or_limit(result: Dict[str, Any]) -> Optional[float]:
 
 
 def succeeded(result: Dict[str, Any]) -> bool:
-    """All objects found, no collision, no tile entry, no false report, no error."""
+    """All objects found, no collision, no tile entry, no false report, no error, no premature end."""
     return (result["finished"] != "error" and result["objects_found"] == result["objects_total"]
-            and result["collisions"] == 0 and result["tile_entries"] == 0 and result["false_positives"] == 0)
+            and result["collisions"] == 0 and result["tile_entries"] == 0 and result["false_positives"] == 0
+            and not result.get("premature", False))
 
 
 def _read(path: Path) -> Optional[Dict[str, Any]]:

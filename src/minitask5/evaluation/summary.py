@@ -1,6 +1,7 @@
 """Summaries of many mission results: per world and policy, and per policy over all worlds.
 
-Success means all objects found, no collision, no tile entry and no false report. Figures are
+Success means all objects found, no collision, no tile entry, no false report and no premature
+end (a mission that ended by itself with over 1 m^2 of reachable floor unseen; listed apart). Figures are
 means with sample standard deviations; time-to-all-objects is compared with the ``original``
 policy's on the same worlds (over the missions that found all, and with every mission that did
 not counted at its time limit), and with the oracle's bound.
@@ -12,7 +13,8 @@ from typing import Any, Dict, List, Optional, Sequence
 
 from minitask5.evaluation.results import mean_std, succeeded, time_or_limit
 
-FIGURES = ("sim_time_s", "wall_time_s", "path_length_m", "coverage", "camera_coverage", "false_positives",
+FIGURES = ("sim_time_s", "wall_time_s", "path_length_m", "coverage", "camera_coverage", "unseen_laser_m2",
+           "unseen_camera_m2", "false_positives",
            "collisions", "tile_entries", "max_localisation_error_m", "time_to_all_objects_s", "oracle_time_s")
 
 
@@ -23,7 +25,8 @@ def _group(results: Sequence[Dict[str, Any]], policy: str, worlds: Optional[Sequ
                                "success_rate": round(sum(map(succeeded, chosen)) / len(chosen), 3) if chosen else None,
                                "finished": dict(sorted(_count(r["finished"] for r in chosen).items())),
                                "objects_found": sum(r["objects_found"] for r in chosen),
-                               "objects_total": sum(r["objects_total"] for r in chosen)}
+                               "objects_total": sum(r["objects_total"] for r in chosen),
+                               "premature": sum(bool(r.get("premature")) for r in chosen)}
     for name in FIGURES:
         summary[name] = mean_std(r.get(name) for r in chosen)
     summary["time_vs_oracle"] = _ratio(chosen, lambda r: r.get("oracle_time_s"))
@@ -71,7 +74,10 @@ def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     worlds = list(OrderedDict.fromkeys(r["world"] for r in results))
     policies = list(OrderedDict.fromkeys(r["policy"] for r in results))
     generated = [w for w in worlds if w.startswith("generated_")]
-    out: Dict[str, Any] = {"per_world": [], "per_policy": [], "generated_worlds": generated}
+    out: Dict[str, Any] = {"per_world": [], "per_policy": [], "generated_worlds": generated,
+                           "premature": [{k: r.get(k) for k in ("world", "policy", "seed", "finished",
+                                                                 "unseen_laser_m2", "unseen_camera_m2", "unreached")}
+                                         for r in results if r.get("premature")]}
     for world in worlds:
         for policy in policies:
             group = _group(results, policy, [world])
@@ -105,8 +111,8 @@ def markdown(summary: Dict[str, Any], command: str = "") -> str:
     """summary.md: a table per scope, one row per world (or scope) and policy."""
     header = ("| {first} | policy | missions | success | found | time to all objects (s) | vs original "
               "| vs original, misses at limit | vs oracle | sim time (s) | coverage | false | collisions "
-              "| tile entries | finished |")
-    rule = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+              "| tile entries | premature | finished |")
+    rule = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     lines: List[str] = ["# Mission evaluation", ""]
     if command:
         lines += [f"Made by `{command}`.", ""]
@@ -124,6 +130,25 @@ def markdown(summary: Dict[str, Any], command: str = "") -> str:
                 f"| {_plain(row['time_vs_original'])} | {_plain(row.get('time_vs_original_at_limit'))} "
                 f"| {_plain(row['time_vs_oracle'])} | {_cell(row['sim_time_s'])} "
                 f"| {_cell(row['coverage'], 2)} | {_cell(row['false_positives'])} | {_cell(row['collisions'])} "
-                f"| {_cell(row['tile_entries'])} | {', '.join(f'{k} {v}' for k, v in row['finished'].items())} |")
+                f"| {_cell(row['tile_entries'])} | {row.get('premature', 0)} "
+                f"| {', '.join(f'{k} {v}' for k, v in row['finished'].items())} |")
         lines.append("")
+    lines += _premature_lines(summary.get("premature", []))
     return "\n".join(lines)
+
+
+def _premature_lines(ends: Sequence[Dict[str, Any]]) -> List[str]:
+    """The missions that ended by themselves too soon: a failure each, listed with what they left."""
+    if not ends:
+        return []
+    lines = ["## Premature ends", "",
+             "Missions that ended by themselves with over 1 m^2 of reachable floor never seen by the laser "
+             "(true floor) or by the camera (the explorer's own count); each is a failure.", "",
+             "| world | policy | seed | finished | unseen by laser (m^2) | unseen by camera (m^2) | unreached |",
+             "|---|---|---|---|---|---|---|"]
+    for end in ends:
+        unreached = "; ".join(f"({u['x']:.1f}, {u['y']:.1f}) {u['area_m2']:.1f} m^2: {u['why']}"
+                              for u in end.get("unreached") or []) or "-"
+        lines.append(f"| {end['world']} | {end['policy']} | {end['seed']} | {end['finished']} "
+                     f"| {_plain(end['unseen_laser_m2'])} | {_plain(end['unseen_camera_m2'])} | {unreached} |")
+    return lines + [""]
