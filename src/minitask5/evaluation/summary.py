@@ -74,10 +74,9 @@ def summarise(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     worlds = list(OrderedDict.fromkeys(r["world"] for r in results))
     policies = list(OrderedDict.fromkeys(r["policy"] for r in results))
     generated = [w for w in worlds if w.startswith("generated_")]
+    listed = ("world", "policy", "seed", "finished", "unseen_laser_m2", "unseen_camera_m2", "unreached")
     out: Dict[str, Any] = {"per_world": [], "per_policy": [], "generated_worlds": generated,
-                           "premature": [{k: r.get(k) for k in ("world", "policy", "seed", "finished",
-                                                                 "unseen_laser_m2", "unseen_camera_m2", "unreached")}
-                                         for r in results if r.get("premature")]}
+                           "premature": [{k: r.get(k) for k in listed} for r in results if r.get("premature")]}
     for world in worlds:
         for policy in policies:
             group = _group(results, policy, [world])
