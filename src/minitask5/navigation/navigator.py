@@ -139,7 +139,7 @@ class Navigator:
                 goal.turning_since = goal.turning_since if goal.turning_since is not None else now
                 goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
             if now - goal.yaw_progress_at > cfg.progress_timeout / 4.0 and "backoff" not in goal.recoveries_done:
-                self._start_recovery(goal, now, pose, ("backoff",), points)  # room to turn, if a drive gives it
+                self._start_recovery(goal, now, pose, ("backoff",), points, goal.yaw_progress_at)  # room to turn
                 return self._recover(goal, now, pose, points)
             if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
                 return self._abort(f"at the goal but cannot turn to its heading (blocked for "
@@ -166,7 +166,7 @@ class Navigator:
                                f"{', '.join(goal.recoveries_done) or 'none possible'})")
         if stalled > cfg.progress_timeout / 2.0:
             order = ("rotate", "backoff") if is_safe(points, 0.0, 1.0, cfg.safety) else ("backoff", "rotate")
-            if self._start_recovery(goal, now, pose, order, points):
+            if self._start_recovery(goal, now, pose, order, points, goal.progress_at):
                 return self._recover(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
         turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
@@ -266,7 +266,7 @@ class Navigator:
     # ----------------------------------------------------------------- recovery
 
     def _start_recovery(self, goal: _Goal, now: float, pose: Pose, order: Tuple[str, ...],
-                        points: np.ndarray) -> bool:
+                        points: np.ndarray, progress_at: float) -> bool:
         for name in order:
             if name not in goal.recoveries_done:
                 goal.recoveries_done.append(name)
@@ -276,8 +276,7 @@ class Navigator:
                     self.costmap.clear_obstacles(np.array(pose[:2]), keep_radius=1.0)
                 else:
                     goal.escape, goal.escape_steps = best_escape(points, self.config.escape), 0
-                self.log(f"navigator: no progress for {now - min(goal.progress_at, goal.yaw_progress_at):.0f} s; "
-                         f"recovery: {name}")
+                self.log(f"navigator: no progress for {now - progress_at:.0f} s; recovery: {name}")
                 return True
         return False
 
