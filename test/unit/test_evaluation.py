@@ -151,3 +151,18 @@ def test_a_real_turtlebot3_mission_starts_the_explorer_at_the_spawn_and_names_it
     gazebo = launch_command(MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m"), 11311)
     assert not any(a.startswith(("profile:=", "initial_pose")) for a in gazebo)
     assert policy_name("original") == "original" and parse_args(["--profile", "tb3_real"]).profile == "tb3_real"
+
+
+def test_a_prebuilt_map_mission_runs_mission_map_launch_with_the_worlds_map(tmp_path):
+    from minitask5.evaluation.runner import MissionSpec, launch_command
+    from minitask5.maps import load_map
+
+    spec = MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m", prebuilt_map=True)
+    (tmp_path / "m").mkdir()
+    command = launch_command(spec, 11311)
+    assert command[4] == "mission_map.launch" and spec.name == "default+map"
+    served = load_map(next(a.split(":=", 1)[1] for a in command if a.startswith("map:=")))
+    assert served.resolution == 0.05 and (served.data == 100).sum() > 1000  # the arena's walls
+    assert parse_args(["--prebuilt-map"]).prebuilt_map
+    with pytest.raises(SystemExit):
+        parse_args(["--prebuilt-map", "--navigator-params", "config/faults/navigator_faults.yaml"])

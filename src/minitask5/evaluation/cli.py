@@ -53,6 +53,10 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
                              "real Waffle Pi: LDS-01 zeros and dropouts, compressed camera, odometry drift, no "
                              "localiser; the explorer localises itself from the spawn); results name the policy "
                              "POLICY@tb3_real")
+    parser.add_argument("--prebuilt-map", action="store_true",
+                        help="run each mission as mission_map.launch: the world's map (rasterised at 0.05 m) served "
+                             "on /map, the explorer's grid and the navigator starting from it; results name the "
+                             "policy POLICY+map")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
     parser.add_argument("--resume", action="store_true",
                         help="missions whose folder in --out already holds their result.json are not run again; "
@@ -66,6 +70,8 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
             policy_file(policy)
         except ValueError as err:
             parser.error(str(err))
+    if args.prebuilt_map and args.navigator_params:
+        parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:
         parser.error("--seeds and --jobs must be at least 1, --random at least 0")
     return args
@@ -124,8 +130,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     oracles = {name: oracle_time(world) for name, (world, _) in worlds.items()}
     sim_params = Path(args.sim_params) if args.sim_params else None
     navigator_params = Path(args.navigator_params) if args.navigator_params else None
-    specs = [MissionSpec(world, path, policy, seed, out / name / policy_name(policy, args.profile) / str(seed),
-                         args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile)
+    specs = [MissionSpec(world, path, policy, seed,
+                         out / name / policy_name(policy, args.profile, args.prebuilt_map) / str(seed),
+                         args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile,
+                         args.prebuilt_map)
              for name, (world, path) in worlds.items() for policy in args.policy
              for seed in range(1, args.seeds + 1)]
     results: List[dict] = [r for r in map(earlier_result, specs) if r is not None] if args.resume else []

@@ -46,9 +46,11 @@ def policy_file(policy: str) -> Optional[Path]:
 PROFILES = ("gazebo", "tb3_real")  # mission.launch's robot profiles (config/sim.yaml, config/sim_tb3_real.yaml)
 
 
-def policy_name(policy: str, profile: str = "gazebo") -> str:
-    """A policy's name in results, with the robot profile when it is not Gazebo's (``default@tb3_real``)."""
+def policy_name(policy: str, profile: str = "gazebo", prebuilt_map: bool = False) -> str:
+    """A policy's name in results, with the robot profile when it is not Gazebo's (``default@tb3_real``)
+    and ``+map`` when the explorer starts from a prebuilt map (``default+map``)."""
     name = policy if policy in POLICY_FILES else Path(policy).stem
+    name += "+map" if prebuilt_map else ""
     return name if profile == "gazebo" else f"{name}@{profile}"
 
 
@@ -67,11 +69,12 @@ class MissionSpec:
     sim_params: Optional[Path] = None
     navigator_params: Optional[Path] = None  # on top of config/navigator.yaml (faults); the navigator respawns
     profile: str = "gazebo"  # or tb3_real: a real Waffle Pi's sensors, no localiser (the explorer localises itself)
+    prebuilt_map: bool = False  # mission_map.launch: the world's map served on /map, the explorer starts from it
 
     @property
     def name(self) -> str:
         """The policy as results name it."""
-        return policy_name(self.policy, self.profile)
+        return policy_name(self.policy, self.profile, self.prebuilt_map)
 
 
 def free_port() -> int:
@@ -82,13 +85,16 @@ def free_port() -> int:
 
 def launch_command(spec: MissionSpec, port: int) -> List[str]:
     folder = spec.folder.resolve()  # nodes run in $ROS_HOME: relative paths would land there
-    command = ["roslaunch", "-p", str(port), "minitask5", "mission.launch", f"world:={spec.world_path.resolve()}",
+    launch = "mission_map.launch" if spec.prebuilt_map else "mission.launch"
+    command = ["roslaunch", "-p", str(port), "minitask5", launch, f"world:={spec.world_path.resolve()}",
                f"seed:={spec.seed}", f"speed:={spec.speed}", f"time_limit:={spec.time_limit}",
                f"report_path:={folder / 'report.json'}", f"stats_path:={folder / 'stats.json'}"]
     overrides = policy_file(spec.policy)
     if overrides is not None:
         command.append(f"explorer_overrides:={overrides}")
-    if spec.policy in PREBUILT_MAP_POLICIES:
+    if spec.prebuilt_map:  # the map a user would have made of the world (map_server files)
+        command.append(f"map:={save_map(rasterize_world(spec.world, 0.05), folder, 'prebuilt_map')}")
+    elif spec.policy in PREBUILT_MAP_POLICIES:
         command.append(f"navigator_map:={save_map(rasterize_world(spec.world, 0.05), folder, 'navigator_map')}")
     if spec.profile != "gazebo":  # the explorer starts where the robot spawns, as a user gives amcl its start
         spawn = spec.world.robot_pose
