@@ -24,6 +24,7 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
 from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
+from minitask5.driven import clear_of_tiles, driven_mask
 from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
@@ -296,11 +297,12 @@ class WorldModel:
 
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
-        tiles by keepout_radius (bool grid)."""
+        tiles by keepout_radius, or less where the robot has driven (bool grid)."""
         return self._clear_of_obstacles(self.config.robot_radius)[0]
 
     def _clear_of_obstacles(self, *obstacle_radii: float) -> List[np.ndarray]:
-        """For each radius (m): free cells at least that far from obstacles and keepout_radius from tiles.
+        """For each radius (m): free cells at least that far from obstacles and keepout_radius from tiles
+        (DRIVEN_TILE_CLEARANCE on cells the robot's centre has been on).
 
         The two distance transforms (obstacles, tiles) are computed once for all the radii.
         """
@@ -309,7 +311,8 @@ class WorldModel:
         tiles = self.keepout.mask()
         if tiles.any():
             tile_distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-            free = free & (tile_distance * res - res / 2.0 > self.config.keepout_radius)
+            driven = driven_mask(self.grid.geometry, self.path)  # where it drove in, it can drive out
+            free = free & clear_of_tiles(tile_distance * res - res / 2.0, driven, self.config.keepout_radius)
         occupied = self.grid.occupied()
         if not occupied.any():
             return [free.copy() for _ in obstacle_radii]

@@ -3,7 +3,9 @@
 Values follow costmap_2d: 0 free, 1..252 inflated (cost decays with distance from the nearest
 obstacle), 253 inscribed (the robot's centre may not be here), 254 lethal, 255 unknown.
 Keepout cells (blue tiles) are lethal and kept off by their own, larger radius, since the
-whole footprint must stay off them. Distances in metres, positions in the costmap's frame.
+whole footprint must stay off them; on cells the robot's centre has driven over, that band
+yields to a high but passable cost down to half the body's width (minitask5.driven): where it drove
+in, it can drive out. Distances in metres, positions in the costmap's frame.
 """
 from __future__ import annotations
 
@@ -13,9 +15,11 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
+from minitask5.driven import clear_of_tiles, driven_mask
 from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
+DRIVEN_BAND_COST = 252  # a driven cell inside a tile's keepout band: the dearest passable cost
 TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
 
 
@@ -45,6 +49,8 @@ class Costmap:
         self._cost: Optional[np.ndarray] = None
         self._keepout_mask: Optional[np.ndarray] = None
         self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
+        self.driven: List[Tuple[float, float]] = []  # positions (m) of the robot's centre, one per cell entered
+        self._driven_cells: set = set()
 
     # ----------------------------------------------------------------- layers
 
@@ -54,6 +60,8 @@ class Costmap:
             self.obstacles = resample_nearest(self.obstacles, self.geometry, geometry, fill=False)
         elif self.obstacles is None or self.geometry is None:
             self.obstacles = np.zeros(geometry.shape, dtype=bool)
+        if self.geometry is None or not self.geometry.same_as(geometry):
+            self._driven_cells = {geometry.cell_of(x, y) for x, y in self.driven}
         self.geometry = geometry
         self.static = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
         self._cost = None
@@ -71,6 +79,17 @@ class Costmap:
         TRAP_RADIUS cost as much as inscribed space (a robot standing there may still plan its way out)."""
         self.traps.append((x, y, until))
         self._cost = None
+
+    def add_driven(self, x: float, y: float) -> None:
+        """The robot's centre is at (x, y) (m): that cell stays open beside tiles from now on."""
+        if self.geometry is None:
+            return
+        cell = self.geometry.cell_of(x, y)
+        if cell not in self._driven_cells:
+            self._driven_cells.add(cell)
+            self.driven.append((x, y))
+            if self._keepout is not None:
+                self._cost = None
 
     def expire_traps(self, now: float) -> None:
         """Reopen the spots whose time is over."""
@@ -147,6 +166,10 @@ class Costmap:
             inflated = np.where(distance <= radius, INSCRIBED,
                                 252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
             inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
+            if mask is keepout and self.driven:
+                yielding = (distance <= radius) & clear_of_tiles(distance, driven_mask(self.geometry, self.driven),
+                                                                 radius)
+                inflated[yielding] = DRIVEN_BAND_COST
             inflated = inflated.astype(np.uint8)
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))

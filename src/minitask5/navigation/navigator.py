@@ -121,6 +121,8 @@ class Navigator:
     def update(self, now: float, pose: Optional[Pose], points: np.ndarray, clearance: float) -> Output:
         """One control cycle. ``points`` (N, 2): obstacles and tile cells in base_footprint (m)."""
         self.costmap.expire_traps(now)
+        if pose is not None:
+            self.costmap.add_driven(pose[0], pose[1])  # driven under any command: ours or another node's
         goal = self.goal
         if goal is None:
             return Output(0.0, 0.0, Status.IDLE)

@@ -1,0 +1,71 @@
+"""Where the robot drove in, it can drive out: the keepout band yields on driven cells (minitask5.driven)."""
+import numpy as np
+
+from minitask5.driven import DRIVEN_TILE_CLEARANCE, driven_mask
+from minitask5.explorer.model import ModelConfig, WorldModel
+from minitask5.gridgeom import GridGeometry
+from minitask5.maps import rasterize_tiles
+from minitask5.mapping.occupancy import GridConfig
+from minitask5.navigation.costmap import DRIVEN_BAND_COST, INSCRIBED, LETHAL
+from minitask5.navigation.planner import plan_path
+
+from test_navigation_core import RES, costmap_of, room
+
+# A wall across the room at x = 0 from the south wall up to y = 0.95 (its face at 1.0), and a tile
+# against the north wall (y in [1.45, 1.95]): a 0.45 m gap between the wall's end and the tile, which
+# the keepout band (0.27 m for the centre) plus the robot radius (0.18 m) closes, while the body
+# (0.306 m wide) passes it.
+WALL = (0.0, -0.5, 2.9, np.pi / 2)  # centre, length along y: y in [-1.95, 0.95]
+TILE = (0.0, 1.7)
+GAP_Y = 1.225  # m: the gap's middle, 0.225 m from the wall's face and from the tile
+
+
+def gap_world():
+    world, grid, geometry = room(walls=[WALL], tiles=[TILE])
+    tiles = rasterize_tiles(world, RES)
+    return grid, geometry, tiles, GridGeometry(RES, tiles.origin[0], tiles.origin[1], tiles.width, tiles.height)
+
+
+def test_the_driven_mask_marks_the_cells_the_centre_was_on_and_their_neighbours():
+    geometry = GridGeometry(0.05, 0.0, 0.0, 20, 20)
+    mask = driven_mask(geometry, [(0.52, 0.52), (5.0, 5.0)])  # the second lies outside the grid
+    assert mask.sum() == 9 and mask[geometry.cell_of(0.52, 0.52)] and mask[geometry.cell_of(0.57, 0.47)]
+    assert not driven_mask(geometry, []).any()
+
+
+def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile():
+    grid, geometry, tiles, tile_geometry = gap_world()
+    closed = costmap_of(grid, geometry)
+    closed.set_keepout(tiles.data, tile_geometry)
+    assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None  # the band closes the gap
+    costmap = costmap_of(grid, geometry)
+    costmap.set_keepout(tiles.data, tile_geometry)
+    for x in np.arange(-1.0, 1.01, 0.02):  # it drove through before the tile was seen
+        costmap.add_driven(float(x), GAP_Y)
+    cost = costmap.costs()
+    assert cost[geometry.cell_of(0.0, GAP_Y)] == DRIVEN_BAND_COST
+    assert cost[geometry.cell_of(0.0, 1.7)] == LETHAL  # the tile never yields
+    assert cost[geometry.cell_of(0.0, 1.45 - DRIVEN_TILE_CLEARANCE + 0.06)] >= INSCRIBED  # nor too near it
+    back = plan_path(cost, geometry, (1.0, GAP_Y), (-1.0, GAP_Y))
+    assert back.path is not None
+    near = back.path[np.abs(back.path[:, 0]) < 0.1]
+    assert np.all(1.45 - near[:, 1] > DRIVEN_TILE_CLEARANCE - RES)  # the centre kept half a body off the tile
+
+
+def test_the_explorer_counts_a_gap_it_drove_through_as_drivable():
+    grid, geometry, tiles, tile_geometry = gap_world()
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    model.seed_map(grid)
+    model.keepout.mask = lambda: _resampled(tiles.data, tile_geometry, model.grid.geometry)
+    cell = model.grid.geometry.cell_of(0.0, GAP_Y)
+    assert not model._drivable()[cell]
+    for x in np.arange(-1.0, 1.01, 0.02):
+        model.add_pose((float(x), GAP_Y, 0.0))
+    assert model._drivable()[cell]
+    assert not model._drivable()[model.grid.geometry.cell_of(0.0, 1.7)]
+
+
+def _resampled(data, source, target):
+    from minitask5.gridgeom import resample_nearest
+
+    return resample_nearest(data, source, target, 0) >= 100
