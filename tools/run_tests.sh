@@ -36,7 +36,7 @@ if [ ${#failed[@]} -gt 0 ]; then
   say "FAILED before pytest: ${failed[*]}"
 fi
 say "pytest: unit and launch-level tiers"
-/usr/bin/python3 -m pytest -q -rs -p no:randomly "$@"
+/usr/bin/python3 -m pytest -q -rs -p no:randomly --durations=12 "$@"
 status=$?
 if [ $status -eq 5 ]; then status=1; fi  # no tests collected is a failure, not a pass
 if [ ${#failed[@]} -gt 0 ] && [ $status -eq 0 ]; then status=1; fi
