@@ -59,3 +59,24 @@ def test_passage_worlds_lay_a_tile_beside_a_door_jamb_leaving_half_a_metre_to_pa
     gaps = [gap_beside(t) for t in world.tiles]
     assert any(0.45 <= g <= 0.65 for g in gaps), gaps
     assert oracle_tour_length(world, OracleConfig(body_radius=0.27)) is not None
+
+
+@pytest.mark.parametrize("seed", [1])
+def test_hard_worlds_have_narrow_doors_tiles_in_passages_and_are_solvable_for_the_body_alone(seed):
+    from minitask5.evaluation.worldgen import BODY_CHECK_RADIUS, STYLES
+
+    world, data = generate_world(seed, f"hard_{seed}", STYLES["hard"])
+    assert BODY_CHECK_RADIUS == pytest.approx(0.306 / 2 + 0.05)
+    assert oracle_tour_length(world, OracleConfig(body_radius=BODY_CHECK_RADIUS)) is not None
+    inner = [w for w in world.walls if w.size[0] < max(v.size[0] for v in world.walls) - 1.0]
+    assert len(world.tiles) >= 2 and inner
+    assert any(t.size != (0.5, 0.5) for t in world.tiles) or len(world.tiles) >= 3  # a corridor tile or door tiles
+
+
+def test_hard_worlds_are_not_all_solvable_with_the_explorers_clearance():
+    """A generator that only makes worlds the explorer's own clearances solve measures nothing."""
+    from minitask5.evaluation.worldgen import STYLES
+
+    closed = (oracle_tour_length(generate_world(seed, f"hard_{seed}", STYLES["hard"])[0],
+                                 OracleConfig(body_radius=0.27)) is None for seed in range(1, 6))
+    assert any(closed), "every hard world passes the explorer's 0.27 m clearance: not hard"

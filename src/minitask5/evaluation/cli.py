@@ -35,8 +35,9 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--random", type=int, default=0, metavar="N", help="also N generated worlds")
     parser.add_argument("--random-seed", type=int, default=1, metavar="S", help="seed of the first generated world")
     parser.add_argument("--random-style", choices=sorted(STYLES), default="default",
-                        help="generated worlds: default, or passages (a tile beside a jamb of one or two doors, "
-                             "leaving 0.5-0.6 m); named STYLE_SEED")
+                        help="generated worlds: default, passages (a tile beside a jamb of one or two doors, "
+                             "leaving 0.5-0.6 m) or hard (doors 0.5-0.9 m, tiles beside jambs and in the corridor "
+                             "leaving 0.45-0.6 m, objects in corners, solvable for the body alone); named STYLE_SEED")
     parser.add_argument("--seeds", type=int, default=1, metavar="K", help="missions per world and policy (seeds 1..K)")
     parser.add_argument("--policy", action="append", default=[],
                         help="default, original, explore_lite or an explorer parameter YAML (repeatable)")

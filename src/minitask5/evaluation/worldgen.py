@@ -6,6 +6,11 @@ hydrants and green boxes are the targets; blue tiles lie on the floor; distracto
 wall (red-ish, less saturated), a blue box that stands up (a postbox, not a tile) and neutral
 obstacles. Placement is rejected and redrawn until every target can be reached and seen from a
 stopping pose (the oracle's test) with tiles kept out, and nothing overlaps. Same seed, same world.
+
+The ``hard`` style is for judging the explorer, not for passing: doors 0.5-0.9 m wide, tiles beside
+door jambs and in the corridor leaving 0.45-0.6 m to pass, objects tucked into room corners (seen
+only from inside), and solvability checked with the body alone (half the waffle's width plus
+0.05 m), never with the explorer's own clearances.
 """
 from __future__ import annotations
 
@@ -19,12 +24,14 @@ import yaml
 
 from minitask5.evaluation.oracle import OracleConfig, oracle_tour_length
 from minitask5.files import write_atomic
+from minitask5.robot import WAFFLE
 from minitask5.world import World, parse_world
 
 WALL_COLORS = ((0.8, 0.8, 0.78), (0.6, 0.45, 0.3), (0.6, 0.6, 0.6))
 BRICK = (0.55, 0.27, 0.2)
 WALL_THICKNESS = 0.15  # m
 DOOR_WIDTH = 1.0  # m
+BODY_CHECK_RADIUS = WAFFLE.width / 2.0 + 0.05  # m: a hard world is solvable for the body plus 5 cm
 
 
 @dataclass(frozen=True)
@@ -42,6 +49,10 @@ class WorldGenConfig:
     tiles: Tuple[int, int] = (2, 4)
     door_tiles: Tuple[int, int] = (0, 0)  # tiles laid just inside a door, beside one jamb (a passage beside a tile)
     door_tile_gap: Tuple[float, float] = (0.5, 0.6)  # m of floor they leave between their edge and the other jamb
+    door_width: Tuple[float, float] = (DOOR_WIDTH, DOOR_WIDTH)  # m
+    corridor_tiles: Tuple[int, int] = (0, 0)  # tiles in the corridor, leaving door_tile_gap to its north wall
+    corner_objects: float = 0.0  # share of the targets put in a room corner, 0.1 m off both walls
+    solvable_radius: float = 0.27  # m: the body radius the oracle's reachability check uses
     obstacles: Tuple[int, int] = (1, 3)
     clearance: float = 0.55  # m kept between placed things (and from walls and doors)
     attempts: int = 200  # placements tried before giving up on a layout
@@ -51,6 +62,9 @@ class WorldGenConfig:
 STYLES: Dict[str, WorldGenConfig] = {
     "default": WorldGenConfig(),
     "passages": WorldGenConfig(door_tiles=(1, 2)),  # one or two doors with a tile beside a jamb
+    "hard": WorldGenConfig(room_rows=(2, 3), corridor_chance=0.8, door_tiles=(1, 3), door_tile_gap=(0.45, 0.6),
+                           door_width=(0.5, 0.9), corridor_tiles=(1, 2), corner_objects=0.5,
+                           solvable_radius=BODY_CHECK_RADIUS),
 }
 
 
@@ -66,11 +80,12 @@ def _count(rng: np.random.Generator, bounds: Tuple[int, int]) -> int:
     return int(rng.integers(bounds[0], bounds[1] + 1))
 
 
-Door = Tuple[float, float, bool]  # centre (m) and whether the wall runs along y (a wall across x)
+Door = Tuple[float, float, bool, float]  # centre (m), whether the wall runs along y (a wall across x), width (m)
 
 
 def _walls(rng: np.random.Generator, width: float, x_splits: List[float], y_splits: List[float],
-           corridor: bool) -> Tuple[List[Dict[str, Any]], List[Door]]:
+           corridor: bool, door_width: Tuple[float, float] = (DOOR_WIDTH, DOOR_WIDTH)
+           ) -> Tuple[List[Dict[str, Any]], List[Door]]:
     """The outer walls and inner walls with one door per room side; returns the walls and the doors.
 
     ``x_splits`` and ``y_splits`` are the room boundaries including the outer ones; with ``corridor``
@@ -87,9 +102,11 @@ def _walls(rng: np.random.Generator, width: float, x_splits: List[float], y_spli
     doors: List[Door] = []
 
     def wall_with_door(fixed: float, low: float, high: float, across_x: bool) -> None:
-        door = float(rng.uniform(low + 0.4 + DOOR_WIDTH / 2, high - 0.4 - DOOR_WIDTH / 2))
-        doors.append((fixed, door, True) if across_x else (door, fixed, False))
-        for a, b in ((low, door - DOOR_WIDTH / 2), (door + DOOR_WIDTH / 2, high)):
+        # a fixed width draws nothing, so that default worlds stay the ones earlier tables were made on
+        opening = door_width[0] if door_width[0] == door_width[1] else _between(rng, door_width)
+        door = float(rng.uniform(low + 0.4 + opening / 2, high - 0.4 - opening / 2))
+        doors.append((fixed, door, True, opening) if across_x else (door, fixed, False, opening))
+        for a, b in ((low, door - opening / 2), (door + opening / 2, high)):
             if b - a > 0.05:
                 middle = (a + b) / 2
                 walls.append({"center": [fixed, middle] if across_x else [middle, fixed],
@@ -115,7 +132,8 @@ class _Placer:
                  doors: List[Door], clearance: float):
         self.rng, self.width, self.depth = rng, x_splits[-1], y_splits[-1]
         self.x_walls, self.y_walls = x_splits[1:-1], y_splits[1:-1]
-        self.taken: List[Tuple[float, float, float]] = [(x, y, DOOR_WIDTH) for x, y, _ in doors]
+        self.taken: List[Tuple[float, float, float]] = [(x, y, max(w, DOOR_WIDTH)) for x, y, _, w in doors]
+        self.x_splits, self.y_splits = x_splits, y_splits
         self.clearance = clearance
 
     def spot(self, radius: float) -> Optional[Tuple[float, float]]:
@@ -125,6 +143,18 @@ class _Placer:
             y = float(self.rng.uniform(margin, self.depth - margin))
             if self._near_inner_wall(x, y, margin):
                 continue
+            if all(math.hypot(x - tx, y - ty) > radius + r + self.clearance for tx, ty, r in self.taken):
+                self.taken.append((x, y, radius))
+                return x, y
+        return None
+
+    def corner(self, radius: float) -> Optional[Tuple[float, float]]:
+        """A spot in a random room corner, its edge 0.1 m off both walls (None when all tried are taken)."""
+        inset = WALL_THICKNESS / 2 + 0.1 + radius
+        for _ in range(20):
+            i, j = int(self.rng.integers(len(self.x_splits) - 1)), int(self.rng.integers(len(self.y_splits) - 1))
+            x = self.x_splits[i] + inset if self.rng.random() < 0.5 else self.x_splits[i + 1] - inset
+            y = self.y_splits[j] + inset if self.rng.random() < 0.5 else self.y_splits[j + 1] - inset
             if all(math.hypot(x - tx, y - ty) > radius + r + self.clearance for tx, ty, r in self.taken):
                 self.taken.append((x, y, radius))
                 return x, y
@@ -140,12 +170,26 @@ def _door_tiles(rng: np.random.Generator, doors: List[Door], count: int, gap: Tu
     between the tile's edge and the other jamb."""
     tiles: List[Dict[str, Any]] = []
     for index in rng.permutation(len(doors))[:count]:
-        x, y, along_y = doors[int(index)]
+        x, y, along_y, opening = doors[int(index)]
         side, jamb, width = float(rng.choice([-1.0, 1.0])), float(rng.choice([-1.0, 1.0])), _between(rng, gap)
         off_wall = side * (WALL_THICKNESS / 2 + 0.25 + 0.02)  # the tile's near edge 2 cm off the wall's face
-        along = jamb * (DOOR_WIDTH / 2 - width - 0.25)  # its edge ``width`` m in from the jamb on the ``jamb`` side
+        along = jamb * (opening / 2 - width - 0.25)  # its edge ``width`` m in from the jamb on the ``jamb`` side
         centre = [x + off_wall, y + along] if along_y else [x + along, y + off_wall]
         tiles.append({"center": centre, "size": [0.5, 0.5], "yaw": 0.0})
+    return tiles
+
+
+def _corridor_tiles(rng: np.random.Generator, width: float, corridor_width: float, count: int,
+                    gap: Tuple[float, float], placer: _Placer) -> List[Dict[str, Any]]:
+    """Tiles against the corridor's south wall, leaving ``gap`` m of floor to its north wall: a strip to pass."""
+    tiles: List[Dict[str, Any]] = []
+    for _ in range(count):
+        size = corridor_width - WALL_THICKNESS - _between(rng, gap)  # across the corridor
+        x = _between(rng, (0.8, width - 0.8))
+        y = WALL_THICKNESS / 2 + 0.02 + size / 2
+        if all(abs(x - t["center"][0]) > 1.5 for t in tiles):
+            tiles.append({"center": [x, y], "size": [0.5, round(size, 3)], "yaw": 0.0})
+            placer.taken.append((x, y, size / 2))
     return tiles
 
 
@@ -159,7 +203,7 @@ def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Opti
                             for j in range(rows)]
     else:
         y_splits = [depth * j / rows for j in range(rows + 1)]
-    walls, doors = _walls(rng, width, x_splits, y_splits, corridor)
+    walls, doors = _walls(rng, width, x_splits, y_splits, corridor, config.door_width)
     placer = _Placer(rng, x_splits, y_splits, doors, config.clearance)
     door_tiles = _door_tiles(rng, doors, _count(rng, config.door_tiles), config.door_tile_gap) \
         if config.door_tiles[1] > 0 else []
@@ -169,14 +213,23 @@ def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Opti
     pose = [spawn[0], spawn[1], float(rng.uniform(-math.pi, math.pi))]
     data: Dict[str, Any] = {"name": name, "robot": {"pose": pose}, "walls": walls, "obstacles": [], "objects": [],
                             "tiles": door_tiles}
+    if corridor:
+        data["tiles"] += _corridor_tiles(rng, width, config.corridor_width, _count(rng, config.corridor_tiles),
+                                         config.door_tile_gap, placer)
+
+    def target_spot(radius: float) -> Optional[Tuple[float, float]]:
+        if config.corner_objects > 0.0 and rng.random() < config.corner_objects:
+            return placer.corner(radius)
+        return placer.spot(radius)
+
     for i in range(_count(rng, config.reds)):
-        at = placer.spot(0.15)
+        at = target_spot(0.15)
         if at is None:
             return None
         data["objects"].append({"id": f"hydrant_{i}", "kind": "red", "shape": "cylinder", "center": list(at),
                                 "radius": 0.15, "height": 0.7})
     for i in range(_count(rng, config.greens)):
-        at = placer.spot(0.36)
+        at = target_spot(0.36)
         if at is None:
             return None
         data["objects"].append({"id": f"green_box_{i}", "kind": "green", "shape": "box", "center": list(at),
@@ -213,8 +266,8 @@ def generate_world(seed: int, name: Optional[str] = None, config: WorldGenConfig
             continue
         data = _rounded(data)
         world = parse_world(data, f"<generated world {seed}>")
-        # every target reachable and visible, with the explorer's clearances
-        if oracle_tour_length(world, OracleConfig(body_radius=0.27)) is not None:
+        # every target reachable and visible (default: with the explorer's clearances; hard: the body's)
+        if oracle_tour_length(world, OracleConfig(body_radius=config.solvable_radius)) is not None:
             return world, data
     raise RuntimeError(f"no valid world for seed {seed} in {config.attempts} attempts")
 
