@@ -90,6 +90,9 @@ def test_a_mission_that_ends_by_itself_with_floor_unseen_is_a_premature_end_list
     (tmp_path / "full" / "report.json").write_text(json.dumps(blind))
     camera = mission_result(WORLD, "default", 4, tmp_path / "full", 100.0, 50.0)
     assert camera["unseen_camera_m2"] == 20.0 and camera["premature"]
+    blind.update(camera_unseen_m2=0.4)  # the explorer's own count of drivable floor it did not see
+    (tmp_path / "full" / "report.json").write_text(json.dumps(blind))
+    assert mission_result(WORLD, "default", 4, tmp_path / "full", 100.0, 50.0)["unseen_camera_m2"] == 0.4
     summary = summarise([early, limited, full, camera])
     assert [(e["seed"], e["finished"]) for e in summary["premature"]] == [(1, "explored"), (4, "explored")]
     text = markdown(summary)

@@ -79,7 +79,10 @@ def _reachable_and_observed(world: World, explored: Optional[GridMap]):
 
 
 def camera_unseen_m2(report: Dict[str, Any]) -> Optional[float]:
-    """Mapped floor (m^2) the explorer's camera never saw, from the report's own figures (None: not in it)."""
+    """Drivable floor (m^2) the explorer's camera never saw, by its own count (None: not in the report).
+    Reports from before ``camera_unseen_m2`` give the uncovered share of all mapped free floor instead."""
+    if report.get("camera_unseen_m2") is not None:
+        return float(report["camera_unseen_m2"])
     coverage, mapped = report.get("camera_coverage"), report.get("mapped_free_m2")
     if coverage is None or mapped is None:
         return None

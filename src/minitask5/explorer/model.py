@@ -465,6 +465,11 @@ class WorldModel:
         """Share (0..1) of the drivable area the camera has seen."""
         return self.coverage.fraction_of(self._drivable())
 
+    def camera_unseen_m2(self) -> float:
+        """Area (m^2) of the drivable floor the camera has not seen."""
+        unseen = self._drivable() & ~self.coverage.seen
+        return float(np.count_nonzero(unseen)) * self.grid.geometry.resolution ** 2
+
 
 def _cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:
     """(rows, cols) of the cells of each label 0..count-1, from one sort of the grid."""

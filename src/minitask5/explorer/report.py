@@ -39,6 +39,7 @@ def report_data(model: WorldModel, reason: Optional[str], elapsed: float,
         "elapsed_s": round(elapsed, 2),
         "path_length_m": round(model.path_length, 2),
         "camera_coverage": round(model.camera_coverage(), 4),
+        "camera_unseen_m2": round(model.camera_unseen_m2(), 2),  # drivable floor the camera has not seen
         "mapped_free_m2": round(float(model.grid.free().sum()) * model.grid.geometry.resolution ** 2, 2),
         "objects": [{"class": o.cls, "number": o.number, "x": round(o.x, 3), "y": round(o.y, 3),
                      "found_at_s": round(o.found_at or 0.0, 2), "sightings": o.sightings}
