@@ -630,3 +630,18 @@ def test_the_grid_takes_a_scan_at_most_once_per_map_update_period_while_the_lase
         model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, 0.0, math.radians(1), 0.1, 3.5), stamp)
         assert (model.grid.version > before) == grid_updated
         assert np.hypot(*model.laser_points[0]) == ranges[0]
+
+
+def test_a_frontier_that_survives_a_visit_is_offered_again_with_a_goal_away_from_the_visit():
+    from minitask5.maps import GridMap
+
+    data = np.full((60, 60), -1, dtype=np.int8)  # 3 m x 3 m at 0.05 m, origin (0, 0)
+    data[:, :30] = 0  # the west half known free, the east half unknown: a frontier along x = 1.5 m
+    data[0, :], data[-1, :], data[:, 0] = 100, 100, 100
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(0, 0, 3, 3))))
+    model.seed_map(GridMap(data, 0.05, (0.0, 0.0)))
+    pose = (0.5, 1.5, 0.0)
+    first = [t for t in model.targets(pose, []) if t.kind == "frontier"][0]
+    again = [t for t in model.targets(pose, [(first.x, first.y)]) if t.kind == "frontier"]
+    assert again, "the frontier is still there: it must be offered again"
+    assert math.hypot(again[0].x - first.x, again[0].y - first.y) > 0.4

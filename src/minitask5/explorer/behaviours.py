@@ -282,8 +282,9 @@ class LookAround(Behaviour):
 class Explore(Behaviour):
     """Send the best target to move_base; keep it until reached, failed, or no longer useful.
 
-    A goal that failed, and one that was reached, is not chosen again (blacklist): a target that
-    survives a visit cannot be seen from where the visit ended. A target's ``goal_timeout`` runs
+    A goal that was reached is not chosen again: what is still unseen there cannot be seen from there,
+    so a frontier that survives a visit is offered again with a goal away from it (WorldModel.targets).
+    A goal that failed is kept out for a back-off and retried (explorer/giveup.py). A target's ``goal_timeout`` runs
     from when it was first sent, through interruptions by higher behaviours, and a target is given up
     after ``goal_max_interruptions`` interruptions each of which left the robot no nearer to it
     (obstacle avoidance in a tight spot undoing the drive): sending it again will not reach it. A goal

@@ -335,9 +335,13 @@ class WorldModel:
         free, unknown = self.grid.frontier_free(), self.grid.unknown()
         found: List[Target] = []
         path_costs = self._reach(costs, drivable) if self.config.reachable_targets_only else None
+        # a frontier that survived a visit is offered again with a goal away from where that visit ended
+        off_blacklist = ~self._near_blacklist(blacklist, margin_cells=1)  # a cell more: the check below is exact
+        goal_costs_off = np.where(off_blacklist, goal_costs, np.inf)
+        costs_off = np.where(off_blacklist, costs, np.inf)
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers, path_costs=path_costs,
                                 blacklist=blacklist, occupied=self.grid.occupied()):
-            gx, gy = self._drivable_near(f.goal_cell, costs, goal_costs)  # the frontier cell may hug a wall
+            gx, gy = self._drivable_near(f.goal_cell, costs_off, goal_costs_off)  # the frontier cell may hug a wall
             if self._blacklisted(gx, gy, blacklist):  # the blacklist holds goals as sent, not frontier cells
                 continue
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
@@ -449,13 +453,13 @@ class WorldModel:
         out[rows, cols] = relabelled + 1
         return out, int(relabelled.max()) + 2
 
-    def _near_blacklist(self, blacklist: List[Tuple[float, float]]) -> np.ndarray:
-        """Cells within blacklist_tolerance of a goal already given up (bool grid)."""
+    def _near_blacklist(self, blacklist: List[Tuple[float, float]], margin_cells: int = 0) -> np.ndarray:
+        """Cells within blacklist_tolerance (plus ``margin_cells``) of a goal already given up (bool grid)."""
         near = np.zeros(self.grid.geometry.shape, dtype=bool)
         if not blacklist:
             return near
         geometry = self.grid.geometry
-        radius = int(np.ceil(self.config.frontiers.blacklist_tolerance / geometry.resolution))
+        radius = int(np.ceil(self.config.frontiers.blacklist_tolerance / geometry.resolution)) + margin_cells
         for bx, by in blacklist:
             row, col = geometry.cell_of(bx, by)
             cv2.circle(near.view(np.uint8), (col, row), radius, 1, -1)

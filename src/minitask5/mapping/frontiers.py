@@ -114,8 +114,9 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
             if pick is None:
                 continue
             path_cost = np.inf
-        elif path_costs is not None:
-            reach = path_costs[r, c]
+        elif path_costs is not None:  # the cheapest cell to reach away from goals given up or visited
+            reach = np.where(_open_cells(r, c, geometry, blacklist, config.blacklist_tolerance), path_costs[r, c],
+                             np.inf)
             pick = int(np.argmin(reach))
             path_cost = float(reach[pick])
             if not np.isfinite(path_cost):
@@ -158,13 +159,21 @@ def _nearest_open_cell(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometr
     """Index of the cell (rows[i], cols[i]) nearest ``robot`` (m) and farther than ``tolerance`` (m) from
     every blacklisted point, or None."""
     points = geometry.centers_of(rows, cols)
-    open_cells = np.ones(len(rows), dtype=bool)
-    for bx, by in blacklist:
-        open_cells &= np.hypot(points[:, 0] - bx, points[:, 1] - by) > tolerance
+    open_cells = _open_cells(rows, cols, geometry, blacklist, tolerance)
     if not open_cells.any():
         return None
     distance = np.where(open_cells, np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1]), np.inf)
     return int(np.argmin(distance))
+
+
+def _open_cells(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, blacklist: Sequence[Point],
+                tolerance: float) -> np.ndarray:
+    """Which cells (rows[i], cols[i]) lie farther than ``tolerance`` (m) from every blacklisted point."""
+    points = geometry.centers_of(rows, cols)
+    open_cells = np.ones(len(rows), dtype=bool)
+    for bx, by in blacklist:
+        open_cells &= np.hypot(points[:, 0] - bx, points[:, 1] - by) > tolerance
+    return open_cells
 
 
 def frontier_cells(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, min_pocket: float) -> np.ndarray:
