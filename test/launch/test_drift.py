@@ -75,5 +75,5 @@ def test_without_any_correction_there_is_no_collision_no_tile_entry_and_a_report
     assert stats["max_odom_error_m"] > 0.5, stats
     assert stats["collisions"] == 0, stats["contacts"]
     assert stats["tile_entries"] == 0, stats["entries"]
-    assert report["finished"] in ("explored", "time_limit", "stuck"), log[-2000:]
+    assert report["finished"] in ("explored", "unreachable", "time_limit", "stuck"), log[-2000:]
     assert log.count("Found ") == len(report["objects"])

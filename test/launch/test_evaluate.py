@@ -33,7 +33,7 @@ def test_evaluate_runs_scores_and_summarises_missions(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert len(summary["missions"]) == 4
     for result in summary["missions"]:
-        assert result["finished"] in ("explored", "time_limit", "stuck"), result
+        assert result["finished"] in ("explored", "unreachable", "time_limit", "stuck"), result
         folder = out / result["world"] / result["policy"] / str(result["seed"])
         assert (folder / "result.json").exists() and (folder / "map.png").stat().st_size > 1000
     room = [r for r in summary["missions"] if r["world"] == "room_red_ahead"]

@@ -11,7 +11,7 @@ from helpers import wait_for
 NAMES = itertools.count()
 
 
-def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_reports_on_ctrl_c(
+def test_explorer_with_an_aborting_move_base_retries_answers_services_and_reports_on_ctrl_c(
         nodes, ros_client, tmp_path, clean_params):
     from std_srvs.srv import Trigger
 
@@ -21,8 +21,9 @@ def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_rep
     nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_x{n}", "_speed:=3.0", "_camera_width:=320",
                 "_camera_height:=240")
     nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[aborted]", "_delay:=0.5")
+    # retried without end, so that the mission goes on until Ctrl-C (with 2 retries it ends 'unreachable')
     explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_x{n}", f"_report_path:={report}",
-                           "_progress_log_period:=2.0")
+                           "_progress_log_period:=2.0", "_goal_retries:=1000")
     service = f"/explorer_x{n}/report"
     ros_client.wait_for_service(service, timeout=30)
     from visualization_msgs.msg import MarkerArray
@@ -34,7 +35,8 @@ def test_explorer_with_an_aborting_move_base_blacklists_answers_services_and_rep
         lambda msg: seen_targets.extend(m for m in msg.markers if m.ns == "targets"))
     assert wait_for(lambda: seen_targets, 60), nodes.output(explorer)[-2000:]
     subscriber.unregister()
-    assert wait_for(lambda: "aborted: blacklisted" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
+    assert wait_for(lambda: "move_base aborted it: tried again in 60 s" in nodes.output(explorer), 60), \
+        nodes.output(explorer)[-2000:]
     answer = ros_client.ServiceProxy(service, Trigger)()
     assert answer.success and json.loads(answer.message)["finished"] is None
     assert ros_client.ServiceProxy(f"/explorer_x{n}/pause", Trigger)().message == "paused"
@@ -118,7 +120,7 @@ def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up
         nodes.output(explorer)[-2000:]
     # the server comes only now, however long the explorer took to start (startup_delay: test_fake_move_base)
     nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[hang]")
-    assert wait_for(lambda: "still active after 4 s: cancelled and blacklisted" in nodes.output(explorer), 60), \
+    assert wait_for(lambda: "still active after 4 s: tried again in" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]  # the server came, took a goal that never ended: given up
     assert wait_for(lambda: GoalStatus.PREEMPTED in statuses, 10)
 

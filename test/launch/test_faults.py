@@ -44,6 +44,6 @@ def test_the_navigator_crash_is_survived_and_goals_go_to_the_restarted_one(fault
 
 def test_objects_are_found_and_the_report_holds_them(faulty_mission):
     report, _, log = faulty_mission
-    assert report["finished"] in ("explored", "time_limit"), log[-2000:]
+    assert report["finished"] in ("explored", "unreachable", "time_limit"), log[-2000:]
     assert len(report["objects"]) >= 2, report["objects"]
     assert log.count("Found ") == len(report["objects"])

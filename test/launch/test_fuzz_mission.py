@@ -107,7 +107,7 @@ def test_a_mission_goes_on_through_hundreds_of_malformed_messages(nodes, ros_cli
         recorder.close()
     report = json.loads((tmp_path / "report.json").read_text())
     stats = json.loads((tmp_path / "stats.json").read_text())
-    assert report["finished"] in ("explored", "time_limit"), log[-3000:]
+    assert report["finished"] in ("explored", "unreachable", "time_limit"), log[-3000:]
     assert stats["collisions"] == 0, stats["contacts"]
     assert "image dropped" in log and "unusable scan" in log and "grid ignored" in log
     for publisher in publishers.values():
