@@ -645,3 +645,27 @@ def test_a_frontier_that_survives_a_visit_is_offered_again_with_a_goal_away_from
     again = [t for t in model.targets(pose, [(first.x, first.y)]) if t.kind == "frontier"]
     assert again, "the frontier is still there: it must be offered again"
     assert math.hypot(again[0].x - first.x, again[0].y - first.y) > 0.4
+
+
+def test_a_failed_goal_comes_back_at_once_when_the_map_round_it_changes():
+    from minitask5.explorer.giveup import GivenUp, RetryConfig
+
+    given_up = GivenUp(RetryConfig(retries=2, retry_after=60.0, map_change=40))
+    given_up.fail(1.0, 1.0, "aborted", now=0.0, signature=(100, 10, 0))
+    assert not given_up.revive_changed(5.0, lambda x, y: (120, 10, 0))  # 20 cells more: not enough
+    assert (1.0, 1.0) in given_up.kept_out(5.0)
+    revived = given_up.revive_changed(6.0, lambda x, y: (100, 10, 45))  # a tile seen there since
+    assert [(e.x, e.y) for e in revived] == [(1.0, 1.0)] and (1.0, 1.0) not in given_up.kept_out(6.0)
+    for now in (7.0, 8.0, 9.0, 10.0, 11.0):  # failing again and again, the map changing each time
+        given_up.fail(1.0, 1.0, "aborted", now=now, signature=(100 + 50 * int(now), 10, 0))
+        given_up.revive_changed(now + 0.5, lambda x, y: (10000, 10, 0))
+    assert given_up.failed[0].failures == 6 and (1.0, 1.0) in given_up.kept_out(1e6)  # bounded: 2 x (2 + 1)
+
+
+def test_the_map_signature_counts_what_the_map_holds_round_a_place():
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    before = model.map_signature(1.0, 0.0)
+    for _ in range(3):
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(np.full(360, 1.5), 0.0, math.radians(1), 0.1, 3.5))
+    after = model.map_signature(1.0, 0.0)
+    assert after[0] > before[0] + 100 and after[1] > before[1]  # the floor and the ring wall seen

@@ -46,6 +46,8 @@ class Context:
     # a way out (v, w) when the body can neither turn on the spot nor back straight off (None: none)
     escape: Callable[[], Optional[Tuple[float, float]]] = lambda: None
     path_length: float = 0.0  # m driven since the mission started
+    # what the map holds around (x, y) m (cell counts), to tell when it has changed there
+    map_signature: Callable[[float, float], Tuple[int, ...]] = lambda x, y: ()
 
 
 @dataclass
@@ -328,25 +330,28 @@ class Explore(Behaviour):
                 self.given_up.visit(self.goal.x, self.goal.y)
                 self.goal = None
             elif ctx.goal_state == "aborted":
-                self._fail(self.goal.x, self.goal.y, "move_base aborted it", ctx.now)
+                self._fail(self.goal.x, self.goal.y, "move_base aborted it", ctx)
                 self.goal = None
             elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
-                self._fail(self.goal.x, self.goal.y, f"still active after {cfg.goal_timeout:.0f} s", ctx.now)
+                self._fail(self.goal.x, self.goal.y, f"still active after {cfg.goal_timeout:.0f} s", ctx)
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif self._stalled(ctx):
                 self._fail(self.goal.x, self.goal.y, f"the robot did not move for {cfg.goal_stall_time:.0f} s",
-                           ctx.now)
+                           ctx)
                 self.goal, self.sent = None, False
                 return Command(cancel=True)
             elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
                 if not self._moved_since_send(ctx):  # as the original did: unreachable
-                    self._fail(self.goal.x, self.goal.y, f"no movement in {cfg.goal_hold_time:.1f} s", ctx.now)
+                    self._fail(self.goal.x, self.goal.y, f"no movement in {cfg.goal_hold_time:.1f} s", ctx)
                 self.goal, self.sent = None, False  # run for a while, cancel, choose again
                 return Command(cancel=True)
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
+        for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature):
+            self.log(f"explorer: the map round ({entry.x:.2f}, {entry.y:.2f}) has changed since it failed: "
+                     f"trying it again")
         targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
         if not targets and self.given_up.retry_now(ctx.now):  # nothing else left: the waiting ones, at once
             self.log("explorer: nothing else left: trying the goals given up for a while again")
@@ -373,7 +378,7 @@ class Explore(Behaviour):
             self.fruitless = self.fruitless + 1 if distance > self.distance_at_send - PROGRESS_DISTANCE else 0
             if self.fruitless >= cfg.goal_max_interruptions:
                 self._fail(chosen.x, chosen.y, f"interrupted {self.fruitless} times without getting nearer",
-                           ctx.now)
+                           ctx)
                 self.goal, self.sent, self.last_target, self.interrupted = None, False, None, False
                 return Command(cancel=True)
         self.interrupted, self.distance_at_send = False, distance
@@ -393,8 +398,9 @@ class Explore(Behaviour):
         return [t for t in ctx.targets(kept_out)  # never a target kept out, whatever the source
                 if all(math.hypot(t.x - x, t.y - y) > tolerance for x, y in kept_out)]
 
-    def _fail(self, x: float, y: float, why: str, now: float) -> None:
-        entry = self.given_up.fail(x, y, why, now)
+    def _fail(self, x: float, y: float, why: str, ctx: Context) -> None:
+        now = ctx.now
+        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y))
         later = (f"tried again in {entry.retry_at - now:.0f} s at the earliest" if math.isfinite(entry.retry_at)
                  else "given up" if entry.failures == 1 else f"given up after {entry.failures} tries")
         self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")

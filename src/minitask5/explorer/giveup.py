@@ -5,14 +5,17 @@ A goal that failed (aborted by move_base, timed out, stalled, interrupted withou
 may fail for a passing reason - a band closed by a tile seen from the wrong side, a wedge, a
 recovery that ran out of time - so it is kept out only for a back-off that doubles at each
 failure (``retry_after`` s, then twice that, ...), and for good after ``retries`` retries. When
-nothing else is left, the ones waiting are tried at once. Positions in the global frame (m), times
-in sim seconds.
+nothing else is left, the ones waiting are tried at once; and one whose surroundings have changed on
+the map since it failed (cells observed, obstacles, tiles within a metre) is tried at once too, up to
+twice the retries in all. Positions in the global frame (m), times in sim seconds.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple
+
+Signature = Tuple[int, ...]  # what the map holds around a place (counts of cells), to tell when it changed
 
 
 @dataclass
@@ -22,6 +25,7 @@ class FailedGoal:
     why: str  # what the last failure was
     failures: int = 1
     retry_at: float = math.inf  # s: chosen again from then on (inf: given up for good)
+    signature: Signature = ()  # the map around it when it last failed
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,7 @@ class RetryConfig:
     tolerance: float = 0.4  # m: a goal this near a given-up one is the same goal
     retries: int = 2  # times a failed goal is tried again before it is given up for good
     retry_after: float = 60.0  # s kept out after its first failure, doubled at each further one
+    map_change: int = 40  # cells: a change this large around a failed goal brings it back at once
 
 
 class GivenUp:
@@ -42,14 +47,16 @@ class GivenUp:
     def visit(self, x: float, y: float) -> None:
         self.visited.append((x, y))
 
-    def fail(self, x: float, y: float, why: str, now: float) -> FailedGoal:
-        """Record a failure of the goal at (x, y); returns its entry (``retry_at`` says when it comes back)."""
+    def fail(self, x: float, y: float, why: str, now: float, signature: Signature = ()) -> FailedGoal:
+        """Record a failure of the goal at (x, y) with the map around it then (``signature``); returns its
+        entry (``retry_at`` says when it comes back)."""
         entry = self._entry(x, y)
         if entry is None:
             entry = FailedGoal(x, y, why)
             self.failed.append(entry)
         else:
             entry.failures, entry.why = entry.failures + 1, why
+        entry.signature = signature
         cfg = self.config
         entry.retry_at = (now + cfg.retry_after * 2.0 ** (entry.failures - 1)
                           if entry.failures <= cfg.retries else math.inf)
@@ -69,6 +76,19 @@ class GivenUp:
         for entry in waiting:
             entry.retry_at = now
         return bool(waiting)
+
+    def revive_changed(self, now: float, signature_of: Callable[[float, float], Signature]) -> List[FailedGoal]:
+        """Bring back at once each kept-out failed goal whose surroundings changed by ``map_change`` cells
+        or more since it failed (at most ``2 * (retries + 1)`` failures in all); returns them."""
+        revived = []
+        for entry in self.failed:
+            if now >= entry.retry_at or entry.failures >= 2 * (self.config.retries + 1) or not entry.signature:
+                continue
+            now_there = signature_of(entry.x, entry.y)
+            if sum(abs(a - b) for a, b in zip(now_there, entry.signature)) >= self.config.map_change:
+                entry.retry_at, entry.signature = now, now_there
+                revived.append(entry)
+        return revived
 
     def for_good(self) -> List[FailedGoal]:
         return [f for f in self.failed if math.isinf(f.retry_at)]

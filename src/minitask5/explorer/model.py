@@ -469,6 +469,19 @@ class WorldModel:
         """Share (0..1) of the drivable area the camera has seen."""
         return self.coverage.fraction_of(self._drivable())
 
+    def map_signature(self, x: float, y: float, radius: float = 1.0) -> Tuple[int, int, int]:
+        """Cells observed, occupied and tiles within the square of half-side ``radius`` m round (x, y)."""
+        geometry = self.grid.geometry
+        row, col = geometry.cell_of(x, y)
+        reach = int(np.ceil(radius / geometry.resolution))
+        r0, r1 = max(0, row - reach), min(geometry.height, row + reach + 1)
+        c0, c1 = max(0, col - reach), min(geometry.width, col + reach + 1)
+        if r0 >= r1 or c0 >= c1:
+            return (0, 0, 0)
+        window = (slice(r0, r1), slice(c0, c1))
+        return (int(np.count_nonzero(self.grid.observed[window])), int(np.count_nonzero(self.grid.occupied()[window])),
+                int(np.count_nonzero(self.keepout.mask()[window])))
+
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""
         unseen = self._drivable() & ~self.coverage.seen

@@ -351,7 +351,8 @@ class ExplorerNode:
             objects=self.model.objects_in_view, goal_state=self._goal_state(),
             targets=lambda blacklist: self.model.targets(pose, blacklist),
             turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length,
-            drive_ok=lambda v, w: self.model.drive_ok(pose, v, w), escape=lambda: self.model.escape_command(pose))
+            drive_ok=lambda v, w: self.model.drive_ok(pose, v, w), escape=lambda: self.model.escape_command(pose),
+            map_signature=self.model.map_signature)
 
     def _goal_state(self) -> str:
         if not self.move_base.server_ready():
