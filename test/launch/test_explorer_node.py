@@ -137,7 +137,9 @@ def test_without_a_map_frame_and_localise_never_the_explorer_works_in_odom(
     explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_o{n}", "_localise:=never",
                            f"_report_path:={tmp_path / 'r.json'}")
     assert wait_for(lambda: "working in odom" in nodes.output(explorer), 60), nodes.output(explorer)[-2000:]
-    assert "mission started in frame odom" in nodes.output(explorer)
+    # the mission starts on a later cycle, once the pose and a scan are in
+    assert wait_for(lambda: "mission started in frame odom" in nodes.output(explorer), 30), \
+        nodes.output(explorer)[-2000:]
     grid = ros_client.wait_for_message(f"/explorer_o{n}/map", OccupancyGrid, timeout=30)
     assert grid.header.frame_id == "odom"
 

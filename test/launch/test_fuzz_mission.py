@@ -4,7 +4,7 @@ While a mission runs on the training world, a few hundred random, malformed mess
 (seeded): scans whose ranges do not fit their angles or hold NaN limits, images whose data, step or
 encoding do not add up, CameraInfo with zero or NaN focal lengths, grids whose size does not match
 their data, goals with NaN poses or zero quaternions, NaN transforms, action status for goals nobody
-sent. The nodes must name and drop them and go on deciding: no heartbeat gap over 1 s of wall time,
+sent. The nodes must name and drop them and go on deciding: no heartbeat gap over 3 s of wall time,
 no collision, and the mission ends by itself with a report.
 """
 import json
@@ -103,7 +103,9 @@ def test_a_mission_goes_on_through_hundreds_of_malformed_messages(nodes, ros_cli
     for node, recorder in beats.items():
         times = [t for t in recorder.snapshot() if fuzzed[0] - 1.0 <= t <= fuzzed[1] + 1.0]
         gaps = [b - a for a, b in zip(times, times[1:])]
-        assert times and max(gaps) <= 1.0, (node, max(gaps, default=None), len(times))
+        # liveness, not speed: a cycle stuck on a malformed message leaves gaps of tens of seconds; a machine
+        # loaded twice over (CI beside an evaluation) stretched a healthy one to 2 s
+        assert times and max(gaps) <= 3.0, (node, max(gaps, default=None), len(times))
         recorder.close()
     report = json.loads((tmp_path / "report.json").read_text())
     stats = json.loads((tmp_path / "stats.json").read_text())
