@@ -4,6 +4,7 @@ These tests need the workspace environment (``source tools/env.sh``; ``make test
 """
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -11,7 +12,7 @@ import socket
 import subprocess
 import time
 from pathlib import Path
-from typing import Callable, Dict, Iterator, List, Optional
+from typing import Callable, Dict, Iterator, List, Optional, Tuple
 
 import pytest
 
@@ -71,6 +72,16 @@ def run_launch(log_path: Path, *args: str, timeout: float) -> bool:
             return proc.poll() is not None
         finally:
             end_process(proc, timeout=20)
+
+
+def run_mission(out: Path, launch: str, *args: str, timeout: float = 600) -> Tuple[dict, dict, str]:
+    """Run ``launch`` with ARGS and report/stats paths in ``out`` (see :func:`run_launch`); returns the report,
+    the simulator's statistics and the log. Fails with the log's tail when there is no report."""
+    run_launch(out / "mission.log", launch, *args, f"report_path:={out / 'report.json'}",
+               f"stats_path:={out / 'stats.json'}", timeout=timeout)
+    text = (out / "mission.log").read_text(errors="replace")
+    assert (out / "report.json").exists(), text[-3000:]
+    return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text
 
 
 @pytest.fixture(scope="session")

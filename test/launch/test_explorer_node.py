@@ -157,7 +157,9 @@ def test_without_a_map_frame_the_explorer_localises_itself_and_publishes_map_to_
                            "_initial_pose_y:=4.2", f"_report_path:={tmp_path / 'r.json'}")
     assert wait_for(lambda: "localising by scan matching" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]
-    assert "mission started in frame map at (-1.50, 4.20)" in nodes.output(explorer)
+    # as in the odom case: the mission starts on a later cycle
+    assert wait_for(lambda: "mission started in frame map at (-1.50, 4.20)" in nodes.output(explorer), 30), \
+        nodes.output(explorer)[-2000:]
     buffer = tf2_ros.Buffer()
     listener = tf2_ros.TransformListener(buffer)
     try:

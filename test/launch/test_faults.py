@@ -2,11 +2,10 @@
 aborts goals and crashes mid-mission (roslaunch restarts it). The explorer's promises must hold:
 no collision, no tile entry, objects found and reported, a report on disk, a clear word in the log.
 """
-import json
 
 import pytest
 
-from conftest import REPO, run_launch
+from conftest import REPO, run_mission
 
 
 @pytest.fixture(scope="module")
@@ -15,13 +14,9 @@ def faulty_mission(tmp_path_factory):
     navigator_faults = out / "navigator_faults.yaml"
     navigator_faults.write_text("fault_abort_share: 0.2\nfault_abort_after: 2.0\nfault_start_delay: 5.0\n"
                                 "fault_exit_after: 40.0\n")
-    run_launch(out / "mission.log", "mission.launch", "seed:=2", "time_limit:=150",
-               f"sim_params:={REPO / 'config' / 'faults' / 'sim_faults.yaml'}",
-               f"navigator_overrides:={navigator_faults}", "navigator_respawn:=true",
-               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
-    text = (out / "mission.log").read_text(errors="replace")
-    assert (out / "report.json").exists(), text[-3000:]
-    return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text
+    return run_mission(out, "mission.launch", "seed:=2", "time_limit:=150",
+                       f"sim_params:={REPO / 'config' / 'faults' / 'sim_faults.yaml'}",
+                       f"navigator_overrides:={navigator_faults}", "navigator_respawn:=true")
 
 
 def test_no_collision_and_no_tile_entry_through_the_faults(faulty_mission):

@@ -6,25 +6,19 @@ truth; the explorer never does): every object found once, within 0.5 m, in its c
 collision; no tile entry; finished because nothing was left, before the 600 s time limit. How long the
 mission takes is a benchmark (docs/benchmarks.md), not an assert: on this world it ends after 220-400 s.
 """
-import json
 
 import pytest
 
 from minitask5.evaluation.scoring import score_objects
 from minitask5.world import open_world
 
-from conftest import run_launch
+from conftest import run_mission
 
 
 @pytest.fixture(scope="module")
 def mission(tmp_path_factory):
     out = tmp_path_factory.mktemp("mission")
-    run_launch(out / "mission.log", "mission.launch", "seed:=1", "time_limit:=600",
-               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
-    text = (out / "mission.log").read_text(errors="replace")
-    assert (out / "report.json").exists(), text[-3000:]
-    return (json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text,
-            out)
+    return (*run_mission(out, "mission.launch", "seed:=1", "time_limit:=600"), out)
 
 
 def test_every_object_is_found_once_within_half_a_metre(mission):

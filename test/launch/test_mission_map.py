@@ -6,24 +6,18 @@ on. Once that whole floor was one target at the robot's own cell, and the missio
 with nothing found (issue 15); now every object must be found, once, without a collision or a tile
 entry, and the mission must end by itself.
 """
-import json
 
 import pytest
 
 from minitask5.evaluation.scoring import score_objects
 from minitask5.world import open_world
 
-from conftest import run_launch
+from conftest import run_mission
 
 
 @pytest.fixture(scope="module")
 def mission(tmp_path_factory):
-    out = tmp_path_factory.mktemp("mission_map")
-    run_launch(out / "mission.log", "mission_map.launch", "seed:=1", "time_limit:=600",
-               f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", timeout=600)
-    text = (out / "mission.log").read_text(errors="replace")
-    assert (out / "report.json").exists(), text[-3000:]
-    return json.loads((out / "report.json").read_text()), json.loads((out / "stats.json").read_text()), text
+    return run_mission(tmp_path_factory.mktemp("mission_map"), "mission_map.launch", "seed:=1", "time_limit:=600")
 
 
 def test_with_a_prebuilt_map_every_object_is_found_once(mission):
