@@ -62,6 +62,8 @@ odom_yaw_drift: 0.001
 odom_linear_scale_error: 0.0
 # Odometry counts this share more turn than turned (a wheel base a little off: a few degrees per turn). [-]
 odom_angular_scale_error: 0.0
+# Odometry turns this much per metre driven straight (wheels of unequal diameter: 0.5 % on a waffle gives about 0.017 rad/m). [rad/m]
+odom_curvature_error: 0.0
 # perfect: map -> odom corrects drift at once; lagged: every localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift is never corrected); none: no map frame (a robot without a localiser). [-]
 localization: perfect
 # Time between two corrections with localization lagged. [s]

@@ -20,7 +20,10 @@ from minitask5.world import open_world
 
 from conftest import REPO, run_launch
 
-DRIFT = {"odom_linear_noise": 0.05, "odom_angular_noise": 0.1, "odom_yaw_drift": 0.03, "seed": 3}
+# the random walk alone left odometry only 0.15 m off in one CI run (its draws depend on when the robot moves);
+# the curvature error (wheels of unequal size) makes the error grow with every metre driven
+DRIFT = {"odom_linear_noise": 0.05, "odom_angular_noise": 0.1, "odom_yaw_drift": 0.03, "odom_curvature_error": 0.05,
+         "seed": 3}
 
 
 def drift_mission(tmp_path_factory, localization: str, *args: str):

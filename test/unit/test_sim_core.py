@@ -272,6 +272,17 @@ def test_odometry_scale_errors_drift_with_distance_and_turn():
     assert sim.odom.yaw - odom_start == pytest.approx(1.03 * (sim.body.yaw - body_start), rel=1e-6)
 
 
+def test_a_curvature_error_turns_odometry_in_proportion_to_the_distance_driven_straight():
+    from minitask5.sim.simulator import OdometryNoise
+
+    uneven = OdometryNoise(linear=0.0, angular=0.0, yaw_drift=0.0, curvature_error=0.05)
+    sim = Simulator(world(), SimConfig(odometry_noise=uneven))
+    drive(sim, 0.2, 0.0, 10.0)  # about 2 m straight on: odometry believes it turned 0.1 rad to the left
+    assert sim.body.yaw == pytest.approx(sim.world.robot_pose.yaw, abs=1e-9)
+    assert sim.odom.yaw == pytest.approx(0.05 * sim.path_length, rel=1e-3)
+    assert sim.odom.y > 0.05  # and so places itself off to that side
+
+
 def test_the_lagged_localiser_corrects_every_period_and_holds_in_between():
     from minitask5.sim.localiser import LocaliserModel
 

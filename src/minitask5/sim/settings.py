@@ -54,6 +54,8 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
       "wheel radius a little off; real waffles drift 1-3 % of the distance).", -0.5, 0.5),
     P("odom_angular_scale_error", float, 0.0, "-", "Odometry counts this share more turn than turned (a wheel "
       "base a little off: a few degrees per turn).", -0.5, 0.5),
+    P("odom_curvature_error", float, 0.0, "rad/m", "Odometry turns this much per metre driven straight (wheels of "
+      "unequal diameter: 0.5 % on a waffle gives about 0.017 rad/m).", -1.0, 1.0),
     P("localization", str, "perfect", "-", "perfect: map -> odom corrects drift at once; lagged: every "
       "localization_period s, held in between (as AMCL does); odometry: map -> odom stays at the spawn (drift "
       "is never corrected); none: no map frame (a robot without a localiser).",
@@ -125,7 +127,8 @@ def sim_config(values: Dict[str, Any]) -> Tuple[SimConfig, NodeSettings]:
     drive = DriveLimits(linear_accel=values["max_linear_accel"], angular_accel=values["max_angular_accel"],
                         cmd_timeout=values["cmd_vel_timeout"])
     noise = OdometryNoise(values["odom_linear_noise"], values["odom_angular_noise"], values["odom_yaw_drift"],
-                          values["odom_linear_scale_error"], values["odom_angular_scale_error"])
+                          values["odom_linear_scale_error"], values["odom_angular_scale_error"],
+                          values["odom_curvature_error"])
     faults = FaultConfig(**{name[len("fault_"):]: values[name] for name in values if name.startswith("fault_")})
     config = SimConfig(physics_dt=1.0 / values["physics_rate"], laser=laser, camera=camera, drive=drive,
                        odometry_noise=noise, faults=faults, seed=values["seed"])

@@ -29,13 +29,15 @@ CONTACT_SEARCH_STEPS = 10  # bisections: a step of at most 2.6 mm is resolved to
 @dataclass(frozen=True)
 class OdometryNoise:
     """Odometry error: per-step relative noise on distance and turn, a yaw random walk (rad/sqrt(s)), and
-    systematic scale errors (shares) on distance and turn, as a wheel radius or wheel base a little off gives."""
+    systematic scale errors (shares) on distance and turn, as a wheel radius or wheel base a little off gives,
+    and a curvature error (rad/m of odometry turn per metre driven), as wheels of unequal diameter give."""
 
     linear: float = 0.01
     angular: float = 0.02
     yaw_drift: float = 0.001
     linear_scale_error: float = 0.0
     angular_scale_error: float = 0.0
+    curvature_error: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -182,7 +184,7 @@ class Simulator:
         n_lin, n_ang, n_drift = self.odom_rng.standard_normal(3)
         v_odom = v * (1.0 + noise.linear_scale_error + noise.linear * n_lin)
         w_odom = w * (1.0 + noise.angular_scale_error + noise.angular * n_ang)
-        w_odom += noise.yaw_drift * n_drift / math.sqrt(dt) * (v != 0 or w != 0)
+        w_odom += noise.yaw_drift * n_drift / math.sqrt(dt) * (v != 0 or w != 0) + noise.curvature_error * v
         self.odom.x, self.odom.y, self.odom.yaw = integrate_pose(self.odom.x, self.odom.y, self.odom.yaw,
                                                                  v_odom, w_odom, dt)
         self.odom.v, self.odom.w = v_odom, w_odom
