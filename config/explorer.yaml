@@ -64,8 +64,10 @@ map_update_period: 0.0
 camera_range: 2.5
 # Clearance the planner keeps from obstacles (keep equal to move_base's). [m]
 robot_radius: 0.18
-# Clearance the planner keeps from tiles (keep equal to move_base's). [m]
+# Clearance from tiles that goals keep (the body turns there) and the planner prefers (keep equal to the navigator's). [m]
 keepout_radius: 0.27
+# Closest the planner's paths come to a tile: half the body's width plus 0.05 m (keep equal to the navigator's). [m]
+tile_clearance: 0.203
 # Goals keep this far from obstacles where the area allows, so that the body can turn on the spot there (the waffle's corners swing out to 0.26 m). [m]
 turn_clearance: 0.28
 # Height of the ~keepout_cloud points (inside an obstacle layer's min/max_obstacle_height). [m]

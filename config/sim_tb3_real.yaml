@@ -38,6 +38,7 @@ odom_angular_noise: 0.02
 odom_yaw_drift: 0.002
 odom_linear_scale_error: 0.02
 odom_angular_scale_error: 0.03
+odom_curvature_error: 0.0
 localization: none
 localization_period: 2.0
 fault_scan_drop: 0.0

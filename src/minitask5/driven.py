@@ -1,11 +1,12 @@
 """Where the robot has driven: cells its centre occupied, which stay open to plans beside tiles.
 
-The keepout band round a blue tile (the tile plus ~keepout_radius for the robot's centre, the
-waffle's swept radius) is wider than the body needs to pass straight by: a robot that drove along a
-tile before the camera placed it, or through a gap between a tile and a wall, would find its way
-back closed once the band is drawn, and give up on everything behind it. So the band yields on the
-cells the centre has been on, down to ``DRIVEN_TILE_CLEARANCE`` (half the body's width plus a margin,
-so the body still keeps off the tile); the tile itself never yields. Positions in the grid's frame (m).
+Round a blue tile the robot's centre keeps ``TILE_CLEARANCE`` (half the body's width plus
+``TILE_MARGIN``: the footprint passing straight by stays 0.05 m off) as a hard limit, and prefers
+~keepout_radius (the waffle's swept radius, where it can turn on the spot) at a price. A robot that
+drove along a tile before the camera placed it would still find its way back closed where it passed
+nearer than that: so on the cells the centre has been on the limit yields further, down to
+``DRIVEN_TILE_CLEARANCE`` (the body still keeps off the tile); the tile itself never yields. Positions
+in the grid's frame (m).
 """
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ from minitask5.gridgeom import GridGeometry
 from minitask5.robot import WAFFLE
 
 DRIVEN_TILE_CLEARANCE = WAFFLE.width / 2.0 + 0.02  # m from a tile the centre may keep on a driven cell
+TILE_MARGIN = 0.05  # m: the body passing straight by a tile keeps at least this far off it
+TILE_CLEARANCE = WAFFLE.width / 2.0 + TILE_MARGIN  # m: the hard limit for the centre beside a tile
 
 
 def driven_mask(geometry: GridGeometry, positions: Iterable[Tuple[float, float]], grow_cells: int = 1) -> np.ndarray:
@@ -35,7 +38,7 @@ def driven_mask(geometry: GridGeometry, positions: Iterable[Tuple[float, float]]
     return mask
 
 
-def clear_of_tiles(tile_distance: np.ndarray, driven: np.ndarray, keepout_radius: float) -> np.ndarray:
+def clear_of_tiles(tile_distance: np.ndarray, driven: np.ndarray, clearance: float = TILE_CLEARANCE) -> np.ndarray:
     """Cells where the robot's centre may be (bool grid): ``tile_distance`` (m, to the nearest tile cell's
-    edge) over ``keepout_radius``, or over DRIVEN_TILE_CLEARANCE on a ``driven`` cell."""
-    return (tile_distance > keepout_radius) | (driven & (tile_distance > DRIVEN_TILE_CLEARANCE))
+    edge) over ``clearance``, or over DRIVEN_TILE_CLEARANCE on a ``driven`` cell."""
+    return (tile_distance > clearance) | (driven & (tile_distance > DRIVEN_TILE_CLEARANCE))

@@ -1,23 +1,25 @@
-"""Where the robot drove in, it can drive out: the keepout band yields on driven cells (minitask5.driven)."""
+"""Passing tiles: the body's half width plus 0.05 m is the hard limit, the swept radius costs, and where the
+robot drove in it can drive out (minitask5.driven)."""
 import numpy as np
+import pytest
 
-from minitask5.driven import DRIVEN_TILE_CLEARANCE, driven_mask
+from minitask5.driven import DRIVEN_TILE_CLEARANCE, TILE_CLEARANCE, driven_mask
 from minitask5.explorer.model import ModelConfig, WorldModel
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles
 from minitask5.mapping.occupancy import GridConfig
-from minitask5.navigation.costmap import DRIVEN_BAND_COST, INSCRIBED, LETHAL
+from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL
 from minitask5.navigation.planner import plan_path
 
 from test_navigation_core import RES, costmap_of, room
 
-# A wall across the room at x = 0 from the south wall up to y = 0.95 (its face at 1.0), and a tile
-# against the north wall (y in [1.45, 1.95]): a 0.45 m gap between the wall's end and the tile, which
-# the keepout band (0.27 m for the centre) plus the robot radius (0.18 m) closes, while the body
-# (0.306 m wide) passes it.
+# A wall across the room at x = 0 from the south wall up to y = 0.95, and a tile against the north wall
+# (y in [1.45, 1.95], rasterised a cell wider, from 1.40): a gap of 0.45 m on the grid between the wall's
+# end and the tile, which the body (0.306 m wide) passes with 0.07 m to spare on each side.
 WALL = (0.0, -0.5, 2.9, np.pi / 2)  # centre, length along y: y in [-1.95, 0.95]
 TILE = (0.0, 1.7)
-GAP_Y = 1.225  # m: the gap's middle, 0.225 m from the wall's face and from the tile
+GAP_Y = 1.2  # m: the gap's middle on the grid
+SWEPT = 0.27  # m: a clearance as large as the swept radius, as the keepout band was before issue 15
 
 
 def gap_world():
@@ -33,17 +35,44 @@ def test_the_driven_mask_marks_the_cells_the_centre_was_on_and_their_neighbours(
     assert not driven_mask(geometry, []).any()
 
 
-def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile():
+def test_a_gap_of_0_45_m_between_a_wall_and_a_tile_is_passable_at_a_price_and_half_a_body_off_the_tile():
     grid, geometry, tiles, tile_geometry = gap_world()
-    closed = costmap_of(grid, geometry)
-    closed.set_keepout(tiles.data, tile_geometry)
-    assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None  # the band closes the gap
     costmap = costmap_of(grid, geometry)
+    costmap.set_keepout(tiles.data, tile_geometry)
+    cost = costmap.costs()
+    across = [int(cost[geometry.cell_of(0.0, y)]) for y in np.arange(1.0, 1.45, RES)]
+    assert BAND_COST in across and min(across) >= BAND_COST  # nearer the tile than the swept radius: dear
+    assert cost[geometry.cell_of(0.0, 1.45 - TILE_CLEARANCE + 0.03)] >= INSCRIBED  # nearer than the limit: closed
+    plan = plan_path(cost, geometry, (1.0, GAP_Y), (-1.0, GAP_Y))
+    assert plan.path is not None
+    near = plan.path[np.abs(plan.path[:, 0]) < 0.1]
+    assert np.all(1.40 - near[:, 1] > TILE_CLEARANCE - RES / 2)  # the body's side keeps 0.05 m off the tile
+    assert np.all(near[:, 1] - 0.95 > 0.18 - RES / 2)  # and the wall its robot_radius
+
+
+def test_with_the_swept_radius_as_the_limit_the_gap_is_closed_and_the_explorer_agrees():
+    grid, geometry, tiles, tile_geometry = gap_world()
+    closed = costmap_of(grid, geometry, tile_clearance=SWEPT)
+    closed.set_keepout(tiles.data, tile_geometry)
+    assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None
+    model = explorer_model(grid, tiles, tile_geometry, tile_clearance=SWEPT)
+    assert not model._drivable()[model.grid.geometry.cell_of(0.0, GAP_Y)]
+    drivable = explorer_model(grid, tiles, tile_geometry)._drivable()
+    assert any(drivable[model.grid.geometry.cell_of(0.0, y)] for y in np.arange(1.0, 1.45, RES))
+
+
+@pytest.mark.parametrize("clearance", [SWEPT, TILE_CLEARANCE + 0.03])
+def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile(clearance):
+    grid, geometry, tiles, tile_geometry = gap_world()
+    closed = costmap_of(grid, geometry, tile_clearance=clearance)
+    closed.set_keepout(tiles.data, tile_geometry)
+    assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None  # the limit closes it
+    costmap = costmap_of(grid, geometry, tile_clearance=clearance)
     costmap.set_keepout(tiles.data, tile_geometry)
     for x in np.arange(-1.0, 1.01, 0.02):  # it drove through before the tile was seen
         costmap.add_driven(float(x), GAP_Y)
     cost = costmap.costs()
-    assert cost[geometry.cell_of(0.0, GAP_Y)] == DRIVEN_BAND_COST
+    assert cost[geometry.cell_of(0.0, GAP_Y)] == BAND_COST
     assert cost[geometry.cell_of(0.0, 1.7)] == LETHAL  # the tile never yields
     assert cost[geometry.cell_of(0.0, 1.45 - DRIVEN_TILE_CLEARANCE + 0.06)] >= INSCRIBED  # nor too near it
     back = plan_path(cost, geometry, (1.0, GAP_Y), (-1.0, GAP_Y))
@@ -52,11 +81,16 @@ def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_
     assert np.all(1.45 - near[:, 1] > DRIVEN_TILE_CLEARANCE - RES)  # the centre kept half a body off the tile
 
 
-def test_the_explorer_counts_a_gap_it_drove_through_as_drivable():
-    grid, geometry, tiles, tile_geometry = gap_world()
-    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+def explorer_model(grid, tiles, tile_geometry, **config):
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2)), **config))
     model.seed_map(grid)
     model.keepout.mask = lambda: _resampled(tiles.data, tile_geometry, model.grid.geometry)
+    return model
+
+
+def test_the_explorer_counts_a_gap_it_drove_through_as_drivable():
+    grid, geometry, tiles, tile_geometry = gap_world()
+    model = explorer_model(grid, tiles, tile_geometry, tile_clearance=SWEPT)
     cell = model.grid.geometry.cell_of(0.0, GAP_Y)
     assert not model._drivable()[cell]
     for x in np.arange(-1.0, 1.01, 0.02):

@@ -8,7 +8,7 @@ from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.gridgraph import cost_wave, path_to
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.controller import follow
-from minitask5.navigation.costmap import INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
+from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.planner import PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import is_safe, safe_command
@@ -86,7 +86,7 @@ def test_costmap_inflates_walls_marks_and_clears_laser_obstacles():
     assert costmap.costs()[geometry.cell_of(1.5, 0.0)] == cost[geometry.cell_of(1.5, 0.0)] < INSCRIBED
 
 
-def test_keepout_is_lethal_and_kept_off_by_the_swept_radius():
+def test_keepout_is_lethal_closed_to_half_a_body_and_dear_to_the_swept_radius():
     _, grid, geometry = room()
     costmap = costmap_of(grid, geometry)
     keepout = np.zeros(geometry.shape, dtype=np.int8)
@@ -96,8 +96,9 @@ def test_keepout_is_lethal_and_kept_off_by_the_swept_radius():
     costmap.set_keepout(keepout, geometry)
     cost = costmap.costs()
     assert cost[geometry.cell_of(1.0, 0.0)] == LETHAL
-    assert cost[geometry.cell_of(0.75 - 0.25, 0.0)] == INSCRIBED  # 0.25 m from the tile: still closed
-    assert cost[geometry.cell_of(0.75 - 0.4, 0.0)] < INSCRIBED
+    assert cost[geometry.cell_of(0.75 - 0.175, 0.0)] == INSCRIBED  # 0.175 m from the tile: closed
+    assert cost[geometry.cell_of(0.75 - 0.25, 0.0)] == BAND_COST  # 0.25 m: within the swept radius, dear
+    assert cost[geometry.cell_of(0.75 - 0.4, 0.0)] < BAND_COST
 
 
 # ----------------------------------------------------------------------------- planner

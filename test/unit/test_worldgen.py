@@ -73,6 +73,19 @@ def test_hard_worlds_have_narrow_doors_tiles_in_passages_and_are_solvable_for_th
     assert any(t.size != (0.5, 0.5) for t in world.tiles) or len(world.tiles) >= 3  # a corridor tile or door tiles
 
 
+def test_corridor_tiles_leave_the_stated_strip_to_the_corridor_walls_face():
+    from minitask5.evaluation.worldgen import STYLES, WALL_THICKNESS
+
+    config = STYLES["hard"]
+    strips = []
+    for seed in range(1, 12):
+        world, _ = generate_world(seed, f"hard_{seed}", config)
+        north_face = config.corridor_width - WALL_THICKNESS / 2
+        strips += [north_face - (t.center[1] + t.size[1] / 2) for t in world.tiles if t.size[1] > 0.5]
+    assert strips, "no corridor tile in eleven hard worlds"
+    assert all(config.door_tile_gap[0] - 1e-3 <= g <= config.door_tile_gap[1] + 1e-3 for g in strips), strips
+
+
 def test_hard_worlds_are_not_all_solvable_with_the_explorers_clearance():
     """A generator that only makes worlds the explorer's own clearances solve measures nothing."""
     from minitask5.evaluation.worldgen import STYLES

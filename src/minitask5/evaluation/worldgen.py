@@ -30,6 +30,7 @@ from minitask5.world import World, parse_world
 WALL_COLORS = ((0.8, 0.8, 0.78), (0.6, 0.45, 0.3), (0.6, 0.6, 0.6))
 BRICK = (0.55, 0.27, 0.2)
 WALL_THICKNESS = 0.15  # m
+TILE_WALL_SPACE = 0.02  # m of floor between a tile laid against a wall and the wall's face
 DOOR_WIDTH = 1.0  # m
 BODY_CHECK_RADIUS = WAFFLE.width / 2.0 + 0.05  # m: a hard world is solvable for the body plus 5 cm
 
@@ -172,7 +173,7 @@ def _door_tiles(rng: np.random.Generator, doors: List[Door], count: int, gap: Tu
     for index in rng.permutation(len(doors))[:count]:
         x, y, along_y, opening = doors[int(index)]
         side, jamb, width = float(rng.choice([-1.0, 1.0])), float(rng.choice([-1.0, 1.0])), _between(rng, gap)
-        off_wall = side * (WALL_THICKNESS / 2 + 0.25 + 0.02)  # the tile's near edge 2 cm off the wall's face
+        off_wall = side * (WALL_THICKNESS / 2 + 0.25 + TILE_WALL_SPACE)  # the tile's near edge off the wall's face
         along = jamb * (opening / 2 - width - 0.25)  # its edge ``width`` m in from the jamb on the ``jamb`` side
         centre = [x + off_wall, y + along] if along_y else [x + along, y + off_wall]
         tiles.append({"center": centre, "size": [0.5, 0.5], "yaw": 0.0})
@@ -184,9 +185,9 @@ def _corridor_tiles(rng: np.random.Generator, width: float, corridor_width: floa
     """Tiles against the corridor's south wall, leaving ``gap`` m of floor to its north wall: a strip to pass."""
     tiles: List[Dict[str, Any]] = []
     for _ in range(count):
-        size = corridor_width - WALL_THICKNESS - _between(rng, gap)  # across the corridor
+        size = corridor_width - WALL_THICKNESS - TILE_WALL_SPACE - _between(rng, gap)  # across the corridor
         x = _between(rng, (0.8, width - 0.8))
-        y = WALL_THICKNESS / 2 + 0.02 + size / 2
+        y = WALL_THICKNESS / 2 + TILE_WALL_SPACE + size / 2
         if all(abs(x - t["center"][0]) > 1.5 for t in tiles):
             tiles.append({"center": [x, y], "size": [0.5, round(size, 3)], "yaw": 0.0})
             placer.taken.append((x, y, size / 2))

@@ -24,7 +24,7 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
 from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
-from minitask5.driven import clear_of_tiles, driven_mask
+from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
 from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
@@ -49,7 +49,8 @@ class ModelConfig:
     min_unseen_area: float = 0.3  # m^2
     unseen_chunk: float = 2.0  # m: unseen areas larger than this squared are cut into squares of this side
     robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
-    keepout_radius: float = 0.27  # m: kept off tiles, as the planner's
+    keepout_radius: float = 0.27  # m: goals keep this far off tiles, so the body can turn there
+    tile_clearance: float = TILE_CLEARANCE  # m: paths keep this far off tiles, as the planner's hard limit
     turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
@@ -297,33 +298,38 @@ class WorldModel:
 
     def _drivable(self) -> np.ndarray:
         """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
-        tiles by keepout_radius, or less where the robot has driven (bool grid)."""
-        return self._clear_of_obstacles(self.config.robot_radius)[0]
+        tiles by tile_clearance, or less where the robot has driven (bool grid)."""
+        return self._clear_of_obstacles((self.config.robot_radius, self.config.tile_clearance))[0]
 
-    def _clear_of_obstacles(self, *obstacle_radii: float) -> List[np.ndarray]:
-        """For each radius (m): free cells at least that far from obstacles and keepout_radius from tiles
-        (DRIVEN_TILE_CLEARANCE on cells the robot's centre has been on).
+    def _clear_of_obstacles(self, *radii: Tuple[float, float]) -> List[np.ndarray]:
+        """For each (obstacle, tile) radius pair (m): free cells at least that far from obstacles and from
+        tiles (DRIVEN_TILE_CLEARANCE from tiles on cells the robot's centre has been on).
 
         The two distance transforms (obstacles, tiles) are computed once for all the radii.
         """
         res = self.grid.geometry.resolution
         free = self.grid.free()
+        masks = [free.copy() for _ in radii]
         tiles = self.keepout.mask()
         if tiles.any():
             tile_distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+            tile_distance = tile_distance * res - res / 2.0
             driven = driven_mask(self.grid.geometry, self.path)  # where it drove in, it can drive out
-            free = free & clear_of_tiles(tile_distance * res - res / 2.0, driven, self.config.keepout_radius)
+            masks = [mask & clear_of_tiles(tile_distance, driven, tile_radius)
+                     for mask, (_, tile_radius) in zip(masks, radii)]
         occupied = self.grid.occupied()
         if not occupied.any():
-            return [free.copy() for _ in obstacle_radii]
+            return masks
         distance = cv2.distanceTransform((~occupied).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
         clearance = distance * res - res / 2.0
-        return [free & (clearance > radius) for radius in obstacle_radii]
+        return [mask & (clearance > radius) for mask, (radius, _) in zip(masks, radii)]
 
     def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
         geometry = self.grid.geometry
-        drivable, roomy = self._clear_of_obstacles(self.config.robot_radius, self.config.turn_clearance)
+        cfg = self.config
+        drivable, roomy = self._clear_of_obstacles((cfg.robot_radius, cfg.tile_clearance),
+                                                   (cfg.turn_clearance, cfg.keepout_radius))
         start = geometry.cell_of(pose[0], pose[1])
         if not geometry.inside(np.array(start[0]), np.array(start[1])):
             return []

@@ -72,8 +72,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("camera_range", float, 2.5, "m", "Range within which camera coverage counts a cell as searched.", 0.5),
     P("robot_radius", float, 0.18, "m", "Clearance the planner keeps from obstacles (keep equal to move_base's).",
       0.05),
-    P("keepout_radius", float, 0.27, "m", "Clearance the planner keeps from tiles (keep equal to move_base's).",
-      0.05),
+    P("keepout_radius", float, 0.27, "m", "Clearance from tiles that goals keep (the body turns there) and the "
+      "planner prefers (keep equal to the navigator's).", 0.05),
+    P("tile_clearance", float, 0.203, "m", "Closest the planner's paths come to a tile: half the body's width plus "
+      "0.05 m (keep equal to the navigator's).", 0.16),
     P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
       "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),
     P("keepout_cloud_height", float, 0.1, "m", "Height of the ~keepout_cloud points (inside an obstacle layer's "
@@ -182,7 +184,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
         min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
-        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], known_object_rule=p["known_object_rule"],
+        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"], known_object_rule=p["known_object_rule"],
         turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
         map_update_period=p["map_update_period"])
 

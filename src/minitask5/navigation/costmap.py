@@ -2,10 +2,12 @@
 
 Values follow costmap_2d: 0 free, 1..252 inflated (cost decays with distance from the nearest
 obstacle), 253 inscribed (the robot's centre may not be here), 254 lethal, 255 unknown.
-Keepout cells (blue tiles) are lethal and kept off by their own, larger radius, since the
-whole footprint must stay off them; on cells the robot's centre has driven over, that band
-yields to a high but passable cost down to half the body's width (minitask5.driven): where it drove
-in, it can drive out. Distances in metres, positions in the costmap's frame.
+Keepout cells (blue tiles) are lethal, and the centre keeps ``tile_clearance`` off them (half the
+body's width plus 0.05 m: passing straight by, the footprint stays off) as a hard limit; out to
+``keepout_radius`` (where the body can turn on the spot) the band is passable at the dearest cost,
+and beyond it the cost decays as inflation does. On cells the robot's centre has driven over, the
+hard limit yields further, down to half the body's width plus 0.02 m (minitask5.driven): where it
+drove in, it can drive out. Distances in metres, positions in the costmap's frame.
 """
 from __future__ import annotations
 
@@ -15,11 +17,11 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
-from minitask5.driven import clear_of_tiles, driven_mask
+from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
 from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
-DRIVEN_BAND_COST = 252  # a driven cell inside a tile's keepout band: the dearest passable cost
+BAND_COST = 252  # a cell in a tile's band (nearer than keepout_radius, clear of the hard limit): the dearest passable
 TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
 
 
@@ -30,7 +32,8 @@ class CostmapConfig:
     robot_radius: float = 0.18  # m: the centre never comes closer than this to an obstacle
     inflation_radius: float = 0.55  # m: beyond this an obstacle adds no cost
     cost_scaling_factor: float = 8.0  # 1/m: how fast inflated cost decays (costmap_2d's formula)
-    keepout_radius: float = 0.27  # m: the centre keeps this far from tiles (the waffle's swept radius)
+    keepout_radius: float = 0.27  # m: the centre prefers this far from tiles (the waffle's swept radius)
+    tile_clearance: float = TILE_CLEARANCE  # m: the centre never comes nearer a tile (except where it drove)
     lethal_threshold: int = 65  # map occupancy (0..100) at or above which a cell is an obstacle
     obstacle_range: float = 2.5  # m: laser hits nearer than this mark obstacles
     raytrace_range: float = 3.0  # m: beams clear marks up to this range
@@ -166,10 +169,9 @@ class Costmap:
             inflated = np.where(distance <= radius, INSCRIBED,
                                 252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
             inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
-            if mask is keepout and self.driven:
-                yielding = (distance <= radius) & clear_of_tiles(distance, driven_mask(self.geometry, self.driven),
-                                                                 radius)
-                inflated[yielding] = DRIVEN_BAND_COST
+            if mask is keepout:
+                driven = driven_mask(self.geometry, self.driven) if self.driven else np.zeros(mask.shape, bool)
+                inflated[(distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)] = BAND_COST
             inflated = inflated.astype(np.uint8)
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
