@@ -485,12 +485,24 @@ def test_the_report_picture_has_a_title_a_scale_bar_a_legend_and_the_unreached_r
     plain = map_image(model)
     assert picture.shape[1] == plain.shape[1] and picture.shape[0] >= plain.shape[0]
     assert data["finished"] == "unreachable"
-    map_only = (model.grid.geometry.height * 4, model.grid.geometry.width * 4)
+    map_only = (model.grid.geometry.height * 4, model.grid.geometry.width * 4)  # all of it observed: no crop
     assert plain.shape[0] > map_only[0] + 26  # the title band and the legend
     ringed = picture[26:26 + map_only[0]]
     assert np.any(np.all(ringed == (0, 140, 255), axis=2))  # the unreached region's ring, in orange
     corner = ringed[-40:, :120]
     assert np.count_nonzero(np.all(corner == (0, 0, 0), axis=2)) > 40  # the black 1 m bar and its label
+    assert np.any(np.all(ringed == (140, 230, 250), axis=2))  # the floor no camera image has seen, in yellow
+
+
+def test_the_report_picture_is_cropped_to_what_was_observed():
+    from minitask5.explorer.report import map_image
+
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-10, -10, 10, 10))))
+    for _ in range(3):
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(np.full(360, 1.5), 0.0, math.radians(1), 0.1, 3.5))
+    picture = map_image(model)
+    side = 4 * (3.0 + 1.0) / model.grid.geometry.resolution  # the 3 m ring and half a metre round it, 4 px a cell
+    assert picture.shape[1] <= side + 8 and picture.shape[0] <= side + 26 + 3 * 22 + 8
 
 
 def test_goals_keep_room_to_turn_where_the_area_allows():

@@ -488,10 +488,13 @@ class WorldModel:
         return (int(np.count_nonzero(self.grid.observed[window])), int(np.count_nonzero(self.grid.occupied()[window])),
                 int(np.count_nonzero(self.keepout.mask()[window])))
 
+    def camera_unseen_mask(self) -> np.ndarray:
+        """Drivable cells the camera has not seen (bool grid)."""
+        return self._drivable() & ~self.coverage.seen
+
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""
-        unseen = self._drivable() & ~self.coverage.seen
-        return float(np.count_nonzero(unseen)) * self.grid.geometry.resolution ** 2
+        return float(np.count_nonzero(self.camera_unseen_mask())) * self.grid.geometry.resolution ** 2
 
 
 def _cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:

@@ -17,6 +17,7 @@ from minitask5.maps import GridMap, save_map
 
 COLORS_BGR = {"red": (40, 40, 230), "green": (40, 180, 40)}
 PATH_BGR, TILE_BGR, UNKNOWN_BGR, UNREACHED_BGR = (200, 60, 160), (230, 120, 30), (160, 160, 160), (0, 140, 255)
+CAMERA_UNSEEN_BGR = (140, 230, 250)  # pale yellow
 FONT = cv2.FONT_HERSHEY_SIMPLEX
 
 
@@ -78,18 +79,25 @@ def _thinned_path(path, step: float = 0.1) -> list:
 
 def map_image(model: WorldModel, scale: int = 4, title: str = "", unreached: Sequence[Unreached] = ()
               ) -> np.ndarray:
-    """A BGR picture of the grid (north up) with tiles in blue, the path, each object labelled, the
-    unreached regions ringed; ``title`` above, a 1 m scale bar in the corner and a legend below."""
+    """A BGR picture of the grid (north up, cropped to what was observed plus half a metre) with tiles in
+    blue, drivable floor the camera has not seen in yellow, the path, each object labelled, the unreached
+    regions ringed; ``title`` above, a 1 m scale bar in the corner and a legend below."""
     g = model.grid.geometry
     data = model.grid.to_int8().astype(int)
     gray = np.where(data < 0, UNKNOWN_BGR[0], 255 - data * 255 // 100).astype(np.uint8)
     image = cv2.cvtColor(gray, cv2.COLOR_GRAY2BGR)
+    camera_unseen = model.camera_unseen_mask()
+    image[camera_unseen] = CAMERA_UNSEEN_BGR
     image[model.keepout.mask()] = TILE_BGR
+    rows, cols = _observed_window(model.grid.observed, margin=int(round(0.5 / g.resolution)))
+    image = image[rows, cols]
+    row0, col0, height = rows.start, cols.start, rows.stop - rows.start
     image = cv2.resize(np.flipud(image), None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
     per_metre = scale / g.resolution
 
     def pixel(x: float, y: float):
-        return (int((x - g.origin_x) * per_metre), int((g.height - (y - g.origin_y) / g.resolution) * scale))
+        return (int(((x - g.origin_x) / g.resolution - col0) * scale),
+                int((height - ((y - g.origin_y) / g.resolution - row0)) * scale))
 
     if len(model.path) > 1:
         cv2.polylines(image, [np.array([pixel(x, y) for x, y in model.path], np.int32)], False, PATH_BGR, 2)
@@ -102,7 +110,17 @@ def map_image(model: WorldModel, scale: int = 4, title: str = "", unreached: Seq
         cv2.putText(image, f"{obj.cls} {obj.number}", (centre[0] + 4 * scale, centre[1]), FONT, 0.5, (0, 0, 0), 1,
                     cv2.LINE_AA)
     _scale_bar(image, per_metre)
-    return np.vstack([_text_band(image.shape[1], title), image, _legend(image.shape[1], bool(unreached))])
+    legend = _legend(image.shape[1], bool(unreached), bool(camera_unseen.any()))
+    return np.vstack([_text_band(image.shape[1], title), image, legend])
+
+
+def _observed_window(observed: np.ndarray, margin: int) -> Tuple[slice, slice]:
+    """Row and column slices of the grid round its observed cells, ``margin`` cells wider (all if none)."""
+    rows, cols = np.nonzero(observed)
+    if rows.size == 0:
+        return slice(0, observed.shape[0]), slice(0, observed.shape[1])
+    return (slice(max(0, rows.min() - margin), min(observed.shape[0], rows.max() + margin + 1)),
+            slice(max(0, cols.min() - margin), min(observed.shape[1], cols.max() + margin + 1)))
 
 
 def _scale_bar(image: np.ndarray, per_metre: float) -> None:
@@ -122,11 +140,14 @@ def _text_band(width: int, text: str, height: int = 26) -> np.ndarray:
     return band
 
 
-def _legend(width: int, with_unreached: bool, row_height: int = 22, item_width: int = 120) -> np.ndarray:
+def _legend(width: int, with_unreached: bool, with_camera_unseen: bool = False, row_height: int = 22,
+            item_width: int = 120) -> np.ndarray:
     """Swatches and names of what the map shows, in as many rows as the width needs."""
     items: List[Tuple[str, str, Tuple[int, int, int]]] = [
         ("line", "path", PATH_BGR), ("square", "blue tile", TILE_BGR), ("disc", "red object", COLORS_BGR["red"]),
         ("disc", "green object", COLORS_BGR["green"]), ("square", "unknown", UNKNOWN_BGR)]
+    if with_camera_unseen:
+        items.append(("square", "camera unseen", CAMERA_UNSEEN_BGR))
     if with_unreached:
         items.append(("ring", "unreached", UNREACHED_BGR))
     per_row = max(1, width // item_width)
