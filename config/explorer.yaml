@@ -108,6 +108,8 @@ gain_radius: 1.5
 min_unknown_pocket: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]
 min_unseen_area: 0.3
+# Pieces of floor the camera has not seen that lie nearer each other than this count as one area (0: each piece alone). [m]
+unseen_join: 1.0
 # A goal this near a reached or failed one is the same goal. [m]
 blacklist_tolerance: 0.4
 # A failed goal (aborted, timed out, stalled) is tried again this many times, after other targets, before it is given up for good; one still given up at the end makes the mission end 'unreachable', naming it in the report. [-]

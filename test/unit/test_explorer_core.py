@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, default_behaviours
 from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
@@ -505,7 +506,9 @@ def test_the_report_picture_is_cropped_to_what_was_observed():
     assert picture.shape[1] <= side + 8 and picture.shape[0] <= side + 26 + 3 * 22 + 8
 
 
-def test_goals_keep_room_to_turn_where_the_area_allows():
+def square_room_model(**config):
+    """A model of a closed 3 m x 3 m room (inner faces at +-1.5 m) mapped from its centre, the camera having
+    seen it all."""
     from minitask5.sim.laser import Laser, LaserConfig
     from minitask5.sim.scene import build_scene
     from minitask5.world import parse_world
@@ -513,25 +516,40 @@ def test_goals_keep_room_to_turn_where_the_area_allows():
     room = parse_world({"name": "square", "robot": {"pose": [0, 0, 0]}, "walls": [
         {"center": [0, 1.55], "size": [3.2, 0.1]}, {"center": [0, -1.55], "size": [3.2, 0.1]},
         {"center": [1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2},
-        {"center": [-1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2}]})  # inner faces at +-1.5 m
+        {"center": [-1.55, 0], "size": [3.2, 0.1], "yaw": math.pi / 2}]})
     laser = Laser(build_scene(room), LaserConfig(beams=360))
-    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2)), min_unseen_area=0.05))
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2)), **config))
     for _ in range(3):
-        ranges = laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0))
         cfg = laser.config
-        model.add_scan((0.0, 0.0, 0.0), classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min,
+        model.add_scan((0.0, 0.0, 0.0), classify_scan(laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0)),
+                                                      cfg.angle_min, cfg.angle_increment, cfg.range_min,
                                                       cfg.range_max))
+    model.coverage.seen[:] = True
     g = model.grid.geometry
     rows, cols = np.indices(g.shape)
-    xs, ys = g.origin_x + (cols + 0.5) * g.resolution, g.origin_y + (rows + 0.5) * g.resolution
+    return model, g.origin_x + (cols + 0.5) * g.resolution, g.origin_y + (rows + 0.5) * g.resolution
+
+
+def test_goals_keep_room_to_turn_where_the_area_allows():
+    model, xs, ys = square_room_model(min_unseen_area=0.05)
     # the camera has seen all but a strip along the north wall (next to the robot, but hugging the wall)
     # that opens into a block in the north-east corner (far, but roomy)
-    model.coverage.seen[:] = True
     model.coverage.seen[(ys > 1.2) | ((xs > 0.6) & (ys > 0.5))] = False
     unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
     assert unseen
     goal = unseen[0]
     assert 1.5 - abs(goal.x) >= 0.28 and 1.5 - abs(goal.y) >= 0.28, (goal.x, goal.y)  # room to turn there
+
+
+@pytest.mark.parametrize("join, expected", [(0.0, 0), (1.0, 1)])
+def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, expected):
+    model, xs, ys = square_room_model(unseen_join=join)  # min_unseen_area 0.3 m^2
+    for x0 in (-0.9, 0.0):  # two 0.4 m x 0.4 m pieces (0.16 m^2 each), 0.5 m apart
+        model.coverage.seen[(xs > x0) & (xs < x0 + 0.4) & (ys > -0.2) & (ys < 0.2)] = False
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    assert len(unseen) == expected
+    if unseen:
+        assert unseen[0].gain_m2 == pytest.approx(0.32, abs=0.03)  # m^2: both pieces, not the gap between
 
 
 def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():

@@ -48,6 +48,7 @@ class ModelConfig:
     tiles: TileConfig = field(default_factory=TileConfig)
     min_unseen_area: float = 0.3  # m^2
     unseen_chunk: float = 2.0  # m: unseen areas larger than this squared are cut into squares of this side
+    unseen_join: float = 1.0  # m: unseen pieces nearer each other than this are one area
     robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
     keepout_radius: float = 0.27  # m: goals keep this far off tiles, so the body can turn there
     tile_clearance: float = TILE_CLEARANCE  # m: paths keep this far off tiles, as the planner's hard limit
@@ -441,8 +442,11 @@ class WorldModel:
         return out
 
     def _unseen_areas(self, unseen: np.ndarray) -> Tuple[np.ndarray, int]:
-        """Labels (int32 grid, 0 none) of connected unseen areas, large ones cut into unseen_chunk squares."""
-        count, labels = cv2.connectedComponents(unseen.astype(np.uint8), connectivity=8)
+        """Labels (int32 grid, 0 none) of unseen areas, large ones cut into unseen_chunk squares.
+
+        Pieces less than ``unseen_join`` apart are one area: strips behind furniture and corners, each
+        under ``min_unseen_area``, add up to square metres that one view may take in."""
+        count, labels = self._joined_pieces(unseen)
         side = max(1, int(round(self.config.unseen_chunk / self.grid.geometry.resolution)))
         rows, cols = np.nonzero(labels)
         if rows.size == 0:
@@ -458,6 +462,16 @@ class WorldModel:
         out = np.zeros_like(labels)
         out[rows, cols] = relabelled + 1
         return out, int(relabelled.max()) + 2
+
+    def _joined_pieces(self, unseen: np.ndarray) -> Tuple[int, np.ndarray]:
+        """(count, labels) of ``unseen`` cells, grouped by the connected parts of the mask grown by half of
+        ``unseen_join`` (so that pieces nearer each other than that share a label); 0 off the mask."""
+        reach = int(round(self.config.unseen_join / 2.0 / self.grid.geometry.resolution))
+        if reach <= 0:
+            return cv2.connectedComponents(unseen.astype(np.uint8), connectivity=8)
+        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1))
+        count, labels = cv2.connectedComponents(cv2.dilate(unseen.astype(np.uint8), disc), connectivity=8)
+        return count, np.where(unseen, labels, 0).astype(labels.dtype)
 
     def _near_blacklist(self, blacklist: List[Tuple[float, float]], margin_cells: int = 0) -> np.ndarray:
         """Cells within blacklist_tolerance (plus ``margin_cells``) of a goal already given up (bool grid)."""

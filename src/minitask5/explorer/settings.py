@@ -108,6 +108,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_unknown_pocket", float, 0.25, "m^2", "Frontiers that border only enclosed pockets of unknown smaller than "
       "this (specks the laser missed, ringed by mapped cells) are ignored.", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
+    P("unseen_join", float, 1.0, "m", "Pieces of floor the camera has not seen that lie nearer each other than "
+      "this count as one area (0: each piece alone).", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a reached or failed one is the same goal.", 0.0),
     P("goal_retries", int, 2, "-", "A failed goal (aborted, timed out, stalled) is tried again this many times, "
       "after other targets, before it is given up for good; one still given up at the end makes the mission "
@@ -183,8 +185,9 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
-        min_unseen_area=p["min_unseen_area"], detection_range=p["detection_range"],
-        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"], known_object_rule=p["known_object_rule"],
+        min_unseen_area=p["min_unseen_area"], unseen_join=p["unseen_join"], detection_range=p["detection_range"],
+        robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"],
+        known_object_rule=p["known_object_rule"],
         turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
         map_update_period=p["map_update_period"])
 
