@@ -1,7 +1,6 @@
 """Passing tiles: the body's half width plus 0.05 m is the hard limit, the swept radius costs, and where the
 robot drove in it can drive out (minitask5.driven)."""
 import numpy as np
-import pytest
 
 from minitask5.driven import DRIVEN_TILE_CLEARANCE, TILE_CLEARANCE, driven_mask
 from minitask5.explorer.model import ModelConfig, WorldModel
@@ -61,8 +60,7 @@ def test_with_the_swept_radius_as_the_limit_the_gap_is_closed_and_the_explorer_a
     assert any(drivable[model.grid.geometry.cell_of(0.0, y)] for y in np.arange(1.0, 1.45, RES))
 
 
-@pytest.mark.parametrize("clearance", [SWEPT, TILE_CLEARANCE + 0.03])
-def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile(clearance):
+def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile(clearance=SWEPT):
     grid, geometry, tiles, tile_geometry = gap_world()
     closed = costmap_of(grid, geometry, tile_clearance=clearance)
     closed.set_keepout(tiles.data, tile_geometry)

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, default_behaviours
+from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, Explore, default_behaviours
 from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.perception.camera_model import CameraPose, Intrinsics
@@ -103,7 +103,6 @@ def test_a_failed_goal_waits_while_others_are_left_and_the_mission_ends_when_not
 
 
 def test_a_goal_that_fails_is_tried_again_with_back_off_then_given_up_and_the_mission_ends_unreachable():
-    from minitask5.explorer.behaviours import Explore
 
     messages = []
     explore = Explore(BehaviourConfig(goal_retries=2, goal_retry_after=60.0), messages.append)
@@ -589,6 +588,24 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
                                                           cfg.range_max))
         frontiers = [t for t in model.targets((0.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
         assert any(t.x > 1.6 for t in frontiers) is expect_beyond, (rule, [(t.x, t.y) for t in frontiers])
+    closed = model.closed_regions((0.0, 0.0, 0.0))  # what the body cannot get to, to be named at the end
+    assert closed and all(t.x > 1.5 and t.kind == "closed" for t in closed) and max(t.gain_m2 for t in closed) >= 1.0
+
+
+def test_a_mission_with_nothing_left_but_a_room_behind_a_slit_ends_unreachable_naming_it():
+    from minitask5.explorer.behaviours import NO_WAY_IN
+
+    messages = []
+    explore = Explore(BehaviourConfig(), messages.append)
+    beyond = Target(2.3, 0.0, 0.0, "closed", 0.0, math.inf, 4.2)
+    patience = BehaviourConfig().done_patience
+    for now in (5.0, 5.0 + patience):
+        c = context(now=now, targets=[])
+        c.closed_regions = lambda: [beyond]
+        command = explore.act(c)
+    assert command.done == "unreachable"
+    assert [(u.x, u.y, u.area_m2, u.why) for u in explore.unreached] == [(2.3, 0.0, 4.2, NO_WAY_IN)]
+    assert explore.act(context(now=5.0 + patience, targets=[])).done == "explored"  # nothing closed: explored
 
 
 def test_a_goal_dropped_from_outside_is_sent_again_on_its_old_clock():

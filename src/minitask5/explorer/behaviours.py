@@ -19,6 +19,7 @@ Pose = Tuple[float, float, float]
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
 HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold
 HOLD_MIN_TURN = 0.2  # rad: and turned it less, is unreachable
+NO_WAY_IN = "no way in wide enough for the body"
 PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
@@ -48,6 +49,8 @@ class Context:
     path_length: float = 0.0  # m driven since the mission started
     # what the map holds around (x, y) m (cell counts), to tell when it has changed there
     map_signature: Callable[[float, float], Tuple[int, ...]] = lambda x, y: ()
+    # unknown regions seen through gaps no path of the body's passes (kind "closed"), asked at the end only
+    closed_regions: Callable[[], List[Target]] = lambda: []
 
 
 @dataclass
@@ -406,7 +409,8 @@ class Explore(Behaviour):
         self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")
 
     def _unreached(self, ctx: Context) -> List[Unreached]:
-        """The targets still there that were given up for good: where, how much, why."""
+        """The targets still there that were given up for good, and the regions no path reaches: where, how
+        much, why."""
         found = self._targets(ctx, self.given_up.visited)
         unreached = []
         for target in found:
@@ -414,6 +418,8 @@ class Explore(Behaviour):
                         if math.hypot(f.x - target.x, f.y - target.y) <= self.config.blacklist_tolerance), None)
             if why is not None:
                 unreached.append(Unreached(target.x, target.y, target.gain_m2, target.kind, why))
+        for region in ctx.closed_regions():
+            unreached.append(Unreached(region.x, region.y, region.gain_m2, "frontier", NO_WAY_IN))
         return unreached
 
     def _moved_since_send(self, ctx: Context) -> bool:

@@ -314,7 +314,7 @@ class WorldModel:
         tiles = self.keepout.mask()
         if tiles.any():
             tile_distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-            tile_distance = tile_distance * res - res / 2.0
+            tile_distance = tile_distance * res  # to tile cell centres, as the navigator's costmap
             driven = driven_mask(self.grid.geometry, self.path)  # where it drove in, it can drive out
             masks = [mask & clear_of_tiles(tile_distance, driven, tile_radius)
                      for mask, (_, tile_radius) in zip(masks, radii)]
@@ -325,18 +325,44 @@ class WorldModel:
         clearance = distance * res - res / 2.0
         return [mask & (clearance > radius) for mask, (radius, _) in zip(masks, radii)]
 
-    def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
-        """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
+    def _path_costs(self, pose: Pose) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """(costs, drivable, roomy): path cost (m) from ``pose`` to each cell over the drivable cells (inf:
+        no way), and the drivable and roomy masks; None when ``pose`` is off the grid."""
         geometry = self.grid.geometry
         cfg = self.config
         drivable, roomy = self._clear_of_obstacles((cfg.robot_radius, cfg.tile_clearance),
                                                    (cfg.turn_clearance, cfg.keepout_radius))
         start = geometry.cell_of(pose[0], pose[1])
         if not geometry.inside(np.array(start[0]), np.array(start[1])):
-            return []
+            return None
         price = np.where(drivable, 1.0, np.inf)
         self._open_escape(price, start)
         costs, _ = cost_wave(price, geometry.resolution, start)
+        return costs, drivable, roomy
+
+    def closed_regions(self, pose: Pose, min_gain: float = 1.0) -> List[Target]:
+        """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight that no path from ``pose`` reaches
+        (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid."""
+        reached = self._path_costs(pose)
+        if reached is None:
+            return []
+        costs, drivable, _ = reached
+        free, unknown, occupied = self.grid.frontier_free(), self.grid.unknown(), self.grid.occupied()
+        search = (free, unknown, self.grid.geometry, pose[:2], self.config.frontiers)
+        # the same clusters either way: those the reachable search drops have no cell any path reaches
+        reachable = {f.centroid for f in find_frontiers(*search, path_costs=self._reach(costs, drivable),
+                                                        occupied=occupied)}
+        return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
+                for f in find_frontiers(*search, occupied=occupied)
+                if f.centroid not in reachable and f.gain >= min_gain]
+
+    def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
+        """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
+        geometry = self.grid.geometry
+        reached = self._path_costs(pose)
+        if reached is None:
+            return []
+        costs, drivable, roomy = reached
         # goals where the body can turn round: cells that hug a wall only where nothing roomier is near
         goal_costs = np.where(roomy, costs, np.inf)
         free, unknown = self.grid.frontier_free(), self.grid.unknown()
@@ -363,9 +389,11 @@ class WorldModel:
         tolerance = self.config.frontiers.blacklist_tolerance
         return any(math.hypot(x - bx, y - by) <= tolerance for bx, by in blacklist)
 
-    def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.4) -> None:
+    def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.3) -> None:
         """Let the wave leave the robot's surroundings when the robot stands in the planner's margin
-        (next to a wall or a tile): free cells within ``radius`` open at a high price."""
+        (next to a wall or a tile): free cells within ``radius`` open at a high price. The radius is the
+        navigator's escape radius: a wider one would call a strip just beyond it passable, which the
+        navigator then cannot plan through."""
         geometry = self.grid.geometry
         reach = int(np.ceil(radius / geometry.resolution))
         r0, r1 = max(0, start[0] - reach), min(geometry.height, start[0] + reach + 1)

@@ -165,7 +165,9 @@ class Costmap:
             if not mask.any():
                 continue
             distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-            distance = np.maximum(distance * res - res / 2.0, 0.0)  # to the obstacle cell's edge, not centre
+            # to an obstacle cell's edge; to a tile cell's centre, since the tile layer marks every cell a
+            # tile point fell in and so is wider than the tile by half a cell on average
+            distance = np.maximum(distance * res - (res / 2.0 if mask is lethal else 0.0), 0.0)
             inflated = np.where(distance <= radius, INSCRIBED,
                                 252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
             inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0

@@ -352,7 +352,7 @@ class ExplorerNode:
             targets=lambda blacklist: self.model.targets(pose, blacklist),
             turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length,
             drive_ok=lambda v, w: self.model.drive_ok(pose, v, w), escape=lambda: self.model.escape_command(pose),
-            map_signature=self.model.map_signature)
+            map_signature=self.model.map_signature, closed_regions=lambda: self.model.closed_regions(pose))
 
     def _goal_state(self) -> str:
         if not self.move_base.server_ready():
