@@ -345,3 +345,23 @@ def test_navigator_backs_along_the_path_where_there_is_no_room_to_turn():
         t += 0.1
     assert status == Status.SUCCEEDED, (status, pose, messages[-3:])
     assert reversed_ > 10 and any("reversing" in m for m in messages)
+
+
+def test_the_first_goals_can_be_doomed_to_an_abort_whatever_the_share():
+    from minitask5.navigation.faults import NavFaultConfig, NavFaults
+
+    faults = NavFaults(NavFaultConfig(abort_first=2, abort_after=3.0), np.random.default_rng(0))
+    due = []
+    for start in (0.0, 10.0, 20.0):
+        faults.goal_accepted(start)
+        due.append((faults.abort_due(start + 2.9), faults.abort_due(start + 3.0)))
+        faults.goal_ended()
+    assert due == [(False, True), (False, True), (False, False)] and faults.aborted == 2
+    far_only = NavFaults(NavFaultConfig(abort_first=1, abort_after=0.0, abort_min_distance=1.5),
+                         np.random.default_rng(0))
+    doomed = []
+    for distance in (0.4, 2.0, 3.0):
+        far_only.goal_accepted(0.0, distance)
+        doomed.append(far_only.abort_due(0.0))
+        far_only.goal_ended()
+    assert doomed == [False, True, False]  # the near one does not count

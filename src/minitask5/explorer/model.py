@@ -18,6 +18,7 @@ from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
+from minitask5.navigation.escape import EscapeConfig, best_escape
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
@@ -29,12 +30,10 @@ from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
 Pose = Tuple[float, float, float]
-ESCAPE_SPEED = 0.05  # m/s of the ways out of a spot where the body can neither turn nor back straight
+ESCAPE_SPEED = 0.05  # m/s backing along the path, out of a spot where the body can neither turn nor back straight
 ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
+NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
 RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
-# short arcs (m/s, rad/s) tried for a way out, in order: backing while turning, then creeping forward while turning
-ESCAPE_ARCS = ((-ESCAPE_SPEED, 0.5), (-ESCAPE_SPEED, -0.5), (ESCAPE_SPEED, 0.5), (ESCAPE_SPEED, -0.5),
-               (ESCAPE_SPEED, 0.0))
 
 
 @dataclass(frozen=True)
@@ -229,13 +228,20 @@ class WorldModel:
 
     def escape_command(self, pose: Pose, config: SafetyConfig = SafetyConfig()) -> Optional[Tuple[float, float]]:
         """A way out for a robot that can neither turn on the spot nor back straight off: back along the
-        way it came (its body was there a moment ago), else the first of ``ESCAPE_ARCS`` whose swept
-        footprint touches nothing the laser sees and no tile. None when every way is blocked."""
+        way it came (its body was there a moment ago), else the short drive that best frees the body to
+        turn (navigation.escape, as the navigator's recovery). Both are checked with the escape's margin,
+        smaller than the safety check's: a robot already nearer than that to a wall must still get out.
+        None when every way is blocked."""
         points = self.nearby_points(pose)
         back = self._retrace(pose)
-        if back is not None and is_safe(points, *back, config):
+        if back is not None and is_safe(points, *back, self._escape_safety(config)):
             return back
-        return next(((v, w) for v, w in ESCAPE_ARCS if is_safe(points, v, w, config)), None)
+        move = best_escape(points)
+        return (move.v, move.w) if move is not None else None
+
+    @staticmethod
+    def _escape_safety(config: SafetyConfig) -> SafetyConfig:
+        return replace(config, margin=min(config.margin, EscapeConfig.margin))
 
     def _retrace(self, pose: Pose, distance: float = RETRACE_DISTANCE) -> Optional[Tuple[float, float]]:
         """Reverse pure pursuit toward the point ``distance`` m back along the driven path (None: no such
@@ -274,7 +280,7 @@ class WorldModel:
             self._flipped_turn = 0.0
         elif self._flipped_turn == math.copysign(1.0, w):
             w = -w
-        safe_v, safe_w, limited = safe_command(points, v, w, config)
+        safe_v, safe_w, limited = safe_command(points, v, w, self._escape_safety(config) if escaping else config)
         if turn_on_spot and limited:
             # the way it turns is blocked: take the other way if that one is free (back to the one
             # asked for when a flipped turn runs into something in its turn)
@@ -342,7 +348,9 @@ class WorldModel:
 
     def closed_regions(self, pose: Pose, min_gain: float = 1.0) -> List[Target]:
         """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight that no path from ``pose`` reaches
-        (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid."""
+        (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
+        those on open floor (a cell the body's centre could stand on within ``NEAR_FLOOR`` m of the
+        frontier's middle) count: a frontier along a wall the laser has not mapped yet is no room."""
         reached = self._path_costs(pose)
         if reached is None:
             return []
@@ -354,7 +362,14 @@ class WorldModel:
                                                         occupied=occupied)}
         return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
                 for f in find_frontiers(*search, occupied=occupied)
-                if f.centroid not in reachable and f.gain >= min_gain]
+                if f.centroid not in reachable and f.gain >= min_gain and self._near(drivable, f.goal_cell)]
+
+    def _near(self, mask: np.ndarray, cell: Tuple[int, int], radius: float = NEAR_FLOOR) -> bool:
+        """Whether ``mask`` holds a cell within the square of half-side ``radius`` m round ``cell``."""
+        g = self.grid.geometry
+        reach = int(round(radius / g.resolution))
+        return bool(mask[max(0, cell[0] - reach):cell[0] + reach + 1, max(0, cell[1] - reach):cell[1] + reach + 1]
+                    .any())
 
     def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""

@@ -1,6 +1,6 @@
 """Seeded navigator faults, for testing the explorer against a move_base that misbehaves.
 
-- aborts a share of the goals it accepted, a while after accepting them;
+- aborts a share of the goals it accepted, or the first few, a while after accepting them;
 - is absent at the start: the action server comes up only after a delay;
 - dies mid-mission (once: a respawned navigator does not die again).
 
@@ -8,6 +8,7 @@ Times are sim seconds; every draw comes from the generator handed in.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Optional
 
@@ -19,6 +20,8 @@ class NavFaultConfig:
     """Share of goals aborted (0..1), and delays (s; 0 = no such fault)."""
 
     abort_share: float = 0.0
+    abort_first: int = 0  # the first this many accepted goals at least abort_min_distance away are aborted too
+    abort_min_distance: float = 0.0  # m from the robot when accepted
     abort_after: float = 2.0  # s after the goal was accepted
     start_delay: float = 0.0  # s of sim time before the action server starts
     exit_after: float = 0.0  # s of sim time after which the node exits with an error, once
@@ -33,13 +36,18 @@ class NavFaults:
         self.exited_before = exited_before
         self.abort_at: Optional[float] = None
         self.aborted = 0
+        self.accepted = 0
 
     def server_may_start(self, now: float) -> bool:
         return now >= self.config.start_delay
 
-    def goal_accepted(self, now: float) -> None:
-        """Draw whether the goal accepted at ``now`` will be aborted, and when."""
-        doomed = self.config.abort_share > 0 and self.rng.random() < self.config.abort_share
+    def goal_accepted(self, now: float, distance: float = math.inf) -> None:
+        """Draw whether the goal accepted at ``now``, ``distance`` m from the robot, will be aborted, and when."""
+        cfg = self.config
+        doomed = cfg.abort_share > 0 and self.rng.random() < cfg.abort_share
+        if distance >= cfg.abort_min_distance:
+            self.accepted += 1
+            doomed = doomed or self.accepted <= cfg.abort_first
         self.abort_at = now + self.config.abort_after if doomed else None
 
     def goal_ended(self) -> None:

@@ -54,6 +54,10 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("fault_seed", int, 0, "-", "Seed of the injected faults.", 0),
     P("fault_abort_share", float, 0.0, "-", "Share of accepted goals aborted on purpose, fault_abort_after later.",
       0.0, 1.0),
+    P("fault_abort_first", int, 0, "-", "The first this many accepted goals at least fault_abort_min_distance "
+      "away are aborted on purpose, fault_abort_after later (a goal that fails once).", 0),
+    P("fault_abort_min_distance", float, 0.0, "m", "Goals nearer the robot than this when accepted do not count "
+      "for fault_abort_first.", 0.0),
     P("fault_abort_after", float, 2.0, "s", "When a goal picked for an injected abort is aborted.", 0.0),
     P("fault_start_delay", float, 0.0, "s", "Sim time before the action server starts (a move_base that is late).",
       0.0),
@@ -86,5 +90,7 @@ def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapCo
 
 def nav_fault_config(values: Dict[str, Any]) -> NavFaultConfig:
     """The injected faults from validated parameter ``values``."""
-    return NavFaultConfig(abort_share=values["fault_abort_share"], abort_after=values["fault_abort_after"],
+    return NavFaultConfig(abort_share=values["fault_abort_share"], abort_first=values["fault_abort_first"],
+                          abort_min_distance=values["fault_abort_min_distance"],
+                          abort_after=values["fault_abort_after"],
                           start_delay=values["fault_start_delay"], exit_after=values["fault_exit_after"])

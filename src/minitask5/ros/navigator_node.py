@@ -10,6 +10,7 @@ Callbacks only store what arrives; the control timer does the work.
 """
 from __future__ import annotations
 
+import math
 import sys
 import threading
 from typing import Optional, Tuple
@@ -205,7 +206,9 @@ class NavigatorNode:
             goal = compose(frame_pose, goal)
         self.core.set_goal(goal[0], goal[1], goal[2], now.to_sec())
         self._active = True
-        self.faults.goal_accepted(now.to_sec())
+        robot, _ = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        self.faults.goal_accepted(now.to_sec(), math.hypot(goal[0] - robot[0], goal[1] - robot[1])
+                                  if robot is not None else math.inf)
         rospy.loginfo(f"navigator: new goal ({goal[0]:.2f}, {goal[1]:.2f}, {goal[2]:.2f}) in {self.p['global_frame']}")
 
     def _finish(self, status: Status, message: str) -> None:
