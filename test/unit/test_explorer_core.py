@@ -52,6 +52,21 @@ def test_a_tile_ahead_preempts_an_active_goal_and_explore_resumes_after():
     assert behaviour.name == "explore" and command.goal is not None  # re-sent after the suppression
 
 
+def test_a_tile_ahead_with_no_room_to_turn_backs_off_or_takes_a_way_out():
+    arb = arbiter()
+    ctx = context(tile=True)
+    ctx.turn_room = lambda angle: (False, True)  # tiles lie left (tile_side 1): away is right, and it has room
+    assert arb.step(ctx)[0].drive == (0.0, -0.8)
+    ctx.turn_room = lambda angle: (True, False)  # only the way toward the tile has room: that way, on the spot
+    assert arb.step(ctx)[0].drive == (0.0, 0.8)
+    ctx.turn_room = lambda angle: (False, False)  # beside a tile and a wall: back straight off
+    assert arb.step(ctx)[0].drive == (-0.05, 0.0)
+    ctx.drive_ok = lambda v, w: False
+    ctx.escape = lambda: (-0.05, 0.3)
+    command = arb.step(ctx)[0]
+    assert command.drive == (-0.05, 0.3) and command.escaping
+
+
 def test_repeated_tile_triggers_turn_all_the_way_round():
     arb = arbiter()
     t = 0.0

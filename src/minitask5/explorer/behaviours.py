@@ -171,7 +171,20 @@ class AvoidTile(Behaviour):
         return wanted
 
     def act(self, ctx: Context) -> Command:
-        return Command(drive=(0.0, self.turn_left * self.config.turn_speed), cancel=True)
+        """Turn away from the tile; the other way where only that one has room; else back straight off,
+        else take a way out (a robot beside a tile and a wall may have room for neither turn)."""
+        turn = self.turn_left * self.config.turn_speed
+        room_left, room_right = ctx.turn_room(MIN_TURN_CHECK)
+        if room_left if turn > 0 else room_right:
+            return Command(drive=(0.0, turn), cancel=True)
+        if room_right if turn > 0 else room_left:
+            return Command(drive=(0.0, -turn), cancel=True)
+        if ctx.back_range > self.config.back_obstacle_distance and ctx.drive_ok(-EASE_BACK_SPEED, 0.0):
+            return Command(drive=(-EASE_BACK_SPEED, 0.0), cancel=True)
+        way_out = ctx.escape()
+        if way_out is not None:
+            return Command(drive=way_out, cancel=True, escaping=True)
+        return Command(drive=(0.0, turn), cancel=True)
 
     def suppress(self) -> Command:
         self.active = False
