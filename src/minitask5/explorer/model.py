@@ -349,8 +349,9 @@ class WorldModel:
     def closed_regions(self, pose: Pose, min_gain: float = 1.0) -> List[Target]:
         """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight that no path from ``pose`` reaches
         (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
-        those on open floor (a cell the body's centre could stand on within ``NEAR_FLOOR`` m of the
-        frontier's middle) count: a frontier along a wall the laser has not mapped yet is no room."""
+        those beside open floor that no path reaches either (a cell the body's centre could stand on, not
+        connected to the robot, within ``NEAR_FLOOR`` m of the frontier's middle) count: a frontier along
+        a wall the laser has not fully mapped, next to the floor the robot drives on, is no room."""
         reached = self._path_costs(pose)
         if reached is None:
             return []
@@ -362,7 +363,8 @@ class WorldModel:
                                                         occupied=occupied)}
         return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
                 for f in find_frontiers(*search, occupied=occupied)
-                if f.centroid not in reachable and f.gain >= min_gain and self._near(drivable, f.goal_cell)]
+                if f.centroid not in reachable and f.gain >= min_gain
+                and self._near(drivable & ~np.isfinite(costs), f.goal_cell)]
 
     def _near(self, mask: np.ndarray, cell: Tuple[int, int], radius: float = NEAR_FLOOR) -> bool:
         """Whether ``mask`` holds a cell within the square of half-side ``radius`` m round ``cell``."""

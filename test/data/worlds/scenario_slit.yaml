@@ -1,9 +1,8 @@
-# Issue 15 scenario (test/launch/test_scenarios.py): the robot starts wedged in the south-west corner of
-# room A (3 m x 3 m), facing the west wall 0.03 m off it and 0.03 m off the south wall, where it cannot
-# turn on the spot. Room B (2 m x 3 m) lies east, behind a 0.25 m slit the laser sees through and the
+# Issue 15 scenario (test/launch/test_scenarios.py): the robot starts wedged against the west wall of
+# room A (3 m x 3 m), facing it 0.03 m off, nearer than the safety margin, where it cannot turn on the spot. Room B (2 m x 3 m) lies east, behind a 0.25 m slit the laser sees through and the
 # body cannot pass. The mission must free itself, find the hydrant in A, and end `unreachable` naming B.
 name: scenario_slit
-robot: {pose: [0.1065, 0.183, 3.14159]}
+robot: {pose: [0.1065, 1.0, 3.14159]}
 walls:
   - {center: [2.55, -0.05], size: [5.3, 0.1], height: 1.0}
   - {center: [2.55, 3.05], size: [5.3, 0.1], height: 1.0}
