@@ -26,10 +26,10 @@ DRIFT = {"odom_linear_noise": 0.05, "odom_angular_noise": 0.1, "odom_yaw_drift":
          "seed": 3}
 
 
-def drift_mission(tmp_path_factory, localization: str, *args: str):
+def drift_mission(tmp_path_factory, localization: str, *args: str, curvature: float = DRIFT["odom_curvature_error"]):
     out = tmp_path_factory.mktemp(f"drift_{localization}")
     params = yaml.safe_load((REPO / "config" / "sim.yaml").read_text())
-    params.update(DRIFT, localization=localization, localization_period=2.0)
+    params.update(DRIFT, localization=localization, localization_period=2.0, odom_curvature_error=curvature)
     (out / "sim.yaml").write_text(yaml.safe_dump(params))
     run_launch(out / "mission.log", "mission.launch", "seed:=3", "time_limit:=150", f"sim_params:={out / 'sim.yaml'}",
                f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", *args, timeout=600)
@@ -40,7 +40,9 @@ def drift_mission(tmp_path_factory, localization: str, *args: str):
 
 @pytest.fixture(scope="module")
 def lagged(tmp_path_factory):
-    return drift_mission(tmp_path_factory, "lagged")
+    # a curvature error four times larger: in two clean-clone CI runs the lagged mission's odometry ended only
+    # 0.15 and 0.34 m off with 0.05 rad/m (1.8-4 m locally); 0.2 rad/m makes 2 m of driving 0.4 m of error
+    return drift_mission(tmp_path_factory, "lagged", curvature=0.2)
 
 
 @pytest.fixture(scope="module")
