@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, Tuple
 
+from minitask5.driven import TILE_CLEARANCE
 from minitask5.explorer.behaviours import BehaviourConfig
 from minitask5.explorer.localisation import MODES as LOCALISE_MODES
 from minitask5.explorer.model import ModelConfig
@@ -74,7 +75,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       0.05),
     P("keepout_radius", float, 0.27, "m", "Clearance from tiles that goals keep (the body turns there) and the "
       "planner prefers (keep equal to the navigator's).", 0.05),
-    P("tile_clearance", float, 0.203, "m", "Closest the planner's paths come to a tile: half the body's width plus "
+    P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
+      "Closest the planner's paths come to a tile: half the body's width plus "
       "0.05 m (keep equal to the navigator's).", 0.16),
     P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
       "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),

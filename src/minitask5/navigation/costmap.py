@@ -172,7 +172,7 @@ class Costmap:
                                 252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
             inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
             if mask is keepout:
-                driven = driven_mask(self.geometry, self.driven) if self.driven else np.zeros(mask.shape, bool)
+                driven = driven_mask(self.geometry, self.driven)  # all False when it has driven nowhere
                 inflated[(distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)] = BAND_COST
             inflated = inflated.astype(np.uint8)
             known = cost != NO_INFORMATION

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, Tuple
 
+from minitask5.driven import TILE_CLEARANCE
 from minitask5.navigation.controller import ControllerConfig
 from minitask5.navigation.faults import NavFaultConfig
 from minitask5.navigation.costmap import CostmapConfig
@@ -31,7 +32,8 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("robot_radius", float, 0.18, "m", "Closest the robot's centre may come to an obstacle.", 0.05),
     P("keepout_radius", float, 0.27, "m", "Distance from a tile the robot's centre prefers (the swept radius: it "
       "can turn there); nearer costs the most a passable cell can.", 0.05),
-    P("tile_clearance", float, 0.203, "m", "Closest the robot's centre may come to a tile (half the body's width "
+    P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
+      "Closest the robot's centre may come to a tile (half the body's width "
       "plus 0.05 m, so that a 0.45 m strip between a tile and a wall is passable; cells it drove on yield to "
       "0.173 m).", 0.16),
     P("inflation_radius", float, 0.55, "m", "Distance beyond which obstacles add no cost.", 0.05),
