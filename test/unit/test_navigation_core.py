@@ -258,6 +258,20 @@ def test_a_spot_where_the_robot_was_stuck_is_planned_round_until_its_trap_time_i
     assert costmap.costs()[geometry.cell_of(0.0, 0.0)] < INSCRIBED  # reopened
 
 
+def test_a_trapped_spot_on_the_only_way_out_does_not_wall_the_robot_in():
+    """Training world, seed 1: the robot went on into a dead end past the spot where a goal had failed; the trap
+    closed that spot, the only way back, and every plan failed as not connected for the trap's 120 s."""
+    _, grid, geometry = room(walls=[(-0.75, 0.35, 2.5, 0.0), (-0.75, -0.35, 2.5, 0.0)])  # a 0.6 m dead end
+    costmap = costmap_of(grid, geometry)
+    costmap.add_trap(-0.5, 0.0, until=120.0)  # across the corridor, 1 m from the robot: beyond its escape radius
+    assert plan_path(costmap.costs(), geometry, (-1.5, 0.0), (1.5, 0.0)).path is None
+    nav = Navigator(costmap, NavigatorConfig())
+    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    out = nav.update(0.0, (-1.5, 0.0, 0.0), np.zeros((0, 2)), clearance=3.0)
+    assert out.status == Status.ACTIVE and nav.last_plan.path is not None, nav.last_plan.reason
+    assert not nav._blocked(nav.goal)  # crossing the trap is no block: no replanning every cycle
+
+
 def test_navigator_aborts_when_it_reaches_the_goal_but_cannot_turn_to_its_heading():
     _, grid, geometry = room()
     nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))

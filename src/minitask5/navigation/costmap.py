@@ -50,6 +50,7 @@ class Costmap:
         self._keepout: Optional[np.ndarray] = None
         self._keepout_geometry: Optional[GridGeometry] = None
         self._cost: Optional[np.ndarray] = None
+        self._cost_untrapped: Optional[np.ndarray] = None
         self._keepout_mask: Optional[np.ndarray] = None
         self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
         self.driven: List[Tuple[float, float]] = []  # positions (m) of the robot's centre, one per cell entered
@@ -79,7 +80,8 @@ class Costmap:
 
     def add_trap(self, x: float, y: float, until: float) -> None:
         """Close the spot (x, y) (costmap frame, m) to plans until sim time ``until`` (s): cells within
-        TRAP_RADIUS cost as much as inscribed space (a robot standing there may still plan its way out)."""
+        TRAP_RADIUS cost as much as inscribed space (a robot standing there may still plan its way out, and a
+        plan that has no other way goes through it: see ``costs``)."""
         self.traps.append((x, y, until))
         self._cost = None
 
@@ -147,11 +149,16 @@ class Costmap:
 
     # ----------------------------------------------------------------- combined costs
 
-    def costs(self) -> np.ndarray:
-        """The combined uint8 cost grid (cached until a layer changes)."""
+    def costs(self, traps: bool = True) -> np.ndarray:
+        """The combined uint8 cost grid (cached until a layer changes), with the trapped spots closed or
+        (``traps`` False) without them: a trap is a way to avoid, never a wall round the robot."""
         if self._cost is None:
-            self._cost = self._combine()
-        return self._cost
+            self._cost_untrapped = self._combine()
+            self._cost = self._cost_untrapped.copy() if self.traps else self._cost_untrapped
+            for x, y, _ in self.traps:
+                self._close_disc(self._cost, x, y, TRAP_RADIUS)
+        assert self._cost_untrapped is not None
+        return self._cost if traps else self._cost_untrapped
 
     def _combine(self) -> np.ndarray:
         assert self.static is not None and self.obstacles is not None and self.geometry is not None
@@ -178,8 +185,6 @@ class Costmap:
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
-        for x, y, _ in self.traps:
-            self._close_disc(cost, x, y, TRAP_RADIUS)
         return cost.astype(np.uint8)
 
     def _close_disc(self, cost: np.ndarray, x: float, y: float, radius: float) -> None:

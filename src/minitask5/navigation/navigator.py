@@ -228,6 +228,9 @@ class Navigator:
             return False
         plan = plan_path(self.costmap.costs(), self.costmap.geometry, pose[:2], (goal.x, goal.y),
                          self.config.planner)
+        if plan.path is None and self.costmap.traps:  # the only way goes through a trapped spot: take it
+            plan = plan_path(self.costmap.costs(traps=False), self.costmap.geometry, pose[:2], (goal.x, goal.y),
+                             self.config.planner)
         self.last_plan = plan
         if plan.path is None:
             goal.plan = None
@@ -236,13 +239,13 @@ class Navigator:
         return True
 
     def _blocked(self, goal: _Goal) -> bool:
-        """Whether the current plan now crosses a closed cell (a new obstacle or tile)."""
+        """Whether the current plan now crosses a closed cell (a new obstacle or tile; a trap is no block)."""
         if goal.plan is None or self.costmap.geometry is None:
             return False
         geometry = self.costmap.geometry
         rows, cols = geometry.cells_of(goal.plan[goal.path_index + 1:])
         inside = geometry.inside(rows, cols)
-        cost = self.costmap.costs()[rows[inside], cols[inside]]
+        cost = self.costmap.costs(traps=False)[rows[inside], cols[inside]]
         return bool(np.any((cost >= 253) & (cost != 255)))
 
     def _no_plan(self, goal: _Goal, now: float) -> Output:
