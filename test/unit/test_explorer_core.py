@@ -555,6 +555,26 @@ def test_goals_keep_room_to_turn_where_the_area_allows():
     assert 1.5 - abs(goal.x) >= 0.28 and 1.5 - abs(goal.y) >= 0.28, (goal.x, goal.y)  # room to turn there
 
 
+def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
+    """generated_4 seed 3: sent to the edge of floor the camera had not seen, the robot turned there and its rear
+    swept onto a tile nobody had seen. The goal is a cell where the body turns over seen floor only, facing the
+    area, with the area in view."""
+    from minitask5.explorer.model import TURN_SWEEP
+
+    model, xs, ys = square_room_model(min_unseen_area=0.05)
+    model.coverage.seen[(xs > 0.3) & (ys < -0.3)] = False  # the south-east corner: 1.2 m x 1.2 m not seen
+    model.near_floor = 0.26
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    assert len(unseen) == 1
+    goal = unseen[0]
+    outside = (xs <= 0.3) | (ys >= -0.3)
+    near_goal = np.hypot(xs - goal.x, ys - goal.y) <= TURN_SWEEP
+    assert outside[near_goal].all(), (goal.x, goal.y)  # the body turning there covers seen floor only
+    bearing = math.atan2(-0.9 - goal.y, 0.9 - goal.x)
+    assert abs(math.remainder(goal.yaw - bearing, 2 * math.pi)) < 0.5  # facing the corner
+    assert goal.gain_m2 == pytest.approx((1.2 - 0.18) ** 2, rel=0.15)  # m^2: drivable, 0.18 m off the walls
+
+
 @pytest.mark.parametrize("join, expected", [(0.0, 0), (1.0, 1)])
 def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, expected):
     model, xs, ys = square_room_model(unseen_join=join)  # min_unseen_area 0.3 m^2

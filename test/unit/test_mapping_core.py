@@ -268,6 +268,21 @@ def test_camera_coverage_stops_at_walls_and_respects_range_and_view():
     assert 0.0 < layer.fraction_of(known & ~occupied) < 0.3
 
 
+def test_floor_nearer_than_the_image_shows_is_not_seen():
+    from minitask5.perception.camera_model import Intrinsics, nearest_floor
+    from minitask5.robot import WAFFLE
+
+    near = nearest_floor(Intrinsics.from_fov(640, 480, WAFFLE.camera_hfov), WAFFLE.camera_height)
+    assert near == pytest.approx(0.259, abs=0.002)  # m: the waffle's camera, 0.117 m up, 24 deg below the axis
+    geometry = GridGeometry(0.05, -2.0, -2.0, 80, 80)
+    known = np.ones(geometry.shape, bool)
+    layer = CoverageLayer(geometry)
+    layer.update(np.zeros(geometry.shape, bool), known, (0.0, 0.0, 0.0), min_range=near)
+    assert not layer.seen[geometry.cell_of(0.12, 0.0)]  # under the image's bottom edge: a tile there is not seen
+    assert layer.seen[geometry.cell_of(0.35, 0.0)] and layer.seen[geometry.cell_of(0.6, 0.3)]
+    assert not layer.seen[geometry.cell_of(0.237, 0.129)]  # 0.27 m off at 0.5 rad: the bottom edge lies farther
+
+
 def test_malformed_scans_are_named_and_good_ones_pass():
     from minitask5.scan import scan_problem
 

@@ -14,14 +14,14 @@ import cv2
 import numpy as np
 
 from minitask5.gridgraph import cost_wave
-from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
+from minitask5.mapping.coverage import CoverageConfig, CoverageLayer, cells_in_sight
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
 from minitask5.navigation.escape import EscapeConfig, best_escape
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
-from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
 from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
@@ -34,6 +34,11 @@ ESCAPE_SPEED = 0.05  # m/s backing along the path, out of a spot where the body 
 ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
 NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
 RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
+TURN_SWEEP = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2)  # m: the body turning
+BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
+VIEW_DISTANCE = 1.5  # m: how far from an unseen area its goal may be, looking at it
+VIEW_CANDIDATES = 8  # cheapest goal cells of an area whose view of it is measured
+VIEW_RAYS = 24  # rays across the camera's field of view when a goal's view is measured
 
 
 @dataclass(frozen=True)
@@ -102,6 +107,7 @@ class WorldModel:
         self._tile_cells = np.zeros((0, 2))
         self._tile_cells_version = -1  # the targets found by the latest call to targets()
         self._grid_stamp: Optional[float] = None  # s: when the grid last took a scan
+        self.near_floor = 0.0  # m ahead of the camera to the nearest floor its images show (latest image)
 
     # ----------------------------------------------------------------- inputs
 
@@ -158,7 +164,9 @@ class WorldModel:
         self.blue_points = tile_points(blue, intrinsics, camera, ranges_by_bearing(self.laser_points, camera),
                                        cfg.tiles)
         self.keepout.add(self.blue_points)
-        self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw))
+        self.near_floor = nearest_floor(intrinsics, camera.height)
+        self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw),
+                             min_range=self.near_floor)
 
     def _is_found(self, sighting: Sighting, camera: Optional[CameraPose] = None) -> bool:
         if self.config.known_object_rule == "cardinal" and camera is not None:
@@ -455,36 +463,102 @@ class WorldModel:
 
         Areas larger than ``unseen_chunk`` squared are cut into squares of that side, each a target of its
         own: with a prebuilt map the whole floor is one unseen area, and one target for it (reached at
-        once, at the robot's own cell) ended the mission. Each target's goal is its cheapest reachable cell
-        (a roomy one where there is one) that is not near a goal already given up.
+        once, at the robot's own cell) ended the mission. Each target's goal is a view of it (see
+        ``_view_goal``) or, where no cell gives one, its cheapest reachable cell (a roomy one where there
+        is one) that is not near a goal already given up.
         """
         geometry = self.grid.geometry
         res = geometry.resolution
-        unseen = drivable & ~self.coverage.seen & np.isfinite(costs)
+        checked = self.floor_checked()
+        unseen = drivable & ~checked & np.isfinite(costs)
         labels, count = self._unseen_areas(unseen)
         allowed = ~self._near_blacklist(blacklist)
         min_cells = self.config.min_unseen_area / res ** 2
+        viewable = np.where(allowed & self._turn_safe(checked), goal_costs, np.inf)
         cells_of = _cells_by_label(labels, count)
         out: List[Target] = []
         for label in range(1, count):
             rows, cols = cells_of[label]
             if rows.size < min_cells:
                 continue
-            free_to_try = allowed[rows, cols]
-            if not free_to_try.any():
-                continue
-            rows_ok, cols_ok = rows[free_to_try], cols[free_to_try]
-            roomy = goal_costs[rows_ok, cols_ok]
-            pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows_ok, cols_ok]))
-            gx, gy = geometry.center_of(int(rows_ok[pick]), int(cols_ok[pick]))
             cx = geometry.origin_x + (cols.mean() + 0.5) * res
             cy = geometry.origin_y + (rows.mean() + 0.5) * res
+            goal = self._view_goal(rows, cols, (cx, cy), viewable)
+            if goal is None:
+                goal = self._inside_goal(rows, cols, allowed, costs, goal_costs)
+            if goal is None:
+                continue
+            gx, gy, path = goal
             area = rows.size * res ** 2
-            path = float(costs[rows_ok[pick], cols_ok[pick]])
             score = path - self.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
             out.append(Target(gx, gy, yaw, "unseen", score, path, area))
         return out
+
+    def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,
+                     goal_costs: np.ndarray) -> Optional[Tuple[float, float, float]]:
+        """(x, y, path cost) of the area's cheapest allowed cell, a roomy one where there is one; None if none."""
+        free_to_try = allowed[rows, cols]
+        if not free_to_try.any():
+            return None
+        rows_ok, cols_ok = rows[free_to_try], cols[free_to_try]
+        roomy = goal_costs[rows_ok, cols_ok]
+        pick = int(np.argmin(roomy)) if np.isfinite(roomy).any() else int(np.argmin(costs[rows_ok, cols_ok]))
+        gx, gy = self.grid.geometry.center_of(int(rows_ok[pick]), int(cols_ok[pick]))
+        return gx, gy, float(costs[rows_ok[pick], cols_ok[pick]])
+
+    def _view_goal(self, rows: np.ndarray, cols: np.ndarray, centre: Tuple[float, float], viewable: np.ndarray
+                   ) -> Optional[Tuple[float, float, float]]:
+        """(x, y, path cost) of a cell from which the camera, facing ``centre``, sees the unseen area of cells
+        (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among the ``VIEW_CANDIDATES``
+        cheapest ``viewable`` ones (path costs, m; inf elsewhere) within ``VIEW_DISTANCE``; None if none sees it.
+
+        A viewable cell is one where the body can turn on floor the camera has seen: driving into floor
+        the camera has not seen, and turning there, is how a tile beside it gets under the body."""
+        geometry = self.grid.geometry
+        res = geometry.resolution
+        reach = int(np.ceil(VIEW_DISTANCE / res))
+        r0, r1 = max(0, int(rows.min()) - reach), min(geometry.height, int(rows.max()) + reach + 1)
+        c0, c1 = max(0, int(cols.min()) - reach), min(geometry.width, int(cols.max()) + reach + 1)
+        area = np.zeros((r1 - r0, c1 - c0), dtype=bool)
+        area[rows - r0, cols - c0] = True
+        distance = cv2.distanceTransform((~area).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
+        window = np.where(distance <= VIEW_DISTANCE, viewable[r0:r1, c0:c1], np.inf)
+        order = np.argsort(window, axis=None)[:VIEW_CANDIDATES]
+        where = np.zeros(geometry.shape, dtype=bool)
+        where[rows, cols] = True
+        cfg = self.config.coverage
+        best: Optional[Tuple[float, float, float]] = None
+        best_score = math.inf
+        for flat in order:
+            path = float(window.flat[flat])
+            if not math.isfinite(path):
+                break
+            row, col = r0 + int(flat) // window.shape[1], c0 + int(flat) % window.shape[1]
+            x, y = geometry.center_of(row, col)
+            yaw = math.atan2(centre[1] - y, centre[0] - x)
+            offsets = np.linspace(-cfg.hfov / 2, cfg.hfov / 2, VIEW_RAYS)
+            in_view = cells_in_sight(self.grid.occupied(), geometry, x, y, yaw + offsets, cfg.max_range,
+                                     res * 0.5, where, self.near_floor / np.cos(offsets)).size * res ** 2
+            score = path - self.config.frontiers.gain_weight * in_view
+            if in_view > 0.0 and score < best_score:
+                best, best_score = (x, y, path), score
+        return best
+
+    def floor_checked(self) -> np.ndarray:
+        """Cells (bool grid) whose floor holds no unnoticed tile: seen by the camera, or covered by the body
+        (within ``BODY_CELLS`` of the centre's path)."""
+        return self.coverage.seen | driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
+
+    def _turn_safe(self, checked: np.ndarray) -> np.ndarray:
+        """Cells (bool grid) where the body can turn on the spot over ``checked`` floor or walls only: nothing
+        else within ``TURN_SWEEP`` (+ half a cell) of the centre."""
+        hazard = ~checked & ~self.grid.occupied()
+        if not hazard.any():
+            return np.ones(hazard.shape, dtype=bool)
+        res = self.grid.geometry.resolution
+        distance = cv2.distanceTransform((~hazard).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
+        return distance > TURN_SWEEP + res / 2.0
 
     def _unseen_areas(self, unseen: np.ndarray) -> Tuple[np.ndarray, int]:
         """Labels (int32 grid, 0 none) of unseen areas, large ones cut into unseen_chunk squares.
@@ -548,8 +622,8 @@ class WorldModel:
                 int(np.count_nonzero(self.keepout.mask()[window])))
 
     def camera_unseen_mask(self) -> np.ndarray:
-        """Drivable cells the camera has not seen (bool grid)."""
-        return self._drivable() & ~self.coverage.seen
+        """Drivable cells the camera has not seen and the body has not covered (bool grid)."""
+        return self._drivable() & ~self.floor_checked()
 
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""

@@ -1,10 +1,12 @@
 """Camera coverage: which cells the camera has actually seen (in its view, in range, not occluded).
 
 Rays fan out across the horizontal field of view from the camera's position; along each
-ray, cells are seen up to ``max_range`` or until the first occupied cell of the grid (that
-cell is seen too: its face was in view). Unknown cells do not block the view but are not
-marked either: the camera cannot vouch for what the grid has not mapped. Searched space
-means seen by the camera, not only mapped by the laser.
+ray, cells are seen from ``min_range`` (the nearest floor the camera's lower edge shows) up to
+``max_range`` or until the first occupied cell of the grid (that cell is seen too: its face was
+in view). Floor nearer than ``min_range`` is not seen: a tile there would go unnoticed.
+Unknown cells do not block the view but are not marked either: the camera cannot vouch for
+what the grid has not mapped. Searched space means seen by the camera, not only mapped by
+the laser.
 """
 from __future__ import annotations
 
@@ -23,9 +25,10 @@ class CoverageConfig:
 
 
 def cells_in_sight(occupied: np.ndarray, geometry: GridGeometry, x: float, y: float, angles: np.ndarray,
-                   max_range: float, step: float, where: np.ndarray) -> np.ndarray:
+                   max_range: float, step: float, where: np.ndarray, min_range=0.0) -> np.ndarray:
     """Flat indices of the ``where`` cells (bool grid) that rays from (x, y) (m, map) along ``angles`` (rad)
-    reach within ``max_range`` (m), sampled every ``step`` (m); a ray stops after its first occupied cell."""
+    reach between ``min_range`` (m; one for all rays or one per ray) and ``max_range`` (m), sampled every
+    ``step`` (m); a ray stops after its first occupied cell (nearer than ``min_range`` too)."""
     t = np.arange(step, max_range + 1e-9, step)
     px = x + np.cos(angles)[:, None] * t[None, :]
     py = y + np.sin(angles)[:, None] * t[None, :]
@@ -36,16 +39,19 @@ def cells_in_sight(occupied: np.ndarray, geometry: GridGeometry, x: float, y: fl
     blocked = occupied[r, c] & inside
     # everything after the first occupied sample of a ray is hidden
     hidden = np.cumsum(blocked, axis=1) - blocked > 0
-    reached = inside & ~hidden & where[r, c]
+    near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[:, None]
+    reached = inside & ~hidden & where[r, c] & (t[None, :] >= near)
     return np.unique(r[reached] * geometry.width + c[reached])
 
 
 def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,
-               config: CoverageConfig = CoverageConfig()) -> np.ndarray:
-    """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks."""
+               config: CoverageConfig = CoverageConfig(), min_range: float = 0.0) -> np.ndarray:
+    """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks, from the
+    floor at ``min_range`` (m ahead along the optical axis: the image's bottom edge) on."""
     x, y, yaw = camera
-    angles = yaw + np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
-    return cells_in_sight(occupied, geometry, x, y, angles, config.max_range, geometry.resolution * 0.5, known)
+    offsets = np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
+    return cells_in_sight(occupied, geometry, x, y, yaw + offsets, config.max_range, geometry.resolution * 0.5,
+                          known, min_range / np.cos(offsets))
 
 
 class CoverageLayer:
@@ -66,9 +72,10 @@ class CoverageLayer:
         grown[row0:row0 + self.geometry.height, col0:col0 + self.geometry.width] = self.seen
         self.seen, self.geometry = grown, geometry
 
-    def update(self, occupied: np.ndarray, known: np.ndarray, camera: tuple) -> int:
-        """Mark what the camera at ``camera`` (x, y, yaw) sees; returns how many cells were new."""
-        index = seen_cells(occupied, known, self.geometry, camera, self.config)
+    def update(self, occupied: np.ndarray, known: np.ndarray, camera: tuple, min_range: float = 0.0) -> int:
+        """Mark what the camera at ``camera`` (x, y, yaw) sees from ``min_range`` (m) on; returns how many
+        cells were new."""
+        index = seen_cells(occupied, known, self.geometry, camera, self.config, min_range)
         new = int(np.count_nonzero(~self.seen.flat[index]))
         self.seen.flat[index] = True
         return new

@@ -64,6 +64,13 @@ class CameraPose:
     height: float
 
 
+def nearest_floor(intrinsics: Intrinsics, height: float) -> float:
+    """Distance (m, along the optical axis) to the nearest floor the image shows: its bottom edge seen by a
+    camera ``height`` m above the floor; inf when no row lies below the horizon."""
+    below = intrinsics.height - intrinsics.cy  # px from the horizon to the image's bottom edge
+    return height * intrinsics.fy / below if below > 0 else math.inf
+
+
 def bearing_of_column(intrinsics: Intrinsics, u) -> np.ndarray:
     """Bearing (rad, left positive) of image column(s) ``u`` (px, pixel centres at +0.5)."""
     return np.arctan2(intrinsics.cx - np.asarray(u, dtype=float), intrinsics.fx)
