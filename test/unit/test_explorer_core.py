@@ -575,6 +575,32 @@ def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
     assert goal.gain_m2 == pytest.approx((1.2 - 0.18) ** 2, rel=0.15)  # m^2: drivable, 0.18 m off the walls
 
 
+def test_floor_left_unseen_counts_only_what_a_path_reaches():
+    """scenario_slit: the room behind the slit (mapped through it, never entered) made a mission that had seen
+    all its own room look 1.9 m^2 short."""
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import parse_world
+
+    walls = [{"center": [1.0, 1.05], "size": [4.2, 0.1]}, {"center": [1.0, -1.05], "size": [4.2, 0.1]},
+             {"center": [-1.05, 0], "size": [2.2, 0.1], "yaw": math.pi / 2},
+             {"center": [3.05, 0], "size": [2.2, 0.1], "yaw": math.pi / 2},
+             {"center": [1.0, 0.55], "size": [0.9, 0.1], "yaw": math.pi / 2},  # the slit: 0.2 m at y = 0
+             {"center": [1.0, -0.55], "size": [0.9, 0.1], "yaw": math.pi / 2}]
+    rooms = parse_world({"name": "two", "robot": {"pose": [0, 0, 0]}, "walls": walls})
+    laser = Laser(build_scene(rooms), LaserConfig(beams=720))
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-1.5, -1.5, 3.5, 1.5))))
+    cfg = laser.config
+    for x in (0.0, 2.0):  # both rooms mapped, as if seen through the slit
+        scan = laser.scan(x, 0.0, 0.0, np.random.default_rng(0))
+        for _ in range(3):
+            model.add_scan((x, 0.0, 0.0), classify_scan(scan, cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                                        cfg.range_max))
+    model.add_pose((0.0, 0.0, 0.0))
+    own_room = (1.95 - 2 * 0.18) * (2.0 - 2 * 0.18)  # m^2: at most the drivable floor of the robot's room
+    assert 0.7 * own_room < model.camera_unseen_m2() < 1.05 * own_room  # the other room (as large) not counted
+
+
 @pytest.mark.parametrize("join, expected", [(0.0, 0), (1.0, 1)])
 def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, expected):
     model, xs, ys = square_room_model(unseen_join=join)  # min_unseen_area 0.3 m^2
@@ -625,6 +651,44 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
         assert any(t.x > 1.6 for t in frontiers) is expect_beyond, (rule, [(t.x, t.y) for t in frontiers])
     closed = model.closed_regions((0.0, 0.0, 0.0))  # what the body cannot get to, to be named at the end
     assert closed and all(t.x > 1.5 and t.kind == "closed" for t in closed) and max(t.gain_m2 for t in closed) >= 1.0
+
+
+def test_every_goal_is_a_cell_the_robot_can_stand_on_even_where_a_wall_is_half_mapped():
+    """scenario_pocket: a frontier in a wall the laser had not mapped whole, all of whose drivable cells were
+    near visited goals, was sent as the wall cell itself; the navigator refused it three times ('the goal lies
+    in an obstacle') and the mission ended naming it."""
+    model, xs, ys = square_room_model()
+    hole = (np.abs(xs - 1.55) < 0.1) & (np.abs(ys) < 0.3)  # the east wall, unknown over 0.6 m
+    model.grid.log_odds[hole], model.grid.observed[hole] = 0.0, False
+    pose = (0.0, 0.0, 0.0)
+    near_hole = [t for t in model.targets(pose, blacklist=[]) if t.kind == "frontier" and t.x > 0.8]
+    assert near_hole  # the hole is a frontier, its goal off the wall
+    visited = [(1.0, y) for y in (-0.35, 0.0, 0.35)]  # been there, looked at it: 0.47 m from the wall
+    costs, drivable, _ = model._path_costs(pose)
+    g = model.grid.geometry
+    for target in model.targets(pose, blacklist=visited):
+        assert np.isfinite(costs[g.cell_of(target.x, target.y)]), target  # never a cell in the wall
+
+
+def test_the_sliver_behind_a_box_at_a_corridors_end_is_no_closed_room():
+    """scenario_pocket: unknown floor behind the box at the end of the L, with a few unreachable free cells
+    beside it, was named 'no way in wide enough for the body' and the mission ended `unreachable`."""
+    from pathlib import Path
+
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import open_world
+
+    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_pocket.yaml"))
+    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
+    model = WorldModel(ModelConfig())
+    cfg = laser.config
+    for pose in [(2.0, 1.5, math.pi), (1.0, 0.5, -1.5), (1.1, -1.0, -1.5), (1.0, -2.5, 0.0), (1.5, -2.5, 0.0)]:
+        model.add_pose(pose)
+        for _ in range(3):
+            model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment,
+                                               cfg.range_min, cfg.range_max))
+        assert model.closed_regions(pose) == [], pose
 
 
 def test_a_mission_with_nothing_left_but_a_room_behind_a_slit_ends_unreachable_naming_it():

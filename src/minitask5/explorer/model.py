@@ -33,6 +33,7 @@ Pose = Tuple[float, float, float]
 ESCAPE_SPEED = 0.05  # m/s backing along the path, out of a spot where the body can neither turn nor back straight
 ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
 NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
+CLOSED_FLOOR = 0.3  # m^2: and that floor, connected, is at least this large
 RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
 TURN_SWEEP = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2)  # m: the body turning
 BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
@@ -357,9 +358,10 @@ class WorldModel:
     def closed_regions(self, pose: Pose, min_gain: float = 1.0) -> List[Target]:
         """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight that no path from ``pose`` reaches
         (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
-        those beside open floor that no path reaches either (a cell the body's centre could stand on, not
-        connected to the robot, within ``NEAR_FLOOR`` m of the frontier's middle) count: a frontier along
-        a wall the laser has not fully mapped, next to the floor the robot drives on, is no room."""
+        those beside open floor that no path reaches either count: a piece of at least ``CLOSED_FLOOR`` m^2 of
+        cells the body's centre could stand on, not connected to the robot, within ``NEAR_FLOOR`` m of the
+        frontier's middle. A frontier along a wall the laser has not fully mapped, next to the floor the robot
+        drives on, is no room; nor is the sliver between a box and the wall behind it."""
         reached = self._path_costs(pose)
         if reached is None:
             return []
@@ -369,10 +371,16 @@ class WorldModel:
         # the same clusters either way: those the reachable search drops have no cell any path reaches
         reachable = {f.centroid for f in find_frontiers(*search, path_costs=self._reach(costs, drivable),
                                                         occupied=occupied)}
+        closed = [f for f in find_frontiers(*search, occupied=occupied)
+                  if f.centroid not in reachable and f.gain >= min_gain]
+        if not closed:
+            return []
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(
+            (drivable & ~np.isfinite(costs)).astype(np.uint8), connectivity=8)
+        big = np.zeros(count, dtype=bool)
+        big[1:] = stats[1:, cv2.CC_STAT_AREA] * self.grid.geometry.resolution ** 2 >= CLOSED_FLOOR
         return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
-                for f in find_frontiers(*search, occupied=occupied)
-                if f.centroid not in reachable and f.gain >= min_gain
-                and self._near(drivable & ~np.isfinite(costs), f.goal_cell)]
+                for f in closed if self._near(big[labels], f.goal_cell)]
 
     def _near(self, mask: np.ndarray, cell: Tuple[int, int], radius: float = NEAR_FLOOR) -> bool:
         """Whether ``mask`` holds a cell within the square of half-side ``radius`` m round ``cell``."""
@@ -399,9 +407,12 @@ class WorldModel:
         costs_off = np.where(off_blacklist, costs, np.inf)
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.config.frontiers, path_costs=path_costs,
                                 blacklist=blacklist, occupied=self.grid.occupied()):
-            gx, gy = self._drivable_near(f.goal_cell, costs_off, goal_costs_off)  # the frontier cell may hug a wall
-            if self._blacklisted(gx, gy, blacklist):  # the blacklist holds goals as sent, not frontier cells
-                continue
+            goal = self._drivable_near(f.goal_cell, costs_off, goal_costs_off)  # the frontier cell may hug a wall
+            if goal is None and not self.config.reachable_targets_only:
+                goal = geometry.center_of(*f.goal_cell)  # the planner finds a way or fails
+            if goal is None or self._blacklisted(*goal, blacklist):  # the blacklist holds goals as sent
+                continue  # no cell to stand on near it but those visited or given up: looked at from there
+            gx, gy = goal
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
@@ -431,9 +442,10 @@ class WorldModel:
         price[start] = 1.0
 
     def _drivable_near(self, cell: Tuple[int, int], costs: np.ndarray, goal_costs: np.ndarray
-                       ) -> Tuple[float, float]:
+                       ) -> Optional[Tuple[float, float]]:
         """Centre of the cheapest reachable cell within turn_clearance (+ a cell) of ``cell``: a roomy one
-        (``goal_costs`` finite) if there is one, else any."""
+        (``goal_costs`` finite) if there is one, else any; None if no cell there is reachable (``cell`` itself
+        may lie in a wall the laser has not mapped whole: no goal for the planner)."""
         geometry = self.grid.geometry
         reach = int(np.ceil(self.config.turn_clearance / geometry.resolution)) + 1
         r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
@@ -442,7 +454,7 @@ class WorldModel:
         if not np.isfinite(window).any():
             window = costs[r0:r1, c0:c1]
         if not np.isfinite(window).any():
-            return geometry.center_of(*cell)
+            return None
         row, col = np.unravel_index(int(np.argmin(window)), window.shape)
         return geometry.center_of(r0 + int(row), c0 + int(col))
 
@@ -622,8 +634,14 @@ class WorldModel:
                 int(np.count_nonzero(self.keepout.mask()[window])))
 
     def camera_unseen_mask(self) -> np.ndarray:
-        """Drivable cells the camera has not seen and the body has not covered (bool grid)."""
-        return self._drivable() & ~self.floor_checked()
+        """Drivable cells the camera has not seen and the body has not covered, that a path from the robot's
+        latest position reaches (bool grid; reachable or not before it has a position): a room behind a slit
+        is named as unreached, not counted as floor left unseen."""
+        reached = self._path_costs((self.path[-1][0], self.path[-1][1], 0.0)) if self.path else None
+        if reached is None:
+            return self._drivable() & ~self.floor_checked()
+        costs, drivable, _ = reached
+        return drivable & ~self.floor_checked() & np.isfinite(costs)
 
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""
