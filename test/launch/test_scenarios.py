@@ -1,13 +1,15 @@
 """Issue 15's scenarios as whole missions (mission.launch) on small worlds of test/data/worlds/scenario_*.yaml.
 
-- retry: a navigator that aborts the first goal it accepts more than 1.5 m away (one behind a 0.5 m
+- slit: the robot starts wedged in a corner where it cannot turn; the room beyond a 0.25 m slit is
+  named as unreached ("no way in wide enough for the body") and the mission ends ``unreachable``.
+- pocket: the only way to an object is a 0.5 m strip between a tile and a wall, which the body passes
+  and the swept radius does not: the robot goes in, finds it, and comes out, never on the tile, and
+  names no room behind the box at the pocket's end.
+- retry: a navigator that aborts the first goal it accepts more than 1.0 m away (one behind a 0.5 m
   gap): the failure is kept for a later try, not for good, and the room behind the gap is searched.
 
 Where the robot drove in before the tile was mapped (the band yields on the driven cells) is tested on
 the cores (test/unit/test_driven.py): a mission cannot be made to meet a tile only after passing it.
-scenario_slit.yaml (a wedged start, a room behind a slit) and scenario_pocket.yaml (a pocket behind a 0.5 m
-tile strip) are not run yet: missions on them still fail now and then (a start wedged against a wall that
-is not always left; a closed region named behind the box at the pocket's end), see issue 15's notes.
 """
 import math
 from pathlib import Path
@@ -16,6 +18,7 @@ import pytest
 import yaml
 
 from minitask5.evaluation.scoring import score_objects
+from minitask5.explorer.behaviours import NO_WAY_IN
 from minitask5.world import open_world
 
 from conftest import run_mission
@@ -42,9 +45,38 @@ def assert_safe_and_right(report, stats, world):
 
 
 @pytest.fixture(scope="module")
+def slit(tmp_path_factory):
+    return scenario(tmp_path_factory, "scenario_slit")
+
+
+@pytest.fixture(scope="module")
+def pocket(tmp_path_factory):
+    return scenario(tmp_path_factory, "scenario_pocket")
+
+
+@pytest.fixture(scope="module")
 def retry(tmp_path_factory):
     return scenario(tmp_path_factory, "scenario_retry",
-                    navigator={"fault_abort_first": 1, "fault_abort_min_distance": 1.5, "fault_abort_after": 1.0})
+                    navigator={"fault_abort_first": 1, "fault_abort_min_distance": 1.0, "fault_abort_after": 1.0})
+
+
+def test_a_wedged_robot_frees_itself_and_names_the_room_it_cannot_enter(slit):
+    report, stats, log, world = slit
+    assert_safe_and_right(report, stats, world)
+    assert report["path_length_m"] > 0.5, log[-3000:]  # it got out of the corner
+    assert report["finished"] == "unreachable", log[-3000:]
+    beyond = [u for u in report["unreached"] if u["x"] > 3.1]
+    assert beyond and all(u["why"] == NO_WAY_IN for u in report["unreached"]), report["unreached"]
+    assert report["camera_unseen_m2"] < 1.0, log[-3000:]  # its own room searched; the other not counted
+    assert "unreached:" in log
+
+
+def test_a_pocket_behind_a_half_metre_strip_beside_a_tile_is_searched(pocket):
+    report, stats, log, world = pocket
+    assert_safe_and_right(report, stats, world)  # the box at the end of the pocket, and never on the tile
+    assert report["finished"] == "explored" and report["unreached"] == [], log[-3000:]
+    assert any(y < -2.0 for _, y in report["path"]), report["path"]  # round the corner of the L
+    assert report["camera_unseen_m2"] < 1.0
 
 
 def test_a_goal_behind_a_gap_that_failed_once_is_kept_for_later_and_the_room_is_searched(retry):
@@ -52,5 +84,5 @@ def test_a_goal_behind_a_gap_that_failed_once_is_kept_for_later_and_the_room_is_
     assert_safe_and_right(report, stats, world)  # the hydrant is in the room behind the gap
     assert "move_base aborted it: tried again in" in log, log[-3000:]
     assert report["finished"] == "explored" and report["unreached"] == [], log[-3000:]
-    assert any(x > 2.3 for x, _ in report["path"]), report["path"]  # it drove through the gap
+    assert any(x > 3.2 for x, _ in report["path"]), report["path"]  # through the gap and round the wall
     assert math.isfinite(report["elapsed_s"])

@@ -355,6 +355,22 @@ def test_the_way_out_backs_along_the_path_it_came_by_even_toward_a_tile():
     assert model.escape_command(pose) is None
 
 
+def test_a_robot_too_near_things_for_the_safety_margin_turns_with_the_escapes():
+    """scenario_retry: things 0.26-0.29 m from base_footprint all round (a tile's cells and a jamb) leave room to
+    turn with the escape's 0.01 m margin but not the safety check's 0.03 m, nor to back off: 'avoid obstacle'
+    asked for the turn the filter stopped, and the robot stood for 140 s until `stuck`."""
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
+    angles = np.linspace(-math.pi, math.pi, 90, endpoint=False)
+    model.laser_points = 0.272 * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    pose = (0.0, 0.0, 0.0)
+    from minitask5.explorer.behaviours import MIN_TURN_CHECK
+
+    assert model.turn_room(pose, MIN_TURN_CHECK) == (False, False) and not model.drive_ok(pose, -0.05, 0.0)
+    v, w = model.escape_command(pose)
+    assert v == 0.0 and w != 0.0
+    assert model.safe_drive(pose, v, w, escaping=True) == (v, w)
+
+
 def test_the_model_knows_when_a_turn_on_the_spot_would_hit_something():
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
     model.laser_points = np.array([[0.2, y] for y in np.linspace(-0.15, 0.05, 9)])  # a crate's face 0.2 m ahead

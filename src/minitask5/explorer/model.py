@@ -238,15 +238,21 @@ class WorldModel:
     def escape_command(self, pose: Pose, config: SafetyConfig = SafetyConfig()) -> Optional[Tuple[float, float]]:
         """A way out for a robot that can neither turn on the spot nor back straight off: back along the
         way it came (its body was there a moment ago), else the short drive that best frees the body to
-        turn (navigation.escape, as the navigator's recovery). Both are checked with the escape's margin,
-        smaller than the safety check's: a robot already nearer than that to a wall must still get out.
-        None when every way is blocked."""
+        turn (navigation.escape, as the navigator's recovery), else a quarter turn on the spot. All are
+        checked with the escape's margin, smaller than the safety check's: a robot already nearer than that
+        to a wall must still get out. None when every way is blocked."""
         points = self.nearby_points(pose)
         back = self._retrace(pose)
         if back is not None and is_safe(points, *back, self._escape_safety(config)):
             return back
         move = best_escape(points)
-        return (move.v, move.w) if move is not None else None
+        if move is not None:
+            return move.v, move.w
+        # room to turn with the escape's margin, not the safety check's: turn (things 0.26-0.29 m off)
+        for w in (ESCAPE_TURN, -ESCAPE_TURN):
+            if is_safe(points, 0.0, w, replace(self._escape_safety(config), horizon=math.pi / 2 / ESCAPE_TURN)):
+                return 0.0, w
+        return None
 
     @staticmethod
     def _escape_safety(config: SafetyConfig) -> SafetyConfig:

@@ -94,12 +94,13 @@ def _seen_from(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
 
 
 def best_escape(points: np.ndarray, config: EscapeConfig = EscapeConfig()) -> Optional[EscapeMove]:
-    """The first of at most two clear drives that end with the most room to turn, or None when no
-    pair leaves more room than standing still. ``points`` (N, 2): obstacles and tiles, base frame."""
+    """The first of at most two clear drives that end with the most room to turn, or None when the body
+    can turn where it stands (with the margin) or no pair leaves more room than standing still.
+    ``points`` (N, 2): obstacles and tiles, base frame."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     points = points[np.hypot(points[:, 0], points[:, 1]) <= config.reach]
     here = float(turn_room(points, np.zeros((1, 3)))[0])
-    if here >= 0.0:
+    if here >= config.margin:  # it can turn on the spot, keeping the margin
         return None
     moves = _moves(config)
     best: Optional[EscapeMove] = None
