@@ -669,6 +669,28 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
     assert closed and all(t.x > 1.5 and t.kind == "closed" for t in closed) and max(t.gain_m2 for t in closed) >= 1.0
 
 
+def test_a_room_glimpsed_through_a_slit_from_afar_is_named_closed():
+    """scenario_slit: the robot saw all of its own room from near its start and ended `explored`: the frontier
+    through the slit had cells at the slit's mouth within reach, so the room beyond was not named."""
+    from pathlib import Path
+
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import open_world
+
+    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
+    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
+    model = WorldModel(ModelConfig())
+    cfg = laser.config
+    pose = (0.6, 1.0, 0.0)
+    model.add_pose(pose)
+    for _ in range(3):
+        model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                           cfg.range_max))
+    closed = model.closed_regions(pose)
+    assert closed and all(t.x > 3.1 for t in closed), [(t.x, t.y) for t in closed]
+
+
 def test_every_goal_is_a_cell_the_robot_can_stand_on_even_where_a_wall_is_half_mapped():
     """scenario_pocket: a frontier in a wall the laser had not mapped whole, all of whose drivable cells were
     near visited goals, was sent as the wall cell itself; the navigator refused it three times ('the goal lies

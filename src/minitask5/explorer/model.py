@@ -33,7 +33,7 @@ Pose = Tuple[float, float, float]
 ESCAPE_SPEED = 0.05  # m/s backing along the path, out of a spot where the body can neither turn nor back straight
 ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
 NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
-CLOSED_FLOOR = 0.3  # m^2: and that floor, connected, is at least this large
+CLOSED_FLOOR = 0.05  # m^2: and that floor, connected, is at least this large (20 cells; a sliver is a few)
 RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
 TURN_SWEEP = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2)  # m: the body turning
 BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
@@ -362,8 +362,8 @@ class WorldModel:
         return costs, drivable, roomy
 
     def closed_regions(self, pose: Pose, min_gain: float = 1.0) -> List[Target]:
-        """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight that no path from ``pose`` reaches
-        (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
+        """Frontiers with at least ``min_gain`` m^2 of unknown floor in sight whose middle no path from ``pose``
+        reaches (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
         those beside open floor that no path reaches either count: a piece of at least ``CLOSED_FLOOR`` m^2 of
         cells the body's centre could stand on, not connected to the robot, within ``NEAR_FLOOR`` m of the
         frontier's middle. A frontier along a wall the laser has not fully mapped, next to the floor the robot
@@ -373,12 +373,12 @@ class WorldModel:
             return []
         costs, drivable, _ = reached
         free, unknown, occupied = self.grid.frontier_free(), self.grid.unknown(), self.grid.occupied()
-        search = (free, unknown, self.grid.geometry, pose[:2], self.config.frontiers)
-        # the same clusters either way: those the reachable search drops have no cell any path reaches
-        reachable = {f.centroid for f in find_frontiers(*search, path_costs=self._reach(costs, drivable),
-                                                        occupied=occupied)}
-        closed = [f for f in find_frontiers(*search, occupied=occupied)
-                  if f.centroid not in reachable and f.gain >= min_gain]
+        reach = self._reach(costs, drivable)
+        # the middle of the frontier (its goal cell when no path costs are given) is out of reach: a frontier
+        # through a slit has cells at its mouth that a path reaches, but not the room beyond
+        closed = [f for f in find_frontiers(free, unknown, self.grid.geometry, pose[:2], self.config.frontiers,
+                                            occupied=occupied)
+                  if not np.isfinite(reach[f.goal_cell]) and f.gain >= min_gain]
         if not closed:
             return []
         count, labels, stats, _ = cv2.connectedComponentsWithStats(
