@@ -472,7 +472,13 @@ def describe(target: Target) -> str:
 
 
 def _still_useful(goal: Target, targets: Sequence[Target], tolerance: float) -> bool:
-    return any(math.hypot(t.x - goal.x, t.y - goal.y) <= max(tolerance, 0.5) for t in targets)
+    """Whether a target still offers ``goal``'s spot, or (a camera target, whose view goal moves as the robot
+    does) still looks at the same unseen area: switching between two views of one area is dithering."""
+    radius = max(tolerance, 0.5)
+    return any(math.hypot(t.x - goal.x, t.y - goal.y) <= radius
+               or (goal.look_at is not None and t.look_at is not None
+                   and math.hypot(t.look_at[0] - goal.look_at[0], t.look_at[1] - goal.look_at[1]) <= radius)
+               for t in targets)
 
 
 @dataclass

@@ -38,7 +38,8 @@ RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads f
 TURN_SWEEP = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2)  # m: the body turning
 BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
 VIEW_DISTANCE = 1.5  # m: how far from an unseen area its goal may be, looking at it
-VIEW_CANDIDATES = 8  # cheapest goal cells of an area whose view of it is measured
+VIEW_CANDIDATES = 16  # goal cells of an area whose view of it is measured, spread from near to far
+VIEW_NEAREST = 4  # and the cheapest few
 VIEW_RAYS = 24  # rays across the camera's field of view when a goal's view is measured
 
 
@@ -88,6 +89,7 @@ class Target:
     score: float
     path_m: float = math.inf  # path length from the robot on the explorer's grid (m)
     gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
+    look_at: Optional[Tuple[float, float]] = None  # m: the middle of the unseen area a camera target's goal views
 
 
 class WorldModel:
@@ -510,7 +512,7 @@ class WorldModel:
             area = rows.size * res ** 2
             score = path - self.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
-            out.append(Target(gx, gy, yaw, "unseen", score, path, area))
+            out.append(Target(gx, gy, yaw, "unseen", score, path, area, (cx, cy)))
         return out
 
     def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,
@@ -528,8 +530,9 @@ class WorldModel:
     def _view_goal(self, rows: np.ndarray, cols: np.ndarray, centre: Tuple[float, float], viewable: np.ndarray
                    ) -> Optional[Tuple[float, float, float]]:
         """(x, y, path cost) of a cell from which the camera, facing ``centre``, sees the unseen area of cells
-        (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among the ``VIEW_CANDIDATES``
-        cheapest ``viewable`` ones (path costs, m; inf elsewhere) within ``VIEW_DISTANCE``; None if none sees it.
+        (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among ``viewable`` ones (path
+        costs, m; inf elsewhere) within ``VIEW_DISTANCE``: the ``VIEW_NEAREST`` cheapest and ``VIEW_CANDIDATES``
+        spread from the cheapest to the dearest. None if none sees it.
 
         A viewable cell is one where the body can turn on floor the camera has seen: driving into floor
         the camera has not seen, and turning there, is how a tile beside it gets under the body."""
@@ -541,8 +544,13 @@ class WorldModel:
         area = np.zeros((r1 - r0, c1 - c0), dtype=bool)
         area[rows - r0, cols - c0] = True
         distance = cv2.distanceTransform((~area).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
-        window = np.where(distance <= VIEW_DISTANCE, viewable[r0:r1, c0:c1], np.inf)
-        order = np.argsort(window, axis=None)[:VIEW_CANDIDATES]
+        # not so near that the area's edge lies under the image's bottom edge: a sliver would stay unseen
+        nearest = self.near_floor + WAFFLE.camera_xyz[0] + res / 2.0
+        window = np.where((distance <= VIEW_DISTANCE) & (distance >= nearest), viewable[r0:r1, c0:c1], np.inf)
+        order = np.argsort(window, axis=None)[:int(np.count_nonzero(np.isfinite(window)))]
+        # the cheapest few, and the rest spread from near to far: a view from farther back takes in more
+        spread = np.linspace(0, len(order) - 1, VIEW_CANDIDATES).astype(int) if len(order) else order
+        order = order[np.unique(np.concatenate([np.arange(min(len(order), VIEW_NEAREST)), spread]))]
         where = np.zeros(geometry.shape, dtype=bool)
         where[rows, cols] = True
         cfg = self.config.coverage
