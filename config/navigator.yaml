@@ -20,7 +20,7 @@ yaw_goal_tolerance: 0.17
 planner_patience: 5.0
 # Time without progress before aborting (recovery at half). [s]
 progress_timeout: 15.0
-# After a goal is aborted for no progress, plans avoid the spot where the robot stood (a 0.15 m disc, priced as inscribed space) for this long (0: never). [s]
+# After a goal is aborted for no progress, plans avoid the spot where the robot stood (a 0.15 m disc, priced as inscribed space) for this long, unless no other way is left (0: never). [s]
 trap_time: 120.0
 # Plan through unknown cells, as move_base's planners do. [-]
 allow_unknown: true

@@ -26,7 +26,7 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("planner_patience", float, 5.0, "s", "Time without a valid plan before clearing, then aborting.", 0.1),
     P("progress_timeout", float, 15.0, "s", "Time without progress before aborting (recovery at half).", 1.0),
     P("trap_time", float, 120.0, "s", "After a goal is aborted for no progress, plans avoid the spot where the robot "
-      "stood (a 0.15 m disc, priced as inscribed space) for this long (0: never).", 0.0),
+      "stood (a 0.15 m disc, priced as inscribed space) for this long, unless no other way is left (0: never).", 0.0),
     P("allow_unknown", bool, True, "-", "Plan through unknown cells, as move_base's planners do."),
     P("unknown_price", float, 2.0, "-", "Path price per metre through unknown cells (free floor is 1).", 1.0),
     P("robot_radius", float, 0.18, "m", "Closest the robot's centre may come to an obstacle.", 0.05),
