@@ -530,12 +530,32 @@ class WorldModel:
     def _view_goal(self, rows: np.ndarray, cols: np.ndarray, centre: Tuple[float, float], viewable: np.ndarray
                    ) -> Optional[Tuple[float, float, float]]:
         """(x, y, path cost) of a cell from which the camera, facing ``centre``, sees the unseen area of cells
-        (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among ``viewable`` ones (path
-        costs, m; inf elsewhere) within ``VIEW_DISTANCE``: the ``VIEW_NEAREST`` cheapest and ``VIEW_CANDIDATES``
-        spread from the cheapest to the dearest. None if none sees it.
+        (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among the candidates of
+        ``_view_candidates``; None if none sees it.
 
-        A viewable cell is one where the body can turn on floor the camera has seen: driving into floor
-        the camera has not seen, and turning there, is how a tile beside it gets under the body."""
+        A viewable cell (``viewable``: path costs, m; inf elsewhere) is one where the body can turn on floor
+        the camera has seen: driving into floor the camera has not seen, and turning there, is how a tile
+        beside it gets under the body."""
+        geometry = self.grid.geometry
+        where = np.zeros(geometry.shape, dtype=bool)
+        where[rows, cols] = True
+        occupied = self.grid.occupied()
+        best: Optional[Tuple[float, float, float]] = None
+        best_score = math.inf
+        for row, col, path in self._view_candidates(rows, cols, viewable):
+            x, y = geometry.center_of(row, col)
+            in_view = self._in_view_m2(occupied, where, x, y, math.atan2(centre[1] - y, centre[0] - x))
+            score = path - self.config.frontiers.gain_weight * in_view
+            if in_view > 0.0 and score < best_score:
+                best, best_score = (x, y, path), score
+        return best
+
+    def _view_candidates(self, rows: np.ndarray, cols: np.ndarray, viewable: np.ndarray
+                         ) -> List[Tuple[int, int, float]]:
+        """(row, col, path cost) of ``viewable`` cells within ``VIEW_DISTANCE`` of the area's cells, and no
+        nearer than the image's bottom edge reaches (a sliver there would stay unseen): the
+        ``VIEW_NEAREST`` cheapest and ``VIEW_CANDIDATES`` spread from the cheapest to the dearest (a view from
+        farther back takes in more)."""
         geometry = self.grid.geometry
         res = geometry.resolution
         reach = int(np.ceil(VIEW_DISTANCE / res))
@@ -544,32 +564,20 @@ class WorldModel:
         area = np.zeros((r1 - r0, c1 - c0), dtype=bool)
         area[rows - r0, cols - c0] = True
         distance = cv2.distanceTransform((~area).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
-        # not so near that the area's edge lies under the image's bottom edge: a sliver would stay unseen
         nearest = self.near_floor + WAFFLE.camera_xyz[0] + res / 2.0
         window = np.where((distance <= VIEW_DISTANCE) & (distance >= nearest), viewable[r0:r1, c0:c1], np.inf)
         order = np.argsort(window, axis=None)[:int(np.count_nonzero(np.isfinite(window)))]
-        # the cheapest few, and the rest spread from near to far: a view from farther back takes in more
         spread = np.linspace(0, len(order) - 1, VIEW_CANDIDATES).astype(int) if len(order) else order
         order = order[np.unique(np.concatenate([np.arange(min(len(order), VIEW_NEAREST)), spread]))]
-        where = np.zeros(geometry.shape, dtype=bool)
-        where[rows, cols] = True
-        cfg = self.config.coverage
-        best: Optional[Tuple[float, float, float]] = None
-        best_score = math.inf
-        for flat in order:
-            path = float(window.flat[flat])
-            if not math.isfinite(path):
-                break
-            row, col = r0 + int(flat) // window.shape[1], c0 + int(flat) % window.shape[1]
-            x, y = geometry.center_of(row, col)
-            yaw = math.atan2(centre[1] - y, centre[0] - x)
-            offsets = np.linspace(-cfg.hfov / 2, cfg.hfov / 2, VIEW_RAYS)
-            in_view = cells_in_sight(self.grid.occupied(), geometry, x, y, yaw + offsets, cfg.max_range,
-                                     res * 0.5, where, self.near_floor / np.cos(offsets)).size * res ** 2
-            score = path - self.config.frontiers.gain_weight * in_view
-            if in_view > 0.0 and score < best_score:
-                best, best_score = (x, y, path), score
-        return best
+        width = window.shape[1]
+        return [(r0 + int(flat) // width, c0 + int(flat) % width, float(window.flat[flat])) for flat in order]
+
+    def _in_view_m2(self, occupied: np.ndarray, where: np.ndarray, x: float, y: float, yaw: float) -> float:
+        """Area (m^2) of the ``where`` cells the camera would see from (x, y) facing ``yaw`` (m, rad, map)."""
+        cfg, res = self.config.coverage, self.grid.geometry.resolution
+        offsets = np.linspace(-cfg.hfov / 2, cfg.hfov / 2, VIEW_RAYS)
+        return cells_in_sight(occupied, self.grid.geometry, x, y, yaw + offsets, cfg.max_range, res * 0.5, where,
+                              self.near_floor / np.cos(offsets)).size * res ** 2
 
     def floor_checked(self) -> np.ndarray:
         """Cells (bool grid) whose floor holds no unnoticed tile: seen by the camera, or covered by the body
