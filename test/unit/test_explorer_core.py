@@ -575,7 +575,7 @@ def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
     """generated_4 seed 3: sent to the edge of floor the camera had not seen, the robot turned there and its rear
     swept onto a tile nobody had seen. The goal is a cell where the body turns over seen floor only, facing the
     area, with the area in view."""
-    from minitask5.explorer.model import TURN_SWEEP
+    from minitask5.navigation.escape import TURN_RADIUS
 
     model, xs, ys = square_room_model(min_unseen_area=0.05)
     model.coverage.seen[(xs > 0.3) & (ys < -0.3)] = False  # the south-east corner: 1.2 m x 1.2 m not seen
@@ -584,7 +584,7 @@ def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
     assert len(unseen) == 1
     goal = unseen[0]
     outside = (xs <= 0.3) | (ys >= -0.3)
-    near_goal = np.hypot(xs - goal.x, ys - goal.y) <= TURN_SWEEP
+    near_goal = np.hypot(xs - goal.x, ys - goal.y) <= TURN_RADIUS
     assert outside[near_goal].all(), (goal.x, goal.y)  # the body turning there covers seen floor only
     bearing = math.atan2(-0.9 - goal.y, 0.9 - goal.x)
     assert abs(math.remainder(goal.yaw - bearing, 2 * math.pi)) < 0.5  # facing the corner

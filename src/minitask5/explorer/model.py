@@ -18,7 +18,7 @@ from minitask5.mapping.coverage import CoverageConfig, CoverageLayer, cells_in_s
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
-from minitask5.navigation.escape import EscapeConfig, best_escape
+from minitask5.navigation.escape import TURN_RADIUS, EscapeConfig, best_escape
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
@@ -35,7 +35,6 @@ ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
 NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
 CLOSED_FLOOR = 0.05  # m^2: and that floor, connected, is at least this large (20 cells; a sliver is a few)
 RETRACE_DISTANCE = 0.35  # m back along the driven path that the way out heads for
-TURN_SWEEP = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2)  # m: the body turning
 BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
 VIEW_DISTANCE = 1.5  # m: how far from an unseen area its goal may be, looking at it
 VIEW_CANDIDATES = 16  # goal cells of an area whose view of it is measured, spread from near to far
@@ -315,7 +314,7 @@ class WorldModel:
         end = arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance)[-1]
         c, s = math.cos(pose[2]), math.sin(pose[2])
         ex, ey = pose[0] + c * end[0] - s * end[1], pose[1] + s * end[0] + c * end[1]
-        radius = math.hypot(WAFFLE.length / 2 - WAFFLE.footprint_center_x, WAFFLE.width / 2) + config.margin
+        radius = TURN_RADIUS + config.margin
         now_near = np.hypot(tiles[:, 0] - pose[0], tiles[:, 1] - pose[1]).min()
         then_near = np.hypot(tiles[:, 0] - ex, tiles[:, 1] - ey).min()
         return bool(then_near < radius and then_near < now_near)  # moving away from a tile is always allowed
@@ -586,13 +585,13 @@ class WorldModel:
 
     def _turn_safe(self, checked: np.ndarray) -> np.ndarray:
         """Cells (bool grid) where the body can turn on the spot over ``checked`` floor or walls only: nothing
-        else within ``TURN_SWEEP`` (+ half a cell) of the centre."""
+        else within ``TURN_RADIUS`` (+ half a cell) of the centre."""
         hazard = ~checked & ~self.grid.occupied()
         if not hazard.any():
             return np.ones(hazard.shape, dtype=bool)
         res = self.grid.geometry.resolution
         distance = cv2.distanceTransform((~hazard).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * res
-        return distance > TURN_SWEEP + res / 2.0
+        return distance > TURN_RADIUS + res / 2.0
 
     def _unseen_areas(self, unseen: np.ndarray) -> Tuple[np.ndarray, int]:
         """Labels (int32 grid, 0 none) of unseen areas, large ones cut into unseen_chunk squares.
