@@ -18,7 +18,7 @@ def context(now=0.0, front=3.0, tile=False, objects=(), goal_state="idle", targe
     found = [Target(2.0, 0.0, 0.0, "frontier", 1.0)] if targets is None else targets
     return Context(now=now, pose=(0.0, 0.0, 0.0), front_range=front, back_range=back, left_space=2.0,
                    right_space=1.0, tile_ahead=tile, tile_side=1.0, objects=list(objects), goal_state=goal_state,
-                   targets=lambda blacklist: [t for t in found if (t.x, t.y) not in blacklist])
+                   targets=lambda blacklist: [t for t in found if (t.x, t.y) not in blacklist], map_updated_at=now)
 
 
 def arbiter():
@@ -853,3 +853,17 @@ def test_the_map_signature_counts_what_the_map_holds_round_a_place():
         model.add_scan((0.0, 0.0, 0.0), classify_scan(np.full(360, 1.5), 0.0, math.radians(1), 0.1, 3.5))
     after = model.map_signature(1.0, 0.0)
     assert after[0] > before[0] + 100 and after[1] > before[1]  # the floor and the ring wall seen
+
+
+def test_nothing_left_on_a_map_no_scan_has_reached_is_no_end_of_the_mission():
+    """Under load the first scans came before their transforms: the grid stayed empty (no frontier, no target)
+    and the mission ended `explored` after 3.5 s with 0 m driven. An empty grid is not an explored one."""
+    explore = Explore(BehaviourConfig(), lambda text: None)
+    patience = BehaviourConfig().done_patience
+    for now in (0.0, 1.0, patience + 1.0, 4.0 * patience):
+        c = context(now=now, targets=[])
+        c.map_updated_at = -math.inf  # no scan placed yet
+        assert explore.act(c).done is None, now
+    c = context(now=4.0 * patience + 0.1, targets=[])
+    assert explore.act(c).done is None  # the first scan placed shows nothing: patience runs from then
+    assert explore.act(context(now=5.0 * patience + 0.2, targets=[])).done == "explored"

@@ -51,6 +51,9 @@ class Context:
     map_signature: Callable[[float, float], Tuple[int, ...]] = lambda x, y: ()
     # unknown regions seen through gaps no path of the body's passes (kind "closed"), asked at the end only
     closed_regions: Callable[[], List[Target]] = lambda: []
+    # sim s of the latest scan the grid took (-inf: none yet); "nothing left" counts only on a map that is
+    # being updated: before the first scan is placed (its transform late) the grid is empty, not explored
+    map_updated_at: float = -math.inf
 
 
 @dataclass
@@ -374,9 +377,10 @@ class Explore(Behaviour):
             targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
         if not targets:
             self.goal = None
-            if self.nothing_since is None:
+            if self.nothing_since is None and math.isfinite(ctx.map_updated_at):
                 self.nothing_since = ctx.now
-            if ctx.now - self.nothing_since >= cfg.done_patience:
+            if self.nothing_since is not None and ctx.now - self.nothing_since >= cfg.done_patience \
+                    and ctx.map_updated_at >= self.nothing_since:
                 self.unreached = self._unreached(ctx)
                 return Command(cancel=True, done="unreachable" if self.unreached else "explored")
             return Command(cancel=self.sent)

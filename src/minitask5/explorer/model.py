@@ -128,6 +128,11 @@ class WorldModel:
         self.coverage.regrid(self.grid.geometry)
         self.keepout.regrid(self.grid.geometry)
 
+    @property
+    def grid_stamp(self) -> float:
+        """Stamp (s) of the latest scan the grid took; -inf before the first."""
+        return -math.inf if self._grid_stamp is None else self._grid_stamp
+
     def grid_due(self, stamp: float) -> bool:
         """Whether the grid takes a scan stamped ``stamp`` (s): ``map_update_period`` has passed (or time ran back)."""
         last = self._grid_stamp

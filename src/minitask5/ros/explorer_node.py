@@ -262,13 +262,14 @@ class ExplorerNode:
         return pose
 
     def _use_scan(self, scan: LaserScan, classified: ScanPoints) -> None:
-        """Give a scan (once) to the world model, placed at its stamp."""
+        """Give a scan (once) to the world model, placed at its stamp; one whose transform has not come yet is
+        tried again next cycle (under load the scan often arrives before tf for its stamp)."""
         if self._scan_used != scan.header.stamp:
-            self._scan_used = scan.header.stamp
             laser_pose, why = self.map_frame.laser_pose(scan.header.frame_id, scan.header.stamp, classified)
             if laser_pose is None:
                 rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
             else:
+                self._scan_used = scan.header.stamp
                 stamp, grid_scan = scan.header.stamp.to_sec(), None
                 if self.p["map_beams"] > 0 and self.model.grid_due(stamp):  # thinned only for the grid
                     grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
@@ -352,7 +353,8 @@ class ExplorerNode:
             targets=lambda blacklist: self.model.targets(pose, blacklist),
             turn_room=lambda angle: self.model.turn_room(pose, angle), path_length=self.model.path_length,
             drive_ok=lambda v, w: self.model.drive_ok(pose, v, w), escape=lambda: self.model.escape_command(pose),
-            map_signature=self.model.map_signature, closed_regions=lambda: self.model.closed_regions(pose))
+            map_signature=self.model.map_signature, closed_regions=lambda: self.model.closed_regions(pose),
+            map_updated_at=self.model.grid_stamp)
 
     def _goal_state(self) -> str:
         if not self.move_base.server_ready():
