@@ -13,6 +13,7 @@
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="time_limit" default="600.0" doc="sim seconds before the mission ends (0: none)"/>
   <arg name="report_path" default="" doc="report JSON ('' = $ROS_HOME/minitask5/report.json)"/>
+  <arg name="keepout_margin" default="0.05" doc="m the published tiles are grown by: move_base keeps only the footprint's edge off a tile cell's centre (0 with this package's navigator, which keeps tile_clearance)"/>
   <arg name="prebuilt_map_topic" default="" doc="start the grid from this map topic (e.g. /map); '' = from scratch"/>
   <node pkg="minitask5" type="explorer" name="explorer" output="screen" required="true">
     <rosparam file="$(arg params)" command="load"/>
@@ -26,6 +27,7 @@
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="report_path" value="$(arg report_path)"/>
     <param name="prebuilt_map_topic" value="$(arg prebuilt_map_topic)"/>
+    <param name="keepout_margin" value="$(arg keepout_margin)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
   </node>

@@ -43,5 +43,6 @@
     <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
     <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
+    <arg name="keepout_margin" value="0.0"/>  <!-- the navigator keeps tile_clearance from the tiles themselves -->
   </include>
 </launch>

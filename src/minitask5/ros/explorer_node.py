@@ -16,7 +16,7 @@ import sys
 import threading
 from dataclasses import replace
 from pathlib import Path
-from typing import Optional
+from typing import Optional, Tuple
 
 import numpy as np
 import rospy
@@ -94,6 +94,7 @@ class ExplorerNode:
         self._last_map_pub = -math.inf
         self._last_progress = -math.inf
         self._keepout_version = -1
+        self._keepout_grown: Tuple = (None, None, None)  # (keepout version, margin), grown mask, its centres
         self._drove = False
         self._pose_now = None
         self.move_base = MoveBaseGoals(p["move_base_action"])
@@ -406,11 +407,20 @@ class ExplorerNode:
             self.map_pub.publish(self._grid_msg(self.model.grid.to_int8()))
             self._publish_targets()
             # an obstacle layer keeps only fresh observations: the tile cloud goes out at 1 Hz, changed or not
-            self.keepout_cloud_pub.publish(cloud_xyz(self.model.tile_cells(), self.p["keepout_cloud_height"],
+            self.keepout_cloud_pub.publish(cloud_xyz(self._keepout_out()[1], self.p["keepout_cloud_height"],
                                                      self.frame, rospy.Time.now()))
         if self.model.keepout.version != self._keepout_version:
             self._keepout_version = self.model.keepout.version
-            self.keepout_pub.publish(self._grid_msg(self.model.keepout.to_int8()))
+            self.keepout_pub.publish(self._grid_msg(np.where(self._keepout_out()[0], 100, 0).astype(np.int8)))
+
+    def _keepout_out(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The published tiles: the keepout mask grown by ~keepout_margin, and its cell centres (N, 2) m."""
+        key = (self.model.keepout.version, self.p["keepout_margin"])
+        if self._keepout_grown[0] != key:
+            grown = self.model.keepout.grown_mask(self.p["keepout_margin"])
+            rows, cols = np.nonzero(grown)
+            self._keepout_grown = (key, grown, self.model.grid.geometry.centers_of(rows, cols).reshape(-1, 2))
+        return self._keepout_grown[1], self._keepout_grown[2]
 
     def _publish_objects(self) -> None:
         self.objects_pub.publish(object_markers(self.model.found_objects(), self.frame))
