@@ -12,6 +12,12 @@ from typing import Tuple, Union
 import numpy as np
 
 Point = Tuple[float, float]
+Pose = Tuple[float, float, float]  # x, y (m), yaw (rad, counter-clockwise from +x)
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` (rad) wrapped into [-pi, pi]."""
+    return math.atan2(math.sin(angle), math.cos(angle))
 
 
 @dataclass(frozen=True)

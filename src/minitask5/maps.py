@@ -18,7 +18,7 @@ import numpy as np
 import yaml
 
 from minitask5.files import write_atomic
-from minitask5.geometry import Circle, Footprint, Polygon
+from minitask5.geometry import Circle, Footprint, Polygon, wrap_angle
 from minitask5.robot import WAFFLE
 from minitask5.world import World
 
@@ -45,7 +45,7 @@ def grid_layout_problem(width: int, height: int, data_size: int, resolution: flo
         return f"field info.resolution is {resolution}; must be a positive number of metres"
     if not (math.isfinite(origin_x) and math.isfinite(origin_y) and math.isfinite(origin_yaw)):
         return f"field info.origin is not finite ({origin_x}, {origin_y}, yaw {origin_yaw})"
-    if abs(math.atan2(math.sin(origin_yaw), math.cos(origin_yaw))) > 1e-3:
+    if abs(wrap_angle(origin_yaw)) > 1e-3:
         return f"field info.origin is rotated by {origin_yaw:.3f} rad; only unrotated grids are read"
     return None
 

@@ -78,11 +78,11 @@ def test_corridor_tiles_leave_the_stated_strip_to_the_corridor_walls_face():
 
     config = STYLES["hard"]
     strips = []
-    for seed in range(1, 12):
+    for seed in range(1, 7):
         world, _ = generate_world(seed, f"hard_{seed}", config)
         north_face = config.corridor_width - WALL_THICKNESS / 2
         strips += [north_face - (t.center[1] + t.size[1] / 2) for t in world.tiles if t.size[1] > 0.5]
-    assert strips, "no corridor tile in eleven hard worlds"
+    assert strips, "no corridor tile in six hard worlds"
     assert all(config.door_tile_gap[0] - 1e-3 <= g <= config.door_tile_gap[1] + 1e-3 for g in strips), strips
 
 

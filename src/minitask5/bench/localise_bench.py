@@ -17,6 +17,7 @@ from typing import List, Sequence, Tuple
 import cv2
 import numpy as np
 
+from minitask5.geometry import Pose
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.mapping.scan_match import MatchConfig, ScanMatcher
 from minitask5.robot import WAFFLE
@@ -25,7 +26,6 @@ from minitask5.sim.laser import LaserConfig
 from minitask5.sim.simulator import OdometryNoise, SimConfig, Simulator
 from minitask5.world import open_world
 
-Pose = Tuple[float, float, float]
 REAL_LASER = LaserConfig(noise_std=0.01, noise_relative=0.0175, no_return_zero=True, dropout=0.01, dark_dropout=0.5,
                          grazing_dropout=0.5)
 REAL_ODOMETRY = OdometryNoise(linear=0.01, angular=0.02, yaw_drift=0.002, linear_scale_error=0.02,

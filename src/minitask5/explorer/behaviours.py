@@ -14,8 +14,8 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
 from minitask5.explorer.model import ObjectInView, Target
+from minitask5.geometry import Pose, wrap_angle
 
-Pose = Tuple[float, float, float]
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
 HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold
 HOLD_MIN_TURN = 0.2  # rad: and turned it less, is unreachable
@@ -126,7 +126,7 @@ class AvoidObstacle(Behaviour):
             self.turning = 1.0 if ctx.left_space >= ctx.right_space else -1.0
             self.start_yaw = yaw
         # a quarter turn from where the avoidance began clears the front sector; room is needed for the rest
-        turned = abs(math.atan2(math.sin(yaw - self.start_yaw), math.cos(yaw - self.start_yaw)))
+        turned = abs(wrap_angle(yaw - self.start_yaw))
         room_left, room_right = ctx.turn_room(max(QUARTER_TURN - turned, MIN_TURN_CHECK))
         room = room_left if self.turning > 0 else room_right
         if not room and not self.switched and ctx.turn_room(QUARTER_TURN)[0 if self.turning < 0 else 1]:
@@ -288,7 +288,7 @@ class LookAround(Behaviour):
     def act(self, ctx: Context) -> Command:
         yaw = ctx.pose[2]
         if self.last_yaw is not None:
-            self.turned += abs(math.atan2(math.sin(yaw - self.last_yaw), math.cos(yaw - self.last_yaw)))
+            self.turned += abs(wrap_angle(yaw - self.last_yaw))
         self.last_yaw = yaw
         if self.turned >= 2.0 * math.pi:
             self.spun_at_length, self.turned, self.last_yaw = ctx.path_length, 0.0, None
@@ -442,7 +442,7 @@ class Explore(Behaviour):
     def _moved_since_send(self, ctx: Context) -> bool:
         """Whether the robot drove HOLD_MIN_MOTION or turned HOLD_MIN_TURN since the latest send."""
         change = 0.0 if ctx.pose is None else ctx.pose[2] - self.yaw_at_send
-        turned = abs(math.atan2(math.sin(change), math.cos(change)))
+        turned = abs(wrap_angle(change))
         return ctx.path_length - self.length_at_send >= HOLD_MIN_MOTION or turned >= HOLD_MIN_TURN
 
     def _stalled(self, ctx: Context) -> bool:

@@ -13,6 +13,7 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
+from minitask5.geometry import Pose
 from minitask5.gridgraph import cost_wave
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer, cells_in_sight
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers
@@ -20,7 +21,7 @@ from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
 from minitask5.navigation.escape import TURN_RADIUS, EscapeConfig, best_escape
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
-from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs
+from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs, to_hsv
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
@@ -29,7 +30,6 @@ from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
 from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
-Pose = Tuple[float, float, float]
 ESCAPE_SPEED = 0.05  # m/s backing along the path, out of a spot where the body can neither turn nor back straight
 ESCAPE_TURN = 0.6  # rad/s at most while backing along the path
 NEAR_FLOOR = 0.15  # m: a closed region's frontier has open floor this near its middle
@@ -156,7 +156,8 @@ class WorldModel:
         """Detect objects and tiles in an rgb8/bgr8 image taken from ``camera``; update coverage."""
         cfg = self.config
         in_view: List[ObjectInView] = []
-        for blob in detect_blobs(image, cfg.blobs, encoding, classes=("red", "green")):
+        hsv = to_hsv(image, encoding)
+        for blob in detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv):
             sighting = localise(blob, intrinsics, camera, self.laser_points, cfg.localise)
             if sighting is None or sighting.range > cfg.detection_range:
                 continue
@@ -166,8 +167,7 @@ class WorldModel:
             in_view.append(ObjectInView(blob.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
                                         known or self._is_found(sighting, camera)))
         self.objects_in_view = in_view
-        code = cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV
-        blue = class_mask(cv2.cvtColor(image, code), cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
+        blue = class_mask(hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
         self.blue_points = tile_points(blue, intrinsics, camera, ranges_by_bearing(self.laser_points, camera),
                                        cfg.tiles)
         self.keepout.add(self.blue_points)

@@ -27,11 +27,10 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
+from minitask5.geometry import Pose, wrap_angle
 from minitask5.gridgeom import GridGeometry
 from minitask5.mapping.occupancy import OccupancyGrid
 from minitask5.scan import ScanPoints, compose, inverse_pose
-
-Pose = Tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -161,7 +160,7 @@ def fit_pose(points: np.ndarray, normals: np.ndarray, hits: np.ndarray, predicte
     paired = np.isfinite(distance)
     along = np.abs(np.sum(normals[index[paired]] * (placed[paired] - points[index[paired]]), axis=1))
     inliers = int(np.sum(along < 2.0 * config.sigma))
-    return (float(pose[0]), float(pose[1]), math.atan2(math.sin(pose[2]), math.cos(pose[2]))), inliers
+    return (float(pose[0]), float(pose[1]), wrap_angle(pose[2])), inliers
 
 
 class ScanMatcher:
@@ -205,14 +204,14 @@ class ScanMatcher:
             return np.array([cfg.max_step_xy, cfg.max_step_xy, cfg.max_step_yaw])
         moved = math.hypot(odom_pose[0] - self._last_odom[0], odom_pose[1] - self._last_odom[1])
         turn = odom_pose[2] - self._last_odom[2]
-        turned = abs(math.atan2(math.sin(turn), math.cos(turn)))
+        turned = abs(wrap_angle(turn))
         xy = cfg.prior_xy + cfg.prior_per_metre * moved
         return np.array([xy, xy, cfg.prior_yaw + cfg.prior_per_radian * turned])
 
     def _accept(self, predicted: Pose, pose: Pose, inliers: int) -> Pose:
         cfg = self.config
         step = math.hypot(pose[0] - predicted[0], pose[1] - predicted[1])
-        turn = abs(math.atan2(math.sin(pose[2] - predicted[2]), math.cos(pose[2] - predicted[2])))
+        turn = abs(wrap_angle(pose[2] - predicted[2]))
         if inliers < cfg.min_inliers or step > cfg.max_step_xy or turn > cfg.max_step_yaw:
             self.refused += 1
             return predicted
@@ -235,7 +234,7 @@ class ScanMatcher:
 def _moved(a: Pose, b: Pose, xy: float, yaw: float) -> bool:
     """Whether ``b`` lies at least ``xy`` m or ``yaw`` rad from ``a``."""
     turn = b[2] - a[2]
-    return math.hypot(b[0] - a[0], b[1] - a[1]) >= xy or abs(math.atan2(math.sin(turn), math.cos(turn))) >= yaw
+    return math.hypot(b[0] - a[0], b[1] - a[1]) >= xy or abs(wrap_angle(turn)) >= yaw
 
 
 def matched_poses(grid: OccupancyGrid, odom_poses: List[Optional[Pose]], scans: List[ScanPoints],

@@ -10,6 +10,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from minitask5.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 
 
@@ -28,10 +29,6 @@ class ControllerConfig:
     goal_slowdown: float = 0.5  # m: speed falls linearly within this distance of the goal
     reverse_linear: float = 0.1  # m/s when backing along the path where there is no room to turn
     decel: float = 0.8  # m/s^2 assumed for braking
-
-
-def wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
 
 
 def closest_index(path: np.ndarray, x: float, y: float, start: int = 0, window: int = 60) -> int:
@@ -53,7 +50,7 @@ def path_heading_error(path: np.ndarray, pose: Tuple[float, float, float], index
     """Angle (rad, -pi..pi) from the robot's heading to its lookahead point on ``path``."""
     x, y, yaw = pose
     target = lookahead_point(path, x, y, index, config.lookahead)
-    return wrap(math.atan2(target[1] - y, target[0] - x) - yaw)
+    return wrap_angle(math.atan2(target[1] - y, target[0] - x) - yaw)
 
 
 def follow(path: np.ndarray, pose: Tuple[float, float, float], index: int, clearance: float,
@@ -88,7 +85,7 @@ def follow_reverse(path: np.ndarray, pose: Tuple[float, float, float], index: in
     when the path does not lie behind the robot closely enough for backing to follow it."""
     x, y, yaw = pose
     target = lookahead_point(path, x, y, index, config.lookahead)
-    heading_error = wrap(math.atan2(target[1] - y, target[0] - x) - (yaw + math.pi))
+    heading_error = wrap_angle(math.atan2(target[1] - y, target[0] - x) - (yaw + math.pi))
     if abs(heading_error) > config.rotate_in_place_angle:
         return None
     speed = config.reverse_linear * max(0.0, math.cos(heading_error))
@@ -99,7 +96,7 @@ def follow_reverse(path: np.ndarray, pose: Tuple[float, float, float], index: in
 
 def turn_to(yaw: float, target_yaw: float, config: ControllerConfig = ControllerConfig()) -> Tuple[float, float]:
     """Command that turns on the spot toward ``target_yaw`` (rad)."""
-    error = wrap(target_yaw - yaw)
+    error = wrap_angle(target_yaw - yaw)
     w = float(np.clip(config.heading_gain * error, -config.max_angular, config.max_angular))
     if abs(w) < 0.25:
         w = math.copysign(0.25, error)

@@ -21,14 +21,14 @@ from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 
+from minitask5.geometry import Pose, wrap_angle
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
-                                             path_heading_error, turn_to, wrap)
+                                             path_heading_error, turn_to)
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.escape import EscapeConfig, EscapeMove, best_escape, drive_poses, turn_room
 from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import SafetyConfig, footprint_hits, is_safe, safe_command
 
-Pose = Tuple[float, float, float]
 MAX_ESCAPE_STEPS = 4  # back-off drives in one recovery, each chosen from where the last one ended
 
 
@@ -133,7 +133,7 @@ class Navigator:
         if goal.recovery is not None:
             return self._recover(goal, now, pose, points)
         if math.hypot(goal.x - x, goal.y - y) <= cfg.xy_goal_tolerance:
-            error = abs(wrap(goal.yaw - yaw))
+            error = abs(wrap_angle(goal.yaw - yaw))
             if error <= cfg.yaw_goal_tolerance:
                 self.goal = None
                 return Output(0.0, 0.0, Status.SUCCEEDED, "goal reached")
@@ -203,7 +203,7 @@ class Navigator:
         """Turn on the spot to the goal's heading: the short way, or the long way round when the short
         way is blocked and the long one is not (kept once chosen, so it does not dither)."""
         v, w = turn_to(yaw, goal.yaw, self.config.controller)
-        error = abs(wrap(goal.yaw - yaw))
+        error = abs(wrap_angle(goal.yaw - yaw))
         if goal.turn_sign and error < goal.flip_error - 0.1:
             goal.turn_sign = 0.0  # round to the other side: the short way is now the way it was turning
         if goal.turn_sign:
@@ -290,7 +290,7 @@ class Navigator:
         assert goal.recovery_start_pose is not None and goal.last_yaw is not None
         elapsed = now - goal.recovery_started
         if goal.recovery == "rotate":
-            goal.recovery_turned += abs(wrap(pose[2] - goal.last_yaw))
+            goal.recovery_turned += abs(wrap_angle(pose[2] - goal.last_yaw))
             goal.last_yaw = pose[2]
             if goal.recovery_turned < 2.0 * math.pi and elapsed < cfg.recovery_rotate_timeout:
                 if is_safe(points, 0.0, 1.0, cfg.safety):
@@ -333,7 +333,7 @@ class Navigator:
         if move.v != 0.0:
             done = math.hypot(pose[0] - start[0], pose[1] - start[1]) / (abs(move.v) * move.duration)
         else:
-            done = abs(wrap(pose[2] - start[2])) / (abs(move.w) * move.duration)
+            done = abs(wrap_angle(pose[2] - start[2])) / (abs(move.w) * move.duration)
         return max(0.0, (1.0 - done) * move.duration)
 
     # ----------------------------------------------------------------- safety

@@ -14,7 +14,7 @@ by the bottom edge) and speckle noise. The blue postbox is blue: telling it from
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
@@ -107,13 +107,19 @@ def mask_centroid(name: str, mask: np.ndarray) -> Blob:
     return Blob(name, int(moments["m00"]), centroid, (x, y, w, h))
 
 
-def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
-                 classes: Sequence[str] = ()) -> List[Blob]:
-    """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first."""
+def to_hsv(image: np.ndarray, encoding: str = "rgb8") -> np.ndarray:
+    """OpenCV's 8-bit HSV (hue 0-179) of an rgb8 or bgr8 image (H, W, 3)."""
     if image.ndim != 3 or image.shape[2] != 3:
         raise ValueError(f"expected an image of shape (H, W, 3), got {image.shape}")
-    code = cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV
-    hsv = cv2.cvtColor(image, code)
+    return cv2.cvtColor(image, cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV)
+
+
+def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
+                 classes: Sequence[str] = (), hsv: Optional[np.ndarray] = None) -> List[Blob]:
+    """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first.
+    ``hsv``: the image's :func:`to_hsv`, when the caller has it already."""
+    if hsv is None:
+        hsv = to_hsv(image, encoding)
     height, width = image.shape[:2]
     min_area = config.min_area_fraction * height * width
     kernel = _kernel(width, config)

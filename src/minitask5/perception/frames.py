@@ -15,6 +15,7 @@ from typing import Optional
 
 import numpy as np
 
+from minitask5.geometry import wrap_angle
 from minitask5.perception.camera_model import CameraPose
 
 FRESH, REPEAT, FROZEN, DARK = "fresh", "repeat", "frozen", "dark"
@@ -56,6 +57,6 @@ class FrameCheck:
         seen = self._seen_from
         if seen is None:
             return False
-        turned = abs(math.atan2(math.sin(camera.yaw - seen.yaw), math.cos(camera.yaw - seen.yaw)))
+        turned = abs(wrap_angle(camera.yaw - seen.yaw))
         return math.hypot(camera.x - seen.x, camera.y - seen.y) > self.config.moved_distance or \
             turned > self.config.moved_angle

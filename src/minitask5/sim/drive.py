@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from minitask5.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 
 
@@ -56,4 +57,4 @@ def integrate_pose(x: float, y: float, yaw: float, v: float, w: float, dt: float
     radius = v / w
     nx = x + radius * (math.sin(new_yaw) - math.sin(yaw))
     ny = y - radius * (math.cos(new_yaw) - math.cos(yaw))
-    return nx, ny, math.atan2(math.sin(new_yaw), math.cos(new_yaw))
+    return nx, ny, wrap_angle(new_yaw)

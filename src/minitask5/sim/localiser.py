@@ -10,9 +10,10 @@ Poses (x, y, yaw) in metres and radians; times in sim seconds.
 """
 from __future__ import annotations
 
-from typing import Optional, Tuple
+from typing import Optional
 
-Pose = Tuple[float, float, float]
+from minitask5.geometry import Pose
+
 MODES = ("perfect", "lagged", "odometry")
 
 

@@ -12,6 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from minitask5.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 from minitask5.scan import compose
 from minitask5.sim.camera import Camera, CameraConfig
@@ -226,7 +227,7 @@ class Simulator:
         c, s = math.cos(yaw), math.sin(yaw)
         x = self.body.x - (c * self.odom.x - s * self.odom.y)
         y = self.body.y - (s * self.odom.x + c * self.odom.y)
-        return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
+        return x, y, wrap_angle(yaw)
 
     # ----------------------------------------------------------------- statistics
 
