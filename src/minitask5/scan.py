@@ -146,3 +146,31 @@ def compose(a: tuple, b: tuple) -> tuple:
     c, s = np.cos(ayaw), np.sin(ayaw)
     yaw = ayaw + byaw
     return float(ax + c * bx - s * by), float(ay + s * bx + c * by), float(np.arctan2(np.sin(yaw), np.cos(yaw)))
+
+
+FRONT_HALF_ANGLE = math.radians(25)  # rad each side of straight ahead: the front sector of every node
+BACK_HALF_ANGLE = math.radians(30)  # rad each side of straight behind
+
+
+@dataclass(frozen=True)
+class Sectors:
+    """What one scan says around the robot (m): nearest hit ahead and behind, mean clearance left and right."""
+
+    front: float
+    back: float
+    left: float
+    right: float
+
+
+def sectors(angles: np.ndarray, ranges: np.ndarray, limit: float) -> Sectors:
+    """Sectors of hits at ``angles`` (rad, laser frame, any wrap) and ``ranges`` (m); ``limit`` (m, the scan's
+    range_max) where a sector holds no hit. Left and right are the quarter circles beside straight ahead."""
+    angles = np.arctan2(np.sin(angles), np.cos(angles))
+    front = ranges[np.abs(angles) < FRONT_HALF_ANGLE]
+    back = ranges[np.abs(angles) > math.pi - BACK_HALF_ANGLE]
+    left = ranges[(angles > 0) & (angles < math.pi / 2)]
+    right = ranges[(angles < 0) & (angles > -math.pi / 2)]
+    return Sectors(front=float(front.min()) if front.size else limit,
+                   back=float(back.min()) if back.size else limit,
+                   left=float(left.mean()) if left.size else limit,
+                   right=float(right.mean()) if right.size else limit)

@@ -468,3 +468,16 @@ def test_a_beam_with_no_return_does_not_clear_a_wall_the_grid_holds():
     for _ in range(20):
         open_grid.update((0.0, 0.0, 0.0), lost)
     assert not open_grid.occupied()[cell]
+
+
+def test_sectors_name_the_nearest_hit_ahead_and_behind_and_the_mean_clearance_beside():
+    from minitask5.scan import FRONT_HALF_ANGLE, sectors
+
+    angles = np.array([0.0, FRONT_HALF_ANGLE + 0.01, 1.0, 2 * np.pi - 0.3, np.pi, -1.0])
+    ranges = np.array([2.0, 0.4, 1.0, 1.5, 0.7, 3.0])
+    around = sectors(angles, ranges, limit=3.5)
+    assert around.front == 1.5  # 2 pi - 0.3 is -0.3: ahead; the beam just outside the sector is not
+    assert around.back == 0.7
+    assert around.left == np.mean([0.4, 1.0]) and around.right == np.mean([1.5, 3.0])
+    empty = sectors(np.zeros(0), np.zeros(0), limit=3.5)
+    assert (empty.front, empty.back, empty.left, empty.right) == (3.5, 3.5, 3.5, 3.5)

@@ -14,6 +14,7 @@ from typing import Dict
 
 import numpy as np
 
+from minitask5.scan import FRONT_HALF_ANGLE
 from minitask5.sim.camera import CameraConfig
 from minitask5.sim.simulator import SimConfig, Simulator
 from minitask5.world import World
@@ -29,7 +30,7 @@ def real_time_factor(world: World, width: int, height: int, sim_seconds: float =
     camera_every = int(round(1.0 / (camera_rate * config.physics_dt)))
     camera_time = laser_time = 0.0
     angles = np.arctan2(np.sin(sim.laser.beam_angles), np.cos(sim.laser.beam_angles))
-    front = np.abs(angles) < math.radians(35)
+    front = np.abs(angles) < FRONT_HALF_ANGLE
     command = (0.2, 0.0)
     start = time.perf_counter()
     for i in range(steps):

@@ -20,7 +20,7 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import Image, LaserScan
 from std_msgs.msg import Header, String
 
-FRONT_HALF_ANGLE = math.radians(35)
+from minitask5.scan import sectors
 
 
 def dominant_color_share(pixels: np.ndarray) -> Dict[str, float]:
@@ -80,13 +80,10 @@ class DemoDrive:
             valid = np.isfinite(ranges) & (ranges >= scan.range_min) & (ranges <= scan.range_max)
             if valid.any():
                 self.nearest = min(self.nearest, float(ranges[valid].min()))
-            front = valid & (np.abs(angles) < FRONT_HALF_ANGLE)
-            front_min = float(ranges[front].min()) if front.any() else math.inf
-            if front_min < self.clearance:
+            around = sectors(angles[valid], ranges[valid], scan.range_max)
+            if around.front < self.clearance:
                 if self.turning == 0.0:
-                    left = np.where(valid & (angles > 0), ranges, scan.range_max).mean()
-                    right = np.where(valid & (angles < 0), ranges, scan.range_max).mean()
-                    self.turning = 1.0 if left >= right else -1.0
+                    self.turning = 1.0 if around.left >= around.right else -1.0
                 cmd.angular.z = 0.8 * self.turning
             else:
                 self.turning = 0.0

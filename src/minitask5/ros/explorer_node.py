@@ -51,10 +51,8 @@ from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.localisation import MapFrame
 from minitask5.ros.tf_utils import quaternion_of
-from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
+from minitask5.scan import ScanPoints, classify_scan, sectors, zero_means_no_return
 
-FRONT_HALF_ANGLE = math.radians(25)
-BACK_HALF_ANGLE = math.radians(30)
 CAMERA_PRESENT_FRAMES = 10  # usable images before a camera counts as present (a stray frame does not)
 BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
 STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.SUCCEEDED: "succeeded",
@@ -336,19 +334,10 @@ class ExplorerNode:
         return CameraPose(x, y, heading, z)
 
     def _context(self, t: float, pose, classified, scan: LaserScan) -> Context:
-        angles = np.arctan2(np.sin(classified.hit_angles), np.cos(classified.hit_angles))
-        ranges = classified.hit_ranges
-        front = ranges[np.abs(angles) < FRONT_HALF_ANGLE]
-        back = ranges[np.abs(angles) > math.pi - BACK_HALF_ANGLE]
-        limit = scan.range_max
-        left = np.where((angles > 0) & (angles < math.pi / 2), ranges, np.nan)
-        right = np.where((angles < 0) & (angles > -math.pi / 2), ranges, np.nan)
+        around = sectors(classified.hit_angles, classified.hit_ranges, scan.range_max)
         return Context(
-            now=t, pose=pose,
-            front_range=float(front.min()) if front.size else limit,
-            back_range=float(back.min()) if back.size else limit,
-            left_space=float(np.nanmean(left)) if np.isfinite(left).any() else limit,
-            right_space=float(np.nanmean(right)) if np.isfinite(right).any() else limit,
+            now=t, pose=pose, front_range=around.front, back_range=around.back, left_space=around.left,
+            right_space=around.right,
             tile_ahead=self.model.tile_ahead(pose), tile_side=self.model.tile_side(pose),
             objects=self.model.objects_in_view, goal_state=self._goal_state(),
             targets=lambda blacklist: self.model.targets(pose, blacklist),

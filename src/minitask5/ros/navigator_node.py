@@ -37,11 +37,10 @@ from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
-from minitask5.scan import compose, inverse_pose, transform_points
+from minitask5.scan import FRONT_HALF_ANGLE, compose, inverse_pose, transform_points
 
 NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
 NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
-FRONT_HALF_ANGLE = 0.5  # rad: sector in which the clearance ahead is measured
 
 
 def geometry_of(msg: OccupancyGrid) -> GridGeometry:
