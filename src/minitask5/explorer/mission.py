@@ -1,0 +1,309 @@
+"""The whole search mission, free of ROS: one decision cycle from the latest inputs to a command.
+
+The explorer node (minitask5.ros.explorer_node) turns messages and transforms into a
+:class:`CycleInput` at a fixed rate, calls :meth:`Mission.step`, and applies the
+:class:`CycleOutput` (goal, cancel, velocity) and publishes. Everything that decides lives here:
+the checks that outrank the behaviours (no usable scan, a stale scan, a blind camera, a pause:
+the robot holds still), the camera frame checks, the mission's lifecycle (start, time limit,
+stuck, the drive back to the start) and, after the arbiter, the safety filter on direct
+commands. The mission is handed its logger (as executive_smach's core is), so it runs the same
+under rospy, in a unit test, or stepped in-process against the simulator core.
+
+Poses (x, y m, yaw rad) are in the explorer's working frame (map, or odom with no localiser);
+times are the node's clock (sim seconds under /use_sim_time).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Protocol
+
+import numpy as np
+
+from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
+from minitask5.explorer.model import WorldModel
+from minitask5.explorer.progress import ProgressWatch
+from minitask5.explorer.report import write_report
+from minitask5.explorer.settings import behaviour_config, blob_config, model_config
+from minitask5.geometry import Pose
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
+from minitask5.perception.objects import TrackedObject
+from minitask5.scan import ScanPoints, sectors
+
+CAMERA_PRESENT_FRAMES = 10  # usable images before a camera counts as present (a stray frame does not)
+BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
+
+
+class Log(Protocol):
+    """Where the mission says what it does; ``every`` (s) throttles a message (0: every time)."""
+
+    def info(self, text: str, every: float = 0.0) -> None: ...
+
+    def warn(self, text: str, every: float = 0.0) -> None: ...
+
+    def error(self, text: str, every: float = 0.0) -> None: ...
+
+
+@dataclass(frozen=True)
+class Names:
+    """Topic names as the log should say them (resolved by the node)."""
+
+    scan: str = "scan"
+    camera: str = "camera/rgb/image_raw"
+
+
+@dataclass
+class ScanInput:
+    """The newest usable scan: its classified beams (laser frame), range_max (m), age (s since its stamp)."""
+
+    points: ScanPoints
+    range_max: float
+    age: float
+
+
+@dataclass
+class PlacedScan:
+    """A scan placed in the working frame, given to the mission once: the laser's pose at the scan's stamp, the
+    beams, the thinned beams for the grid (None: the same), and the stamp (s)."""
+
+    laser_pose: Pose
+    points: ScanPoints
+    grid_points: Optional[ScanPoints]
+    stamp: float
+
+
+@dataclass
+class ImageInput:
+    """A new camera image: rgb8 pixels (H, W, 3), the camera model, and where the camera was."""
+
+    pixels: np.ndarray
+    intrinsics: Intrinsics
+    camera: CameraPose
+
+
+@dataclass
+class CycleInput:
+    now: float
+    pose: Optional[Pose] = None  # the robot's, in ``frame``
+    frame: str = "map"
+    scan: Optional[ScanInput] = None
+    scan_problem: Optional[str] = None  # what was wrong with the newest scan message (None: nothing)
+    placed: Optional[PlacedScan] = None
+    image: Optional[ImageInput] = None
+    goal_state: str = "idle"  # of the move_base goal: idle, active, succeeded, aborted, unavailable
+
+
+@dataclass
+class CycleOutput:
+    command: Command = field(default_factory=Command)  # direct drives already through the safety filter
+    behaviour: Optional[str] = None  # the behaviour that ran (None: the robot held still, or the mission is over)
+    finished: Optional[str] = None  # set on the cycle the search ends, with the reason
+    over: bool = False  # set when nothing is left to do (after the drive back to the start, if any)
+
+
+class Mission:
+    """The search: world model, behaviours and arbiter, lifecycle. ``p``: the explorer's parameters (see
+    minitask5.explorer.settings); ``on_found`` is called with each object as it is first announced."""
+
+    def __init__(self, p: Dict[str, Any], log: Log, names: Names = Names(),
+                 on_found: Callable[[TrackedObject], None] = lambda obj: None):
+        self.p = p
+        self.log = log
+        self.names = names
+        self._on_found = on_found
+        self.model = WorldModel(model_config(p), on_found=self._found)
+        self.arbiter = Arbiter(default_behaviours(behaviour_config(p), log.info))
+        self.progress = ProgressWatch(p["stuck_timeout"])
+        self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
+        self.image_ok_at: Optional[float] = None  # s of the latest usable image (None: none yet)
+        self.images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
+        self.started: Optional[float] = None
+        self.finished: Optional[str] = None
+        self.start_pose: Optional[Pose] = None
+        self.returning_since: Optional[float] = None  # s when the drive back to the start began
+        self.returned_home: Optional[bool] = None
+        self.paused = False
+        self._last_progress = -math.inf
+
+    # ----------------------------------------------------------------- the cycle
+
+    def step(self, inp: CycleInput) -> CycleOutput:
+        if self.finished is not None:
+            return self._return_home(inp) if self.returning_since is not None else CycleOutput(over=True)
+        held = self._hold_reason(inp)
+        if held is not None:
+            return held
+        assert inp.pose is not None and inp.scan is not None
+        if self.started is None:
+            self.started, self.start_pose = inp.now, inp.pose
+            pose = inp.pose
+            self.log.info(f"explorer: mission started in frame {inp.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
+        self.model.add_pose(inp.pose)
+        if inp.placed is not None:
+            self.model.add_scan(inp.placed.laser_pose, inp.placed.points, inp.placed.stamp, inp.placed.grid_points)
+        if inp.image is not None:
+            self._use_image(inp.image, inp.now)
+        if self._camera_blind(inp.now) or self.paused:
+            return self._hold_still()
+        command, behaviour = self.arbiter.step(self._context(inp))
+        out = CycleOutput(self._safe(command, inp.pose), behaviour.name)
+        self._progress(inp.now, behaviour.name)
+        reason = command.done
+        if reason is None and self.p["time_limit"] > 0 and inp.now - self.started >= self.p["time_limit"]:
+            reason = "time_limit"
+        if reason is None and self.progress.stuck(inp.now, self.model.path_length, len(self.model.found_objects())):
+            self.log.warn(f"explorer: no motion and no find for {self.p['stuck_timeout']:.0f} s")
+            reason = "stuck"
+        if reason is not None:
+            return self._finish(reason, out, inp.now)
+        return out
+
+    def _hold_reason(self, inp: CycleInput) -> Optional[CycleOutput]:
+        """The output of a cycle that cannot decide (no pose, no usable or a stale scan), or None."""
+        if inp.scan_problem is not None:
+            self.log.error(f"explorer: {self.names.scan}: unusable scan ({inp.scan_problem}); "
+                           + ("dropped" if inp.scan is not None else "waiting for a good one"), every=5.0)
+        if inp.scan is None and inp.scan_problem is not None:
+            return CycleOutput(Command(drive=(0.0, 0.0)))  # never drive blind
+        if inp.pose is None or inp.scan is None:
+            self.log.warn("explorer: waiting for " + ("the robot's pose" if inp.pose is None else
+                                                      f"a scan on {self.names.scan}"), every=5.0)
+            return CycleOutput()
+        if inp.scan.age > self.p["scan_timeout"]:
+            self.log.warn(f"explorer: the latest scan on {self.names.scan} is {inp.scan.age:.1f} s old: stopped "
+                          f"until a fresh one (never driving blind)", every=5.0)
+            return self._hold_still()
+        return None
+
+    def _hold_still(self) -> CycleOutput:
+        """Stop, cancel the goal, and do not count the wait toward ``stuck`` (stale laser, blind camera, pause)."""
+        self.progress.hold()
+        return CycleOutput(Command(drive=(0.0, 0.0), cancel=True))
+
+    def _safe(self, command: Command, pose: Pose) -> Command:
+        if command.drive is not None:
+            command.drive = self.model.safe_drive(pose, *command.drive, escaping=command.escaping)
+        return command
+
+    def _context(self, inp: CycleInput) -> Context:
+        pose, model = inp.pose, self.model
+        assert pose is not None and inp.scan is not None
+        around = sectors(inp.scan.points.hit_angles, inp.scan.points.hit_ranges, inp.scan.range_max)
+        return Context(
+            now=inp.now, pose=pose, front_range=around.front, back_range=around.back, left_space=around.left,
+            right_space=around.right, tile_ahead=model.tile_ahead(pose), tile_side=model.tile_side(pose),
+            objects=model.objects_in_view, goal_state=inp.goal_state,
+            targets=lambda blacklist: model.targets(pose, blacklist),
+            turn_room=lambda angle: model.turn_room(pose, angle), path_length=model.path_length,
+            drive_ok=lambda v, w: model.drive_ok(pose, v, w), escape=lambda: model.escape_command(pose),
+            map_signature=model.map_signature, closed_regions=lambda: model.closed_regions(pose),
+            map_updated_at=model.grid_stamp)
+
+    # ----------------------------------------------------------------- the camera
+
+    def _use_image(self, image: ImageInput, now: float) -> None:
+        verdict = self.frame_check.check(image.pixels, image.camera)
+        if verdict in (FROZEN, DARK):
+            self.log.warn(f"explorer: {self.names.camera}: {verdict} image ignored", every=5.0)
+            if self.image_ok_at is not None and now - self.image_ok_at > BLIND_REANCHOR_S:
+                self.frame_check.reanchor(image.camera)  # stopped this long: a plain view must not hold it for ever
+            return
+        self.image_ok_at = now
+        self.images_ok += 1
+        if verdict == FRESH:  # a repeat holds nothing new
+            self.model.add_image(image.pixels, image.intrinsics, image.camera, now)
+
+    def _camera_blind(self, now: float) -> bool:
+        """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
+        timeout = self.p["camera_timeout"]
+        if self.image_ok_at is None or self.images_ok < CAMERA_PRESENT_FRAMES or timeout <= 0 or \
+                now - self.image_ok_at <= timeout:
+            return False
+        self.log.warn(f"explorer: no usable image on {self.names.camera} for {now - self.image_ok_at:.1f} s: "
+                      f"stopped until one comes (tiles are seen only by the camera)", every=5.0)
+        return True
+
+    # ----------------------------------------------------------------- lifecycle
+
+    def _finish(self, reason: str, out: CycleOutput, now: float) -> CycleOutput:
+        self.finished = reason
+        out.command = Command(drive=(0.0, 0.0), cancel=True)
+        out.finished = reason
+        if self.p["return_home"] and self.start_pose is not None:
+            x, y, _ = self.start_pose
+            self.log.info(f"explorer: returning to the start pose ({x:.2f}, {y:.2f})")
+            self.returning_since = now
+            out.command = Command(drive=(0.0, 0.0), goal=self.start_pose, cancel=True)
+            return out
+        out.over = True
+        return out
+
+    def _return_home(self, inp: CycleInput) -> CycleOutput:
+        """Follow the goal back to the start pose; over once it succeeds, fails or ~return_timeout passes."""
+        assert self.returning_since is not None and self.started is not None
+        if inp.pose is not None:
+            self.model.add_pose(inp.pose)  # the way back counts in the path length
+        state = inp.goal_state
+        if state in ("active", "unavailable") and inp.now - self.returning_since < self.p["return_timeout"]:
+            return CycleOutput()
+        self.returned_home = state == "succeeded"
+        self.returning_since = None
+        if self.returned_home:
+            self.log.info("explorer: back at the start pose")
+            return CycleOutput(over=True)
+        self.log.warn(f"explorer: could not return to the start pose (move_base: {state}, "
+                      f"{inp.now - self.started:.0f} s into the mission)")
+        return CycleOutput(Command(cancel=True), over=True)
+
+    def _progress(self, now: float, behaviour: str) -> None:
+        if now - self._last_progress < self.p["progress_log_period"]:
+            return
+        self._last_progress = now
+        found = self.model.found_objects()
+        self.log.info(f"explorer: {now - (self.started or now):.0f} s, camera coverage "
+                      f"{100 * self.model.camera_coverage():.0f} %, {len(found)} objects found "
+                      f"({', '.join(f'{o.cls} {o.number}' for o in found) or 'none'}), active: {behaviour}")
+
+    def _found(self, obj: TrackedObject) -> None:
+        self.log.info(f"explorer: {found_text(obj)}")
+        self._on_found(obj)
+
+    # ----------------------------------------------------------------- changes and reports
+
+    def reconfigure(self, changes: Dict[str, Any]) -> None:
+        """Live parameter changes (dynamic_reconfigure): they take effect from the next cycle."""
+        self.log.info("explorer: parameters changed: " + ", ".join(
+            f"{name} {self.p[name]} -> {value}" for name, value in sorted(changes.items())))
+        self.p.update(changes)
+        self.model.config = replace(self.model.config, blobs=blob_config(self.p),
+                                    detection_range=self.p["detection_range"])
+        self.arbiter.reconfigure(behaviour_config(self.p))
+
+    @property
+    def unreached(self) -> List:
+        return list(getattr(self.arbiter.behaviours[-1], "unreached", ()))
+
+    def write_report(self, path: Path, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+        """Write the report as it stands at ``now`` (s) to ``path`` (JSON, PNG and map beside it, each atomically;
+        see minitask5.explorer.report); returns it. ``errors``: the failed cycles (minitask5.guard)."""
+        elapsed = now - self.started if self.started is not None else 0.0
+        return write_report(self.model, path, self.finished, elapsed, self.returned_home, errors, self.unreached)
+
+
+def found_text(obj: TrackedObject) -> str:
+    """The announcement of a found object (the log line and the ~found message)."""
+    return f"Found {obj.cls} object {obj.number} at ({obj.x:.2f}, {obj.y:.2f})"
+
+
+def summary_lines(report: Dict[str, Any]) -> List[str]:
+    """The end-of-mission summary for the log: how it ended, what was found, what was left."""
+    lines = [f"explorer: mission over ({report['finished']}) after {report['elapsed_s']:.0f} s, "
+             f"{report['path_length_m']:.1f} m driven, camera coverage {100 * report['camera_coverage']:.0f} %"]
+    lines += [f"  {o['class']} object {o['number']} at ({o['x']:.2f}, {o['y']:.2f})" for o in report["objects"]]
+    if not report["objects"]:
+        lines.append("  no objects found")
+    lines += [f"  unreached: {u['kind']} at ({u['x']:.2f}, {u['y']:.2f}), {u['area_m2']:.1f} m^2 ({u['why']})"
+              for u in report["unreached"]]
+    return lines
