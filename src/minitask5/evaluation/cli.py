@@ -58,6 +58,10 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
                         help="run each mission as mission_map.launch: the world's map (rasterised at 0.05 m) served "
                              "on /map, the explorer's grid and the navigator starting from it; results name the "
                              "policy POLICY+map")
+    parser.add_argument("--engine", choices=("ros", "inprocess"), default="ros",
+                        help="ros: each mission through roscore and the nodes (the reference); inprocess: the "
+                             "simulator, the mission and the navigator cores stepped in one process on sim time "
+                             "(deterministic, no roscore; the gazebo profile without --prebuilt-map)")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
     parser.add_argument("--resume", action="store_true",
                         help="missions whose folder in --out already holds their result.json are not run again; "
@@ -71,6 +75,8 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
             policy_file(policy)
         except ValueError as err:
             parser.error(str(err))
+    if args.engine == "inprocess" and (args.profile != "gazebo" or args.prebuilt_map or args.speed != 0.0):
+        parser.error("--engine inprocess runs the gazebo profile, without --prebuilt-map, at --speed 0")
     if args.prebuilt_map and args.navigator_params:
         parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:
@@ -101,14 +107,14 @@ def _progress(done: int, total: int, results: List[dict], started: float) -> Non
 
 
 def earlier_result(spec: MissionSpec) -> Optional[dict]:
-    """The result.json already in the mission's folder, if it is this mission's (world, policy, seed)."""
+    """The result.json already in the mission's folder, if it is this mission's (world, policy, seed, engine)."""
     path = spec.folder / "result.json"
     try:
         result = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
-    same = (result.get("world"), result.get("policy"), result.get("seed")) == \
-        (spec.world.name, spec.name, spec.seed)
+    same = (result.get("world"), result.get("policy"), result.get("seed"), result.get("engine", "ros")) == \
+        (spec.world.name, spec.name, spec.seed, spec.engine)
     return result if same else None
 
 
@@ -134,7 +140,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     specs = [MissionSpec(world, path, policy, seed,
                          out / name / policy_name(policy, args.profile, args.prebuilt_map) / str(seed),
                          args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile,
-                         args.prebuilt_map)
+                         args.prebuilt_map, args.engine)
              for name, (world, path) in worlds.items() for policy in args.policy
              for seed in range(1, args.seeds + 1)]
     results: List[dict] = [r for r in map(earlier_result, specs) if r is not None] if args.resume else []

@@ -1,4 +1,5 @@
-"""Run one whole mission headless (simulator + navigator + explorer via mission.launch) and score it.
+"""Run one whole mission headless (simulator + navigator + explorer via mission.launch, or in one process with
+``engine`` inprocess) and score it.
 
 Each mission gets its own roscore on a free port, its own log folder, a wall-time bound, and is
 ended by PID: roslaunch's process group first (SIGINT, as Ctrl-C), then every process left that
@@ -11,6 +12,7 @@ import os
 import signal
 import socket
 import subprocess
+import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -70,6 +72,7 @@ class MissionSpec:
     navigator_params: Optional[Path] = None  # on top of config/navigator.yaml (faults); the navigator respawns
     profile: str = "gazebo"  # or tb3_real: a real Waffle Pi's sensors, no localiser (the explorer localises itself)
     prebuilt_map: bool = False  # mission_map.launch: the world's map served on /map, the explorer starts from it
+    engine: str = "ros"  # or inprocess: simulator, mission and navigator cores in one process (evaluation/inprocess.py)
 
     @property
     def name(self) -> str:
@@ -104,6 +107,25 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
         command.append(f"sim_params:={spec.sim_params.resolve()}")
     if spec.navigator_params is not None:
         command += [f"navigator_overrides:={spec.navigator_params.resolve()}", "navigator_respawn:=true"]
+    return command
+
+
+def inprocess_command(spec: MissionSpec) -> List[str]:
+    """The in-process engine's command for ``spec``: mission.launch's Gazebo profile, in one process."""
+    if spec.profile != "gazebo" or spec.prebuilt_map or spec.speed != 0.0:
+        raise ValueError("--engine inprocess runs the gazebo profile, without --prebuilt-map, as fast as it goes")
+    folder = spec.folder.resolve()
+    command = [sys.executable, "-m", "minitask5.evaluation.inprocess", "--world", str(spec.world_path.resolve()),
+               "--folder", str(folder), "--seed", str(spec.seed), "--time-limit", str(spec.time_limit)]
+    overrides = policy_file(spec.policy)
+    if overrides is not None:
+        command += ["--policy-file", str(overrides)]
+    if spec.policy in PREBUILT_MAP_POLICIES:
+        command.append("--navigator-map")
+    if spec.sim_params is not None:
+        command += ["--sim-params", str(spec.sim_params.resolve())]
+    if spec.navigator_params is not None:
+        command += ["--navigator-params", str(spec.navigator_params.resolve())]
     return command
 
 
@@ -155,8 +177,8 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     started = time.monotonic()
     error = None
     with open(spec.folder / "mission.log", "wb") as log:
-        proc = subprocess.Popen(launch_command(spec, port), stdout=log, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True)
+        command = inprocess_command(spec) if spec.engine == "inprocess" else launch_command(spec, port)
+        proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
         with _running_lock:
             _running[port] = proc
         try:
@@ -170,9 +192,11 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     wall = time.monotonic() - started
     if error is None and not (spec.folder / "report.json").exists():
         tail = (spec.folder / "mission.log").read_text(errors="replace").strip().splitlines()[-5:]
-        error = f"roslaunch exited with {proc.returncode} and no report: " + " / ".join(tail)
+        error = f"{'the mission' if spec.engine == 'inprocess' else 'roslaunch'} exited with {proc.returncode} and " \
+                f"no report: " + " / ".join(tail)
     result = mission_result(spec.world, spec.name, spec.seed, spec.folder, wall, oracle_s, error,
                             spec.time_limit)
+    result["engine"] = spec.engine
     write_atomic(spec.folder / "result.json", json.dumps(result, indent=2) + "\n")
     _write_picture(spec)
     return result

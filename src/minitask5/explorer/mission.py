@@ -24,7 +24,7 @@ import numpy as np
 from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
 from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
-from minitask5.explorer.report import write_report
+from minitask5.explorer.report import report_data, write_report
 from minitask5.explorer.settings import behaviour_config, blob_config, model_config
 from minitask5.geometry import Pose
 from minitask5.perception.camera_model import CameraPose, Intrinsics
@@ -284,6 +284,11 @@ class Mission:
     @property
     def unreached(self) -> List:
         return list(getattr(self.arbiter.behaviours[-1], "unreached", ()))
+
+    def report_data(self, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+        """The report as it stands at ``now`` (s), not written (see minitask5.explorer.report)."""
+        elapsed = now - self.started if self.started is not None else 0.0
+        return report_data(self.model, self.finished, elapsed, self.returned_home, errors, self.unreached)
 
     def write_report(self, path: Path, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
         """Write the report as it stands at ``now`` (s) to ``path`` (JSON, PNG and map beside it, each atomically;

@@ -27,6 +27,7 @@ from minitask5.gridgeom import GridGeometry
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
+from minitask5.navigation.sensing import mark_scan, near_points
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
@@ -37,10 +38,7 @@ from minitask5.ros.heartbeat import Heartbeat
 from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
-from minitask5.scan import FRONT_HALF_ANGLE, compose, inverse_pose, transform_points
-
-NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
-NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
+from minitask5.scan import compose
 
 
 def geometry_of(msg: OccupancyGrid) -> GridGeometry:
@@ -251,28 +249,9 @@ class NavigatorNode:
             self._scan_used = scan.header.stamp
             laser_pose, _ = lookup_pose2(self.tf, self.p["global_frame"], scan.header.frame_id, scan.header.stamp)
             if laser_pose is not None:
-                hits = transform_points(classified.hits, *laser_pose)
-                angles = classified.no_return_angles + laser_pose[2]
-                ends = np.stack([laser_pose[0] + self.p["raytrace_range"] * np.cos(angles),
-                                 laser_pose[1] + self.p["raytrace_range"] * np.sin(angles)], axis=1)
-                self.costmap.update_scan(np.array(laser_pose[:2]), hits, ends)
-        in_base = transform_points(classified.hits, *self._scan_in_base)
-        near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
-        ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
-        clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
-        return np.concatenate([near, self._keepout_points(pose)]), clearance, fresh
-
-    def _keepout_points(self, pose: Optional[Pose2]) -> np.ndarray:
-        """Centres of tile cells near the robot (at ``pose``, the cycle's), in the base frame."""
-        geometry = self.costmap.geometry
-        if geometry is None or pose is None:
-            return np.zeros((0, 2))
-        rows, cols = np.nonzero(self.costmap.keepout_mask())
-        if rows.size == 0:
-            return np.zeros((0, 2))
-        centres = geometry.centers_of(rows, cols)
-        centres = centres[np.hypot(centres[:, 0] - pose[0], centres[:, 1] - pose[1]) <= NEAR_KEEPOUT_RANGE]
-        return transform_points(centres, *inverse_pose(*pose))
+                mark_scan(self.costmap, laser_pose, classified, self.p["raytrace_range"])
+        points, clearance = near_points(classified, self._scan_in_base, self.costmap, pose)
+        return points, clearance, fresh
 
     # ----------------------------------------------------------------- outputs
 

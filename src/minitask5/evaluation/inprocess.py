@@ -1,0 +1,297 @@
+"""In-process missions: the simulator core, the ROS-free mission and the navigator core stepped in one process.
+
+``evaluate --engine inprocess`` runs a mission this way: no roscore, no transport, sim time advanced
+one physics step at a time, every output produced when it is due at the rates the nodes use
+(laser, camera and odometry as config/sim.yaml says, the explorer's ``~rate``, the navigator's
+``~controller_frequency``, the explorer's map and keepout handed to the navigator's costmap once a
+second and on change, as ``~map`` and ``~keepout`` are published). The same seed gives the same
+mission, byte for byte. It stands for mission.launch with the Gazebo profile: a perfect localiser
+(poses are the true ones), ``~keepout_margin`` 0. The ROS engine stays the reference: what ROS adds
+is transport (latency, message order), which this engine leaves out.
+
+Poses (x, y m, yaw rad) are in the map frame; times in sim seconds.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+import yaml
+
+from minitask5.explorer.behaviours import Command
+from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, PlacedScan, ScanInput,
+                                        summary_lines)
+from minitask5.explorer.settings import EXPLORER_PARAMS
+from minitask5.files import write_atomic
+from minitask5.geometry import Pose
+from minitask5.gridgeom import GridGeometry
+from minitask5.logs import ThrottledLog
+from minitask5.maps import GridMap, rasterize_world
+from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.navigator import Navigator, Status
+from minitask5.navigation.sensing import mark_scan, near_points
+from minitask5.navigation.settings import NAV_PARAMS, navigator_config
+from minitask5.params import ParamSpec, read_params
+from minitask5.perception.camera_model import CameraPose, Intrinsics
+from minitask5.robot import WAFFLE
+from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
+from minitask5.sim.settings import SIM_PARAMS, sim_config
+from minitask5.sim.simulator import Simulator
+from minitask5.world import World, WorldError, open_world
+
+CONFIG_DIR = Path(__file__).resolve().parents[3] / "config"
+MAP_PERIOD = 1.0  # s between the explorer's ~map publications (explorer_node._publish)
+LOG = logging.getLogger("minitask5.inprocess")
+
+
+def load_values(specs: Tuple[ParamSpec, ...], *files: Optional[Path], **given: Any) -> Dict[str, Any]:
+    """A node's parameters as roslaunch would set them: YAML ``files`` loaded in order, then ``given``."""
+    values: Dict[str, Any] = {}
+    for path in files:
+        if path is not None:
+            values.update(yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {})
+    values.update(given)
+    return read_params(specs, lambda name, default: values.get(name[1:], default), source="in-process mission",
+                       present=values.keys())
+
+
+@dataclass
+class GoalLink:
+    """The move_base action between the mission and the navigator core, as the explorer's client sees it."""
+
+    navigator: Navigator
+    active: bool = False  # a goal was sent and its result not yet read
+    status: str = "idle"
+
+    def send(self, goal: Pose, now: float) -> None:
+        self.navigator.set_goal(goal[0], goal[1], goal[2], now)
+        self.active, self.status = True, "active"
+
+    def cancel(self) -> None:
+        if self.active:
+            self.navigator.cancel()
+            self.active, self.status = False, "idle"
+
+    def finished(self, status: Status) -> None:
+        self.status = "succeeded" if status == Status.SUCCEEDED else "aborted"
+
+    def state(self) -> str:
+        """As explorer_node._goal_state: idle, active, or the result once (then idle)."""
+        if not self.active:
+            return "idle"
+        if self.status != "active":
+            self.active = False
+        return self.status
+
+
+class InProcessMission:
+    """One mission: ``sim``, ``explorer`` and ``navigator`` parameter values as the nodes would read them."""
+
+    def __init__(self, world: World, sim_values: Dict[str, Any], explorer_values: Dict[str, Any],
+                 navigator_values: Dict[str, Any], navigator_map: Optional[GridMap] = None,
+                 log: logging.Logger = LOG):
+        config, self.settings = sim_config(sim_values)
+        self.sim = Simulator(world, config)
+        self.clock = 0.0
+        throttled = ThrottledLog(log.info, log.warning, log.error, lambda: self.clock)
+        self.mission = Mission(explorer_values, throttled, Names())
+        self.p, self.np = explorer_values, navigator_values
+        nav_config, costmap_config = navigator_config(navigator_values)
+        self.costmap = Costmap(costmap_config)
+        self.navigator = Navigator(self.costmap, nav_config, log=log.info)
+        self.goal = GoalLink(self.navigator)
+        self.navigator_map = navigator_map  # a prebuilt map for the navigator, as navigator_map:= does
+        if navigator_map is not None:
+            self.costmap.set_static(navigator_map.data, GridGeometry(
+                navigator_map.resolution, navigator_map.origin[0], navigator_map.origin[1], navigator_map.width,
+                navigator_map.height))
+        cam = config.camera
+        self.intrinsics = Intrinsics.from_k([cam.fx, 0.0, cam.cx, 0.0, cam.fx, cam.cy, 0.0, 0.0, 1.0],
+                                            cam.width, cam.height)
+        self._scan: Optional[Tuple[ScanPoints, float, Pose, Any]] = None  # points, stamp, laser pose, ranges
+        self._scan_to_mission = self._scan_to_navigator = False  # a new scan not yet taken
+        self._image: Optional[ImageInput] = None
+        self._pose: Optional[Pose] = None  # at the latest odometry tick
+        self._command: Optional[Tuple[float, float]] = None  # the latest cmd_vel, applied at the next step
+        self._explorer_drove = self._navigator_drove = False
+        self._keepout_version = -1
+        self._last_map = -math.inf
+
+    def run(self, time_limit: float, wall_limit: float = math.inf) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+        """Step until the mission is over, sim time passes ``time_limit`` (+5 s for the report), or ``wall_limit``
+        wall seconds pass; returns the report and the simulator's statistics."""
+        s = self.settings
+        periods = {"odom": 1.0 / s.odom_rate, "scan": 1.0 / s.laser_rate,
+                   "camera": 1.0 / s.camera_rate if s.camera_rate > 0 else math.inf,
+                   "explorer": 1.0 / self.p["rate"], "navigator": 1.0 / self.np["controller_frequency"]}
+        handlers = {"odom": self._odom, "scan": self._laser, "camera": self._camera, "explorer": self._explorer,
+                    "navigator": self._navigator_cycle}
+        due = {name: 0.0 for name in periods}
+        started, over = time.monotonic(), False
+        while not over and self.sim.time < time_limit + 5.0 and time.monotonic() - started < wall_limit:
+            if self._command is not None:
+                self.sim.command(*self._command)
+                self._command = None
+            self.sim.step()
+            self.clock = now = self.sim.time
+            for name, handler in handlers.items():
+                if now + 1e-9 >= due[name]:
+                    due[name] += periods[name] * max(1, math.floor((now + 1e-9 - due[name]) / periods[name]) + 1)
+                    over = handler(now) or over
+        if self.mission.finished is None:
+            self.mission.finished = "time_limit" if self.sim.time >= time_limit else "shutdown"
+        return self.mission.report_data(self.clock), self.sim.stats()
+
+    # ----------------------------------------------------------------- the sensors
+
+    def _odom(self, now: float) -> bool:
+        body = self.sim.body
+        self._pose = (body.x, body.y, body.yaw)  # a perfect localiser: map -> base_footprint is the truth
+        return False
+
+    def _laser(self, now: float) -> bool:
+        ranges = self.sim.published_scan()
+        if ranges is None:
+            return False  # dropped (fault injection)
+        cfg = self.sim.config.laser  # its layout is checked when the simulator is made
+        points = classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max,
+                               zero_no_return=zero_means_no_return(ranges, self.p["no_return_zero"]))
+        self._scan = (points, now, self.sim.sensor_pose(WAFFLE.scan_xyz), ranges)
+        self._scan_to_mission = self._scan_to_navigator = True
+        return False
+
+    def _camera(self, now: float) -> bool:
+        pixels = self.sim.published_image()
+        if pixels is not None:
+            x, y, yaw = self.sim.sensor_pose(WAFFLE.camera_xyz)
+            self._image = ImageInput(pixels, self.intrinsics, CameraPose(x, y, yaw, WAFFLE.camera_height))
+        return False
+
+    # ----------------------------------------------------------------- the explorer
+
+    def _explorer(self, now: float) -> bool:
+        inp = CycleInput(now=now, pose=self._pose, goal_state=self.goal.state())
+        if self._scan is not None:
+            points, stamp, laser_pose, ranges = self._scan
+            inp.scan = ScanInput(points, self.sim.config.laser.range_max, now - stamp)
+            if self._pose is not None and inp.scan.age <= self.p["scan_timeout"] and self._scan_to_mission:
+                self._scan_to_mission = False
+                inp.placed = PlacedScan(laser_pose, points, self._grid_points(ranges, stamp), stamp)
+        if self._pose is not None:
+            inp.image, self._image = self._image, None
+        out = self.mission.step(inp)
+        self._apply(out.command, now)
+        if out.behaviour is not None:
+            self._hand_over_maps(now)
+        if out.finished is not None:
+            for line in summary_lines(self.mission.report_data(now)):
+                LOG.info(line)
+        return out.over
+
+    def _grid_points(self, ranges, stamp: float) -> Optional[ScanPoints]:
+        """The scan thinned to ``~map_beams`` for the grid, as explorer_node._place makes it."""
+        if self.p["map_beams"] <= 0 or not self.mission.model.grid_due(stamp):
+            return None
+        cfg = self.sim.config.laser
+        zero = zero_means_no_return(ranges, self.p["no_return_zero"])
+        return classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max,
+                             beams=self.p["map_beams"], zero_no_return=zero)
+
+    def _apply(self, command: Command, now: float) -> None:
+        if command.cancel:
+            self.goal.cancel()
+        if command.goal is not None:
+            self.goal.send(command.goal, now)
+        if command.drive is not None and (command.drive != (0.0, 0.0) or self._explorer_drove):
+            self._command = command.drive
+            self._explorer_drove = command.drive != (0.0, 0.0)
+
+    def _hand_over_maps(self, now: float) -> None:
+        """The explorer's grid to the navigator's static layer once a second, its keepout on change."""
+        model = self.mission.model
+        if self.navigator_map is None and now - self._last_map >= MAP_PERIOD:
+            self._last_map = now
+            self.costmap.set_static(model.grid.to_int8(), model.grid.geometry)
+        if model.keepout.version != self._keepout_version:
+            self._keepout_version = model.keepout.version
+            self.costmap.set_keepout(model.keepout.to_int8(), model.grid.geometry)
+
+    # ----------------------------------------------------------------- the navigator
+
+    def _navigator_cycle(self, now: float) -> bool:
+        pose, points, clearance, fresh = self._pose, np.zeros((0, 2)), 0.0, False
+        if self._scan is not None:
+            scan, stamp, laser_pose, _ = self._scan
+            fresh = now - stamp <= self.np["scan_timeout"]
+            if self._scan_to_navigator:
+                self._scan_to_navigator = False
+                mark_scan(self.costmap, laser_pose, scan, self.np["raytrace_range"])
+            points, clearance = near_points(scan, (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0), self.costmap, pose)
+        out = self.navigator.update(now, pose, points, clearance)
+        if not self.goal.active or self.goal.status != "active":
+            return False
+        v, w = (out.v, out.w) if fresh else (0.0, 0.0)
+        moving = v != 0.0 or w != 0.0
+        if moving or self._navigator_drove:
+            self._command = (v, w)
+        self._navigator_drove = moving
+        if out.status in (Status.SUCCEEDED, Status.ABORTED):
+            self.goal.finished(out.status)
+        return False
+
+
+def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed: int, time_limit: float,
+                  wall_limit: float = math.inf, sim_params: Optional[Path] = None,
+                  navigator_params: Optional[Path] = None, navigator_map: bool = False) -> None:
+    """One mission in this process, as mission.launch would run it; writes ``report.json`` (+ PNG and map) and
+    ``stats.json`` into ``folder``, as the ROS engine's nodes do."""
+    folder.mkdir(parents=True, exist_ok=True)
+    sim_values = load_values(SIM_PARAMS, sim_params or CONFIG_DIR / "sim.yaml", world=str(world.source),
+                             seed=seed, speed=0.0, time_limit=time_limit, sync_topics=[])
+    explorer_values = load_values(EXPLORER_PARAMS, CONFIG_DIR / "explorer.yaml", policy_file,
+                                  time_limit=time_limit, keepout_margin=0.0, report_path=str(folder / "report.json"))
+    navigator_values = load_values(NAV_PARAMS, CONFIG_DIR / "navigator.yaml", navigator_params, fault_seed=seed)
+    prebuilt = rasterize_world(world, 0.05) if navigator_map else None
+    mission = InProcessMission(world, sim_values, explorer_values, navigator_values, prebuilt)
+    mission.run(time_limit, wall_limit)
+    mission.mission.write_report(folder / "report.json", mission.clock)
+    stats = {**mission.sim.stats(), "errors": {"count": 0, "last": None}}
+    write_atomic(folder / "stats.json", json.dumps(stats, indent=2) + "\n")
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """One in-process mission from the command line (what ``evaluate --engine inprocess`` runs per mission)."""
+    parser = argparse.ArgumentParser(prog="python3 -m minitask5.evaluation.inprocess",
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument("--world", required=True, help="world name or path")
+    parser.add_argument("--folder", required=True, help="where report.json and stats.json go")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--time-limit", type=float, default=600.0, help="sim seconds")
+    parser.add_argument("--policy-file", default="", help="explorer parameters on top of config/explorer.yaml")
+    parser.add_argument("--sim-params", default="", help="simulator parameter file (default config/sim.yaml)")
+    parser.add_argument("--navigator-params", default="", help="navigator parameters on top of config/navigator.yaml")
+    parser.add_argument("--navigator-map", action="store_true", help="the navigator plans on the world's map")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stdout)
+    try:
+        world = open_world(args.world)
+    except WorldError as err:
+        print(f"inprocess: {err}", file=sys.stderr)
+        return 2
+    run_inprocess(world, Path(args.folder), Path(args.policy_file) if args.policy_file else None, args.seed,
+                  args.time_limit, sim_params=Path(args.sim_params) if args.sim_params else None,
+                  navigator_params=Path(args.navigator_params) if args.navigator_params else None,
+                  navigator_map=args.navigator_map)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

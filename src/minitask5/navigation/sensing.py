@@ -1,0 +1,50 @@
+"""What the navigator takes from a scan: the costmap's marks, and the points near the body for the safety check.
+
+Shared by the navigator node and the in-process mission engine. Poses (x, y, yaw) in the global frame
+(m, rad); points in base_footprint unless named otherwise.
+"""
+from __future__ import annotations
+
+from typing import Optional, Tuple
+
+import numpy as np
+
+from minitask5.geometry import Pose
+from minitask5.navigation.costmap import Costmap
+from minitask5.scan import FRONT_HALF_ANGLE, ScanPoints, inverse_pose, transform_points
+
+NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
+NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
+
+
+def mark_scan(costmap: Costmap, laser_pose: Pose, scan: ScanPoints, raytrace_range: float) -> None:
+    """Mark the scan's hits and clear along its beams (no-return beams out to ``raytrace_range`` m)."""
+    hits = transform_points(scan.hits, *laser_pose)
+    angles = scan.no_return_angles + laser_pose[2]
+    ends = np.stack([laser_pose[0] + raytrace_range * np.cos(angles),
+                     laser_pose[1] + raytrace_range * np.sin(angles)], axis=1)
+    costmap.update_scan(np.array(laser_pose[:2]), hits, ends)
+
+
+def near_points(scan: ScanPoints, scan_in_base: Pose, costmap: Costmap, pose: Optional[Pose]
+                ) -> Tuple[np.ndarray, float]:
+    """(points, clearance): the scan's hits and the tile cells near the body (base frame, m), and the distance
+    ahead (m) to the nearest hit in the front sector."""
+    in_base = transform_points(scan.hits, *scan_in_base)
+    near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
+    ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
+    clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
+    return np.concatenate([near, keepout_points(costmap, pose)]), clearance
+
+
+def keepout_points(costmap: Costmap, pose: Optional[Pose]) -> np.ndarray:
+    """Centres of tile cells within NEAR_KEEPOUT_RANGE of the robot at ``pose``, in the base frame (N, 2) m."""
+    geometry = costmap.geometry
+    if geometry is None or pose is None:
+        return np.zeros((0, 2))
+    rows, cols = np.nonzero(costmap.keepout_mask())
+    if rows.size == 0:
+        return np.zeros((0, 2))
+    centres = geometry.centers_of(rows, cols)
+    centres = centres[np.hypot(centres[:, 0] - pose[0], centres[:, 1] - pose[1]) <= NEAR_KEEPOUT_RANGE]
+    return transform_points(centres, *inverse_pose(*pose))
