@@ -35,8 +35,8 @@ fi
 if [ ${#failed[@]} -gt 0 ]; then
   say "FAILED before pytest: ${failed[*]}"
 fi
-say "pytest: unit and launch-level tiers"
-/usr/bin/python3 -m pytest -q -rs -p no:randomly --durations=12 "$@"
+say "pytest: unit and launch-level tiers, two test files at a time (pytest-xdist; each worker starts a roscore of its own)"
+/usr/bin/python3 -m pytest -q -rs -p no:randomly -n 2 --dist loadfile --durations=12 "$@"
 status=$?
 if [ $status -eq 5 ]; then status=1; fi  # no tests collected is a failure, not a pass
 if [ ${#failed[@]} -gt 0 ] && [ $status -eq 0 ]; then status=1; fi

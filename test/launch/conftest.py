@@ -26,20 +26,46 @@ def free_port() -> int:
         return int(sock.getsockname()[1])
 
 
+def descendants(pid: int) -> List[int]:
+    """PIDs of every process below ``pid`` (children, their children, ...), from /proc."""
+    children: Dict[int, List[int]] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            children.setdefault(ppid, []).append(int(entry.name))
+    found, todo = [], [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.append(child)
+            todo.append(child)
+    return found
+
+
 def end_process(proc: subprocess.Popen, timeout: float = 10.0) -> None:
-    """Ask ``proc`` (and its process group) to stop with SIGINT, as Ctrl-C would; kill it if it lingers."""
+    """Ask ``proc`` (and its process group) to stop with SIGINT, as Ctrl-C would; kill it if it lingers; then
+    kill whatever it started that is still there: roslaunch starts each node in a session of its own, and a
+    roslaunch killed before it has ended its nodes leaves them running."""
     if proc.poll() is not None:
         return
+    family = descendants(proc.pid)
     for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
         try:
             os.killpg(proc.pid, sig)
         except ProcessLookupError:
-            return
+            break
         try:
             proc.wait(wait)
-            return
+            break
         except subprocess.TimeoutExpired:
             continue
+    for pid in family:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
 
 
 def _wait_for_master(uri: str, proc: subprocess.Popen, timeout: float = 30.0) -> None:
