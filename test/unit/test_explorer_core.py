@@ -846,6 +846,18 @@ def test_a_failed_goal_comes_back_at_once_when_the_map_round_it_changes():
     assert given_up.failed[0].failures == 6 and (1.0, 1.0) in given_up.kept_out(1e6)  # bounded: 2 x (2 + 1)
 
 
+def test_a_map_changing_round_a_robot_that_has_not_left_the_place_brings_no_failed_goal_back():
+    """In-process training seed 1: wedged beside a box, turning on the spot, the robot kept changing the map round
+    the goal it had given up, which brought it back at once, five times, until the mission ended `stuck`."""
+    from minitask5.explorer.giveup import GivenUp, RetryConfig
+
+    given_up = GivenUp(RetryConfig(retries=2, retry_after=60.0, map_change=40, news_distance=1.0))
+    given_up.fail(1.4, -3.6, "interrupted", now=0.0, signature=(100, 10, 0), robot=(1.72, -2.97))
+    changed = lambda x, y: (200, 10, 0)  # noqa: E731
+    assert not given_up.revive_changed(5.0, changed, robot=(1.75, -2.95))  # still there: no news
+    assert given_up.revive_changed(6.0, changed, robot=(0.5, -2.0))  # seen again after leaving: news
+
+
 def test_the_map_signature_counts_what_the_map_holds_round_a_place():
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
     before = model.map_signature(1.0, 0.0)

@@ -368,7 +368,8 @@ class Explore(Behaviour):
             elif ctx.now - self.checked_at < cfg.goal_reselect_period:
                 return Command()
         self.checked_at = ctx.now
-        for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature):
+        robot = (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None
+        for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, robot):
             self.log(f"explorer: the map round ({entry.x:.2f}, {entry.y:.2f}) has changed since it failed: "
                      f"trying it again")
         targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
@@ -420,7 +421,8 @@ class Explore(Behaviour):
 
     def _fail(self, x: float, y: float, why: str, ctx: Context) -> None:
         now = ctx.now
-        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y))
+        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y),
+                                   (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None)
         later = (f"tried again in {entry.retry_at - now:.0f} s at the earliest" if math.isfinite(entry.retry_at)
                  else "given up" if entry.failures == 1 else f"given up after {entry.failures} tries")
         self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")

@@ -6,8 +6,9 @@ may fail for a passing reason - a band closed by a tile seen from the wrong side
 recovery that ran out of time - so it is kept out only for a back-off that doubles at each
 failure (``retry_after`` s, then twice that, ...), and for good after ``retries`` retries. When
 nothing else is left, the ones waiting are tried at once; and one whose surroundings have changed on
-the map since it failed (cells observed, obstacles, tiles within a metre) is tried at once too, up to
-twice the retries in all. Positions in the global frame (m), times in sim seconds.
+the map since it failed (cells observed, obstacles, tiles within a metre), seen after the robot went
+away from where it failed, is tried at once too, up to twice the retries in all. Positions in the
+global frame (m), times in sim seconds.
 """
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ class FailedGoal:
     failures: int = 1
     retry_at: float = math.inf  # s: chosen again from then on (inf: given up for good)
     signature: Signature = ()  # the map around it when it last failed
+    failed_from: Optional[Tuple[float, float]] = None  # m: where the robot was when it last failed
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,7 @@ class RetryConfig:
     retries: int = 2  # times a failed goal is tried again before it is given up for good
     retry_after: float = 60.0  # s kept out after its first failure, doubled at each further one
     map_change: int = 40  # cells: a change this large around a failed goal brings it back at once
+    news_distance: float = 1.0  # m the robot must have gone from where the goal failed for a change to be news
 
 
 class GivenUp:
@@ -47,16 +50,17 @@ class GivenUp:
     def visit(self, x: float, y: float) -> None:
         self.visited.append((x, y))
 
-    def fail(self, x: float, y: float, why: str, now: float, signature: Signature = ()) -> FailedGoal:
-        """Record a failure of the goal at (x, y) with the map around it then (``signature``); returns its
-        entry (``retry_at`` says when it comes back)."""
+    def fail(self, x: float, y: float, why: str, now: float, signature: Signature = (),
+             robot: Optional[Tuple[float, float]] = None) -> FailedGoal:
+        """Record a failure of the goal at (x, y) with the map around it then (``signature``) and the robot at
+        ``robot``; returns its entry (``retry_at`` says when it comes back)."""
         entry = self._entry(x, y)
         if entry is None:
             entry = FailedGoal(x, y, why)
             self.failed.append(entry)
         else:
             entry.failures, entry.why = entry.failures + 1, why
-        entry.signature = signature
+        entry.signature, entry.failed_from = signature, robot
         cfg = self.config
         entry.retry_at = (now + cfg.retry_after * 2.0 ** (entry.failures - 1)
                           if entry.failures <= cfg.retries else math.inf)
@@ -77,12 +81,18 @@ class GivenUp:
             entry.retry_at = now
         return bool(waiting)
 
-    def revive_changed(self, now: float, signature_of: Callable[[float, float], Signature]) -> List[FailedGoal]:
+    def revive_changed(self, now: float, signature_of: Callable[[float, float], Signature],
+                       robot: Optional[Tuple[float, float]] = None) -> List[FailedGoal]:
         """Bring back at once each kept-out failed goal whose surroundings changed by ``map_change`` cells
-        or more since it failed (at most ``2 * (retries + 1)`` failures in all); returns them."""
+        or more since it failed (at most ``2 * (retries + 1)`` failures in all); returns them. A change seen
+        while the robot (at ``robot``) is still within ``news_distance`` of where the goal failed is no news:
+        a robot wedged beside its goal, turning on the spot, keeps changing the map round it."""
         revived = []
         for entry in self.failed:
             if now >= entry.retry_at or entry.failures >= 2 * (self.config.retries + 1) or not entry.signature:
+                continue
+            if robot is not None and entry.failed_from is not None and math.hypot(
+                    robot[0] - entry.failed_from[0], robot[1] - entry.failed_from[1]) < self.config.news_distance:
                 continue
             now_there = signature_of(entry.x, entry.y)
             if sum(abs(a - b) for a, b in zip(now_there, entry.signature)) >= self.config.map_change:
