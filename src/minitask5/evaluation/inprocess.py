@@ -75,9 +75,9 @@ class GoalLink:
         self.navigator.set_goal(goal[0], goal[1], goal[2], now)
         self.active, self.status = True, "active"
 
-    def cancel(self) -> None:
+    def cancel(self, now: float) -> None:
         if self.active:
-            self.navigator.cancel()
+            self.navigator.cancel(now)
             self.active, self.status = False, "idle"
 
     def finished(self, status: Status) -> None:
@@ -207,7 +207,7 @@ class InProcessMission:
 
     def _apply(self, command: Command, now: float) -> None:
         if command.cancel:
-            self.goal.cancel()
+            self.goal.cancel(now)
         if command.goal is not None:
             self.goal.send(command.goal, now)
         if command.drive is not None and (command.drive != (0.0, 0.0) or self._explorer_drove):

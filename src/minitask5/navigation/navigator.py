@@ -29,6 +29,8 @@ from minitask5.navigation.escape import EscapeConfig, EscapeMove, best_escape, d
 from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import SafetyConfig, footprint_hits, is_safe, safe_command
 
+RESEND_WINDOW = 5.0  # s: a goal sent again this soon after its cancel continues where it stopped
+RESEND_TOLERANCE = 0.3  # m: and this near the cancelled one
 MAX_ESCAPE_STEPS = 4  # back-off drives in one recovery, each chosen from where the last one ended
 
 
@@ -108,12 +110,27 @@ class Navigator:
         self.log = log
         self.goal: Optional[_Goal] = None
         self.last_plan: Optional[Plan] = None
+        self._cancelled: Optional[Tuple[_Goal, float]] = None  # the goal last cancelled, and when (s)
 
     def set_goal(self, x: float, y: float, yaw: float, now: float) -> None:
-        """Start driving to (x, y, yaw) in the costmap frame; replaces any current goal."""
-        self.goal = _Goal(x, y, yaw, started=now, progress_at=now)
+        """Start driving to (x, y, yaw) in the costmap frame; replaces any current goal.
 
-    def cancel(self) -> None:
+        The same goal sent again soon after a cancel (a client that interrupts and resends it, as the explorer's
+        obstacle avoidance does) goes on where it stopped: its stall clock and the recoveries already tried
+        carry over, so that a robot wedged on the way escalates to backing off and to an abort instead of
+        rotating again at each resend."""
+        goal = _Goal(x, y, yaw, started=now, progress_at=now)
+        last, self._cancelled = self._cancelled, None
+        if last is not None and now - last[1] <= RESEND_WINDOW and \
+                math.hypot(last[0].x - x, last[0].y - y) <= RESEND_TOLERANCE:
+            goal.progress_at, goal.best_remaining = last[0].progress_at, last[0].best_remaining
+            goal.recoveries_done = list(last[0].recoveries_done)
+        self.goal = goal
+
+    def cancel(self, now: float = math.nan) -> None:
+        """Drop the goal (``now``, s: when; a resend of it soon after continues it)."""
+        if self.goal is not None and math.isfinite(now):
+            self._cancelled = (self.goal, now)
         self.goal = None
 
     # ----------------------------------------------------------------- the cycle

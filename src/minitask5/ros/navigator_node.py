@@ -156,7 +156,7 @@ class NavigatorNode:
         if pending is not None:
             self._start_goal(pending[1], now, pending[0])
         if self._active and self.server.cancel_requested(self._goal_id):
-            self.core.cancel()
+            self.core.cancel(now.to_sec())
             self._finish(Status.IDLE, "preempted")
         self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
         points, clearance, scan_ok = self._use_scan(scan, now, pose)
