@@ -234,6 +234,30 @@ def test_navigator_recovers_then_aborts_when_it_cannot_move():
     assert any("recovery: rotate" in m for m in messages) and any("recovery: backoff" in m for m in messages)
 
 
+def test_a_goal_interrupted_and_sent_again_goes_on_recovering_and_aborts_in_the_end():
+    """The explorer's obstacle avoidance cancelled and resent a wedged robot's goal every few seconds: each resend
+    began again at the first recovery, and the robot rotated for good. A resend soon after the cancel goes on."""
+    _, grid, geometry = room()
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0), log=messages.append)
+    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    t, out, pose = 0.0, None, (-1.5, 0.0, 0.0)
+    while t < 60.0:
+        if t > 0.0 and round(t * 10) % 40 == 0:  # every 4 s: cancelled, and sent again 0.5 s later
+            nav.cancel(t)
+            t += 0.5
+            nav.set_goal(1.52, 0.0, 0.0, now=t)
+        out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)  # the robot never moves
+        if out.status != Status.ACTIVE:
+            break
+        t += 0.1
+    assert out.status == Status.ABORTED and "no progress" in out.message and t < 30.0
+    assert any("recovery: backoff" in m for m in messages)
+    nav.cancel(t)
+    nav.set_goal(-1.0, 1.0, 0.0, now=t + 0.5)  # another goal starts afresh
+    assert nav.goal.recoveries_done == [] and nav.goal.progress_at == t + 0.5
+
+
 def test_a_spot_where_the_robot_was_stuck_is_planned_round_until_its_trap_time_is_over():
     _, grid, geometry = room()
     messages = []
