@@ -18,8 +18,9 @@ Log = Callable[[str], None]
 
 class CycleGuard:
     def __init__(self, node: str, log: Log, on_error: Callable[[], None] = lambda: None, log_period: float = 5.0,
-                 clock: Callable[[], float] = time.monotonic):
+                 clock: Callable[[], float] = time.monotonic, ending: Callable[[], bool] = lambda: False):
         self.node = node
+        self.ending = ending  # True while the node shuts down: its topics close under a running cycle
         self.log = log
         self.on_error = on_error
         self.log_period = log_period
@@ -37,6 +38,8 @@ class CycleGuard:
             cycle(*args)
             return True
         except Exception as err:  # noqa: BLE001 - whatever a cycle raises must not end the node's decisions
+            if self.ending():
+                return False  # a publish onto a topic shutdown has closed: no failure of the node's, nobody to hold
             self._record(err, traceback.format_exc())
         try:
             self.on_error()

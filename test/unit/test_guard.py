@@ -50,3 +50,18 @@ def test_injected_errors_come_every_period_of_sim_time():
     with pytest.raises(RuntimeError):
         errors.check(10.0)
     InjectedErrors(0.0).check(1e9)  # off
+
+
+def test_a_cycle_that_fails_while_the_node_shuts_down_is_no_failure():
+    """roslaunch ending a mission closes the navigator's topics under a running cycle ("topic was closed during
+    publish()"): that is the end of the node, not an error of its to log."""
+    logged, held = [], []
+    ending = [False]
+    guard = CycleGuard("navigator", logged.append, on_error=lambda: held.append(1), ending=lambda: ending[0])
+    ending[0] = True
+
+    def publish():
+        raise RuntimeError("topic was closed during publish()")
+
+    assert guard.run(publish) is False
+    assert logged == [] and held == [] and guard.count == 0

@@ -63,7 +63,7 @@ class ExplorerNode:
 
     def __init__(self, p: dict):
         self.p = p
-        self.guard = CycleGuard("explorer", rospy.logerr, on_error=self._stop)
+        self.guard = CycleGuard("explorer", rospy.logerr, on_error=self._stop, ending=rospy.is_shutdown)
         self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
         self.map_frame = MapFrame(self.tf, p)

@@ -87,7 +87,8 @@ class NavigatorNode:
         self.exit_code = 0
         self._serving = self._held_back = False
         self._start_server(rospy.Time.now())
-        self.guard = CycleGuard("navigator", rospy.logerr, on_error=lambda: self._publish_command(0.0, 0.0))
+        self.guard = CycleGuard("navigator", rospy.logerr, on_error=lambda: self._publish_command(0.0, 0.0),
+                                ending=rospy.is_shutdown)
         self.injected_errors = InjectedErrors(values["fault_error_every"])
         self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]),
                                  lambda event: self.guard.run(self._cycle, event))

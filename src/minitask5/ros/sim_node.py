@@ -106,7 +106,8 @@ class SimNode:
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
         self.camera_info = self._camera_info()
         self._stats_written = False
-        self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0))
+        self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0),
+                                ending=rospy.is_shutdown)
         self.injected_errors = InjectedErrors(sim.config.faults.error_every)
 
     # ----------------------------------------------------------------- callbacks: store only
