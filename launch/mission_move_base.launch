@@ -1,7 +1,7 @@
 <launch>
   <!-- The whole mission with the real ROS navigation stack: the simulator, move_base (navfn + DWA with
        config/move_base/, planning on the explorer's own grid and its tiles) and the explorer. Needs
-       move_base (Ubuntu: ros-noetic-navigation; Debian: a source build, see README); minitask5 does not
+       move_base (Ubuntu: ros-noetic-navigation; Debian: a source build, see docs/real_robot.md); minitask5 does not
        depend on it. move_base's planners run at their own rates on sim time: keep speed at 1. -->
   <arg name="world" default="comp4034_training"/>
   <arg name="speed" default="1.0" doc="real-time factor; move_base's control loop assumes 1"/>

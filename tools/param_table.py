@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Keep README parameter tables and config YAML defaults in step with the nodes' ParamSpecs.
+"""Keep the parameter tables of docs/ros_api.md and config YAML defaults in step with the nodes' ParamSpecs.
 
-    tools/param_table.py readme        # rewrite every <!-- params:NODE --> table in README.md
+    tools/param_table.py docs          # rewrite every <!-- params:NODE --> table in docs/ros_api.md
     tools/param_table.py yaml NODE     # print config/NODE.yaml content
     tools/param_table.py table NODE    # print the markdown table
 """
@@ -20,12 +20,13 @@ from minitask5.navigation.fake_server import FAKE_PARAMS  # noqa: E402
 from minitask5.navigation.settings import NAV_PARAMS  # noqa: E402
 from minitask5.sim.settings import SIM_PARAMS  # noqa: E402
 
+API_DOC = REPO / "docs" / "ros_api.md"
 NODES = {"sim": SIM_PARAMS, "navigator": NAV_PARAMS, "fake_move_base": FAKE_PARAMS, "explorer": EXPLORER_PARAMS}
 BLOCK = re.compile(r"(<!-- params:(\w+) [^>]*-->\n)(.*?)\n?(<!-- /params:\2 -->)", re.S)
 
 
-def readme_with_tables(text: str) -> str:
-    """README text with every marked parameter table regenerated."""
+def with_tables(text: str) -> str:
+    """Text (docs/ros_api.md) with every marked parameter table regenerated."""
     return BLOCK.sub(lambda m: m.group(1) + markdown_table(NODES[m.group(2)]) + "\n" + m.group(4), text)
 
 
@@ -40,9 +41,8 @@ def yaml_defaults(node: str) -> str:
 
 def main() -> int:
     args = sys.argv[1:]
-    if args == ["readme"]:
-        readme = REPO / "README.md"
-        readme.write_text(readme_with_tables(readme.read_text()))
+    if args in (["docs"], ["readme"]):  # readme: the name from when the tables were in README.md
+        API_DOC.write_text(with_tables(API_DOC.read_text()))
         return 0
     if len(args) == 2 and args[0] in ("yaml", "table") and args[1] in NODES:
         print(yaml_defaults(args[1]) if args[0] == "yaml" else markdown_table(NODES[args[1]]), end="")

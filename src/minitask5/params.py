@@ -2,7 +2,7 @@
 
 Each node lists its ``~private`` parameters as :class:`ParamSpec` rows. The ROS layer reads
 them through :func:`read_params` with a getter (``rospy.get_param``); the same rows feed the
-README tables (``tools/param_table.py``) and are checked against config/*.yaml by the tests.
+the tables of docs/ros_api.md (``tools/param_table.py``) and are checked against config/*.yaml by the tests.
 No ROS imports.
 """
 from __future__ import annotations
@@ -93,7 +93,7 @@ def read_params(specs: Sequence[ParamSpec], getter: Getter, source: str = "",
         close = difflib.get_close_matches(name, names, n=1)
         hint = f"; did you mean ~{close[0]}?" if close else ""
         where = f" of {source}" if source else ""
-        raise ParamError(f"~{name} is not a parameter{where}{hint} (the node's parameters are in its README table)")
+        raise ParamError(f"~{name} is not a parameter{where}{hint} (the node's parameters are in docs/ros_api.md)")
     return {spec.name: spec.validate(getter(f"~{spec.name}", spec.default), source) for spec in specs}
 
 
@@ -112,7 +112,7 @@ def check_yaml_defaults(specs: Sequence[ParamSpec], yaml_path: Path) -> List[str
 
 
 def markdown_table(specs: Iterable[ParamSpec]) -> str:
-    """A README table of ``specs``: name, type, unit, default, meaning."""
+    """A markdown table of ``specs``: name, type, unit, default, meaning."""
     rows = ["| parameter | type | unit | default | meaning |", "|---|---|---|---|---|"]
     for spec in specs:
         dumped = yaml.safe_dump(spec.default, default_flow_style=True).strip()

@@ -20,7 +20,8 @@ from conftest import run_launch
 MOVE_BASE = subprocess.run(["rospack", "find", "move_base"], capture_output=True).returncode == 0
 pytestmark = pytest.mark.skipif(not MOVE_BASE, reason=(
     "move_base is not installed (rospack find move_base failed): the real-navigation tier needs the ROS "
-    "navigation stack (Ubuntu: apt install ros-noetic-navigation; Debian: build it from source, see README)"))
+    "navigation stack (Ubuntu: apt install ros-noetic-navigation; Debian: build it from source, see "
+    "docs/real_robot.md)"))
 WORLDS = [("comp4034_training", 1), ("passages_2", 1), ("passages_4", 1), ("passages_6", 1)]
 
 

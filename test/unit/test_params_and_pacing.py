@@ -25,13 +25,13 @@ def test_config_yaml_holds_every_default(node):
     assert check_yaml_defaults(specs, REPO / "config" / f"{node}.yaml") == []
 
 
-def test_readme_tables_are_the_generated_ones():
+def test_the_api_doc_tables_are_the_generated_ones():
     tables = param_tables()
-    readme = (REPO / "README.md").read_text()
+    doc = tables.API_DOC.read_text()
     for node, specs in tables.NODES.items():
-        assert f"<!-- params:{node} " in readme, f"README has no parameter table for {node}"
-        assert all(f"`~{s.name}`" in readme for s in specs)
-    assert tables.readme_with_tables(readme) == readme, "run tools/param_table.py readme"
+        assert f"<!-- params:{node} " in doc, f"docs/ros_api.md has no parameter table for {node}"
+        assert all(f"`~{s.name}`" in doc for s in specs)
+    assert tables.with_tables(doc) == doc, "run tools/param_table.py docs"
 
 
 def test_validation_names_the_parameter():

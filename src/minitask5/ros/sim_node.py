@@ -4,7 +4,7 @@ Subscribes ``cmd_vel`` (geometry_msgs/Twist). Publishes ``/clock``, ``scan``, ``
 ``camera/rgb/image_raw`` (or only ``camera/rgb/image_raw/compressed`` with ``~camera_transport:
 compressed``) + ``camera/rgb/camera_info``, tf (``map -> odom -> base_footprint``
 and the waffle's static frames), and for evaluation only ``sim/ground_truth`` and
-``sim/stats``. Parameters: see :data:`minitask5.sim.settings.SIM_PARAMS` (README table).
+``sim/stats``. Parameters: see :data:`minitask5.sim.settings.SIM_PARAMS` (docs/ros_api.md).
 
 The node owns the clock: it steps the core in fixed sim-time steps and publishes each
 sensor when it is due, pacing itself with :class:`minitask5.sim.pacing.Pacer`.
