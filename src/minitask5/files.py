@@ -1,10 +1,12 @@
-"""Atomic file writes: a reader never sees half a report, map or stats file."""
+"""Atomic file writes (a reader never sees half a report, map or stats file), and the package's own files."""
 from __future__ import annotations
 
 import os
 import tempfile
 from pathlib import Path
 from typing import Union
+
+PACKAGE = "minitask5"
 
 
 def write_atomic(path: Union[str, os.PathLike], payload: Union[bytes, str]) -> Path:
@@ -30,3 +32,18 @@ def write_atomic(path: Union[str, os.PathLike], payload: Union[bytes, str]) -> P
             os.unlink(tmp)
         raise
     return target
+
+
+def package_path(*parts: str) -> Path:
+    """A file or folder of the package (``config``, ``test/data/...``): in the source tree beside ``src/`` (a
+    catkin workspace links it there), else in an install's ``<prefix>/share/minitask5/`` (``catkin_make install``
+    puts config/, launch/ and worlds/ there). Raises FileNotFoundError naming both places."""
+    here = Path(__file__).resolve()  # <repo>/src/minitask5/files.py or <prefix>/lib/python3/dist-packages/...
+    places = [here.parents[2].joinpath(*parts)]
+    if here.parents[1].name in ("dist-packages", "site-packages") and len(here.parents) > 4:
+        places.append(here.parents[4].joinpath("share", PACKAGE, *parts))
+    for place in places:
+        if place.exists():
+            return place
+    raise FileNotFoundError(f"{'/'.join(parts)}: not in the package (looked in {', '.join(map(str, places))}); "
+                            f"test data is only in the source tree")

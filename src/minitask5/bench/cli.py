@@ -6,6 +6,7 @@ import os
 import platform
 from typing import List, Optional
 
+from minitask5.files import package_path
 from minitask5.world import open_world
 
 
@@ -71,12 +72,10 @@ def bench_core() -> None:
 
 def bench_bags(offsets=(0.0, 0.06, 0.12, 0.18, 0.24)) -> None:
     """Half-vs-half map agreement on the real corridor bag, odometry against scan matching."""
-    from pathlib import Path
-
     from minitask5.mapping.scan_match import MatchConfig
     from minitask5.ros.bags import half_agreement, read_scans_and_poses
 
-    bag = Path(__file__).resolve().parents[3] / "test" / "data" / "bags" / "pioneer_hokuyo_corridor.bag"
+    bag = package_path("test", "data", "bags", "pioneer_hokuyo_corridor.bag")
     scans, track = read_scans_and_poses(str(bag))
     print("| offset (s) | poses | shared cells | agreement | occupied IoU |")
     print("|---|---|---|---|---|")

@@ -30,7 +30,7 @@ from minitask5.explorer.behaviours import Command
 from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, PlacedScan, ScanInput,
                                         summary_lines)
 from minitask5.explorer.settings import EXPLORER_PARAMS
-from minitask5.files import write_atomic
+from minitask5.files import package_path, write_atomic
 from minitask5.geometry import Pose
 from minitask5.gridgeom import GridGeometry
 from minitask5.logs import ThrottledLog
@@ -47,7 +47,7 @@ from minitask5.sim.settings import SIM_PARAMS, sim_config
 from minitask5.sim.simulator import Simulator
 from minitask5.world import World, WorldError, open_world
 
-CONFIG_DIR = Path(__file__).resolve().parents[3] / "config"
+CONFIG_DIR = package_path("config")
 MAP_PERIOD = 1.0  # s between the explorer's ~map publications (explorer_node._publish)
 LOG = logging.getLogger("minitask5.inprocess")
 

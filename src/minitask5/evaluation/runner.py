@@ -23,11 +23,11 @@ import cv2
 
 from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import mission_result
-from minitask5.files import write_atomic
+from minitask5.files import package_path, write_atomic
 from minitask5.maps import MapFileError, load_map, rasterize_world, save_map
 from minitask5.world import World
 
-CONFIG_DIR = Path(__file__).resolve().parents[3] / "config"  # <repo>/src/minitask5/evaluation/runner.py
+CONFIG_DIR = package_path("config")
 POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml",
                 "explore_lite": CONFIG_DIR / "explore_lite.yaml"}
 PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map: the navigator gets the world's

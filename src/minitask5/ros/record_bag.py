@@ -21,10 +21,10 @@ from typing import List, Optional
 import yaml
 
 from minitask5.evaluation.runner import MissionSpec, end_launch, free_port, launch_command
+from minitask5.files import package_path
 from minitask5.world import WorldError, open_world, resolve_world_path
 
 SENSOR_TOPICS = ("/scan", "/odom", "/tf", "/tf_static", "/camera/rgb/image_raw", "/camera/rgb/camera_info")
-REPO = Path(__file__).resolve().parents[3]
 
 
 def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
@@ -45,7 +45,7 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
 
 def sim_params_for(args: argparse.Namespace, folder: Path) -> Path:
     """config/sim.yaml with the recording's camera size and rate."""
-    values = yaml.safe_load((REPO / "config" / "sim.yaml").read_text())
+    values = yaml.safe_load(package_path("config", "sim.yaml").read_text())
     values.update(camera_width=args.width, camera_height=args.height, camera_rate=args.camera_rate)
     path = folder / "sim_record.yaml"
     path.write_text(yaml.safe_dump(values))
