@@ -344,29 +344,9 @@ class Explore(Behaviour):
         if self.goal is not None and self.sent and ctx.goal_state == "idle":
             self.sent = False  # dropped from outside (a pause, a stale scan, another client): send it again
         if self.goal is not None and self.sent:
-            if ctx.goal_state == "succeeded":
-                # been there and looked: what is still unseen or unknown there cannot be seen from there
-                self.given_up.visit(self.goal.x, self.goal.y)
-                self.goal = None
-            elif ctx.goal_state == "aborted":
-                self._fail(self.goal.x, self.goal.y, "move_base aborted it", ctx)
-                self.goal = None
-            elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
-                self._fail(self.goal.x, self.goal.y, f"still active after {cfg.goal_timeout:.0f} s", ctx)
-                self.goal, self.sent = None, False
-                return Command(cancel=True)
-            elif self._stalled(ctx):
-                self._fail(self.goal.x, self.goal.y, f"the robot did not move for {cfg.goal_stall_time:.0f} s",
-                           ctx)
-                self.goal, self.sent = None, False
-                return Command(cancel=True)
-            elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
-                if not self._moved_since_send(ctx):  # as the original did: unreachable
-                    self._fail(self.goal.x, self.goal.y, f"no movement in {cfg.goal_hold_time:.1f} s", ctx)
-                self.goal, self.sent = None, False  # run for a while, cancel, choose again
-                return Command(cancel=True)
-            elif ctx.now - self.checked_at < cfg.goal_reselect_period:
-                return Command()
+            verdict = self._check_goal(ctx)
+            if verdict is not None:
+                return verdict
         self.checked_at = ctx.now
         robot = (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None
         for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, robot):
@@ -400,14 +380,44 @@ class Explore(Behaviour):
             if self.fruitless >= cfg.goal_max_interruptions:
                 self._fail(chosen.x, chosen.y, f"interrupted {self.fruitless} times without getting nearer",
                            ctx)
-                self.goal, self.sent, self.last_target, self.interrupted = None, False, None, False
-                return Command(cancel=True)
+                self.last_target, self.interrupted = None, False
+                return self._give_up(None, ctx)
         self.interrupted, self.distance_at_send = False, distance
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
         self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
         self.goals_sent += 1
         return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+
+    def _check_goal(self, ctx: Context) -> Optional[Command]:
+        """What becomes of the goal under way: the command that ends the cycle (kept, or given up and cancelled),
+        or None to choose a target now (reached, aborted, or due for a check against the targets)."""
+        cfg = self.config
+        assert self.goal is not None
+        if ctx.goal_state == "succeeded":
+            # been there and looked: what is still unseen or unknown there cannot be seen from there
+            self.given_up.visit(self.goal.x, self.goal.y)
+            self.goal = None
+        elif ctx.goal_state == "aborted":
+            self._give_up("move_base aborted it", ctx)
+        elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
+            return self._give_up(f"still active after {cfg.goal_timeout:.0f} s", ctx)
+        elif self._stalled(ctx):
+            return self._give_up(f"the robot did not move for {cfg.goal_stall_time:.0f} s", ctx)
+        elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:
+            # as the original did: run for a while, cancel, choose again; unreachable if it did not move
+            moved = self._moved_since_send(ctx)
+            return self._give_up(None if moved else f"no movement in {cfg.goal_hold_time:.1f} s", ctx)
+        elif ctx.now - self.checked_at < cfg.goal_reselect_period:
+            return Command()
+        return None
+
+    def _give_up(self, why: Optional[str], ctx: Context) -> Command:
+        """Drop the goal under way (counted as a failure with ``why``, unless None) and cancel it."""
+        if why is not None and self.goal is not None:
+            self._fail(self.goal.x, self.goal.y, why, ctx)
+        self.goal, self.sent = None, False
+        return Command(cancel=True)
 
     @property
     def blacklist(self) -> List[Tuple[float, float]]:
