@@ -26,7 +26,7 @@ unit:
 	@if [ -f .ws/devel/setup.bash ]; then source tools/env.sh; fi; PYENV_VERSION=system /usr/bin/python3 -m pytest -q test/unit
 
 lint: setup
-	@source tools/env.sh && flake8 src test scripts/* tools/*.py && catkin_lint -W2 --strict .ws/src/minitask5
+	@source tools/env.sh && flake8 src test scripts/* tools/*.py && catkin_lint -W2 --strict .ws/src/minitask5 && bash tools/lint_imports.sh
 
 demo: setup
 	@bash tools/demo.sh

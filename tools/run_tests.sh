@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every test tier, in order: lint (flake8, catkin_lint), the Noetic-version unit tier, rostest through catkin (checked with
-# catkin_test_results, since 'catkin_make run_tests' exits 0 on failures), then pytest's unit and
+# Every test tier, in order: lint (flake8, catkin_lint, the import contracts), the Noetic-version unit tier,
+# rostest through catkin (checked with catkin_test_results, since 'catkin_make run_tests' exits 0 on failures), then pytest's unit and
 # launch-level tiers last, so that the closing line is pytest's summary. Exits non-zero when any
 # tier fails. Expects 'tools/setup.sh' to have run (make test does it).
 set -uo pipefail
@@ -19,6 +19,9 @@ say "lint: catkin_lint"
 if ! catkin_lint -W2 --strict --quiet "$repo/.ws/src/minitask5" 2> >(grep -v -e rosdep -e 'unknown dependencies' >&2); then
   failed+=(catkin_lint)
 fi
+
+say "lint: import contracts (tools/lint_imports.sh)"
+if ! bash "$repo/tools/lint_imports.sh"; then failed+=(lint-imports); fi
 
 say "noetic: the unit tier under Python 3.8 and Ubuntu 20.04's library versions (tools/test_noetic.sh)"
 if ! bash "$repo/tools/test_noetic.sh"; then failed+=(test-noetic); fi

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
-from minitask5.explorer.model import ObjectInView, Target
+from minitask5.explorer.model import ObjectInView
+from minitask5.explorer.targets import Target
 from minitask5.geometry import Pose, wrap_angle
 
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector

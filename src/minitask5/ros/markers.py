@@ -6,7 +6,7 @@ from typing import Sequence
 import rospy
 from visualization_msgs.msg import Marker, MarkerArray
 
-from minitask5.explorer.model import Target
+from minitask5.explorer.targets import Target
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.tf_utils import quaternion_of
 
