@@ -42,3 +42,19 @@ def clear_of_tiles(tile_distance: np.ndarray, driven: np.ndarray, clearance: flo
     """Cells where the robot's centre may be (bool grid): ``tile_distance`` (m, to the nearest tile cell's
     edge) over ``clearance``, or over DRIVEN_TILE_CLEARANCE on a ``driven`` cell."""
     return (tile_distance > clearance) | (driven & (tile_distance > DRIVEN_TILE_CLEARANCE))
+
+
+def grown_keepout(tiles: np.ndarray, margin: float, resolution: float, driven: np.ndarray,
+                  reach: float = TILE_CLEARANCE) -> np.ndarray:
+    """Tile cells (bool grid) grown by ``margin`` m, for a planner that keeps the centre only its inscribed
+    radius off a lethal cell's centre (move_base), except within ``reach`` m of ``driven`` cells: there only the
+    tile itself, so that the way the robot came in stays a way out (grown cells round a robot that drove close
+    to a tile before it was seen put its own footprint in collision, and move_base could not move again)."""
+    if margin <= 0.0 or not tiles.any():
+        return tiles
+    to_tile = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * resolution
+    grown = to_tile <= margin + 1e-9
+    if driven.any():
+        to_path = cv2.distanceTransform((~driven).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * resolution
+        grown &= to_path > reach
+    return tiles | grown

@@ -101,3 +101,24 @@ def _resampled(data, source, target):
     from minitask5.gridgeom import resample_nearest
 
     return resample_nearest(data, source, target, 0) >= 100
+
+
+def test_the_published_keepout_is_grown_for_move_base_but_not_across_the_way_the_robot_came():
+    """move_base keeps the footprint's edge off a lethal cell's centre only: grown by the margin, a body kept off
+    the grown cells keeps clear of the tile's own cells. Round a robot that drove in near a tile before it was
+    seen, grown cells would put its footprint in collision (move_base stuck in passages_6): not there."""
+    from minitask5.driven import grown_keepout
+
+    tiles = np.zeros((20, 20), dtype=bool)
+    tiles[10, 10] = True
+    none = np.zeros_like(tiles)
+    assert np.array_equal(grown_keepout(tiles, 0.0, 0.05, none), tiles)
+    grown = grown_keepout(tiles, 0.05, 0.05, none)
+    assert np.count_nonzero(grown) == 5 and grown[10, 9] and grown[11, 10] and not grown[11, 11]  # 4-neighbours
+    assert np.count_nonzero(grown_keepout(tiles, 0.075, 0.05, none)) == 9  # and the diagonals (0.071 m)
+    driven = np.zeros_like(tiles)
+    driven[10, 14] = True  # the centre passed 0.2 m east of the tile
+    near_path = grown_keepout(tiles, 0.05, 0.05, driven)
+    assert near_path[10, 10] and not near_path[10, 11]  # the tile stays; the grown cell toward the path yields
+    assert near_path[10, 9]  # and the far side keeps its margin
+    assert not grown_keepout(np.zeros_like(tiles), 0.05, 0.05, driven).any()

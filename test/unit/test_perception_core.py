@@ -100,20 +100,6 @@ def test_a_tile_projects_onto_its_true_cells_within_one_cell():
     assert layer.to_int8().max() == 100
 
 
-def test_the_published_keepout_is_grown_by_its_margin_so_that_move_base_keeps_the_body_off_the_tile():
-    """move_base keeps the footprint's edge off a lethal cell's centre: the body could overlap the tile cell by
-    half a cell. With the margin, a body kept off the grown cells' centres keeps clear of the tile's cells."""
-    geometry = GridGeometry(0.05, 0.0, 0.0, 20, 20)
-    layer = KeepoutLayer(geometry, TileConfig(min_hits=1))
-    layer.add(np.array([[0.525, 0.525]]))  # one tile cell: (10, 10)
-    assert np.count_nonzero(layer.grown_mask(0.0)) == 1
-    grown = layer.grown_mask(0.05)
-    assert np.count_nonzero(grown) == 5 and grown[10, 9] and grown[11, 10] and not grown[11, 11]  # 4-neighbours
-    assert np.count_nonzero(layer.grown_mask(0.075)) == 9  # and the diagonals (0.071 m)
-    assert np.array_equal(layer.to_int8(0.05) == 100, grown)
-    assert np.count_nonzero(KeepoutLayer(geometry).grown_mask(0.05)) == 0  # no tile: nothing grown
-
-
 def test_the_blue_postbox_standing_up_is_not_a_tile():
     postbox = {"id": "postbox", "shape": "box", "center": [1.5, 0.0], "size": [0.45, 0.45], "height": 1.2,
                "color": [0.1, 0.2, 0.6]}

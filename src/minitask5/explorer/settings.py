@@ -80,9 +80,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "0.05 m (keep equal to the navigator's).", 0.16),
     P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
       "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),
-    P("keepout_margin", float, 0.05, "m", "~keepout and ~keepout_cloud hold the tiles grown by this much: move_base "
-      "keeps the footprint's edge off a lethal cell's centre, not off the cell, and drove onto tiles through "
-      "strips beside them without it (mission.launch sets 0: the embedded navigator keeps tile_clearance).", 0.0),
+    P("keepout_margin", float, 0.05, "m", "~keepout and ~keepout_cloud hold the tiles grown by this much, except "
+      "within tile_clearance of the driven path (the way in stays a way out): move_base keeps the footprint's "
+      "edge off a lethal cell's centre, not off the cell, and drove onto tiles through strips beside them "
+      "without it (mission.launch sets 0: the embedded navigator keeps tile_clearance).", 0.0),
     P("keepout_cloud_height", float, 0.1, "m", "Height of the ~keepout_cloud points (inside an obstacle layer's "
       "min/max_obstacle_height).", 0.0),
     # behaviours

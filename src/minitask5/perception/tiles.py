@@ -86,17 +86,9 @@ class KeepoutLayer:
     def mask(self) -> np.ndarray:
         return self.hits >= self.config.min_hits
 
-    def grown_mask(self, margin: float) -> np.ndarray:
-        """Keepout cells and every cell whose centre lies within ``margin`` m of a keepout cell's centre."""
-        tiles = self.mask()
-        if margin <= 0.0 or not tiles.any():
-            return tiles
-        distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-        return distance * self.geometry.resolution <= margin + 1e-9
-
-    def to_int8(self, margin: float = 0.0) -> np.ndarray:
-        """OccupancyGrid data for a costmap's static layer: 100 on tiles (grown by ``margin`` m), 0 elsewhere."""
-        return np.where(self.grown_mask(margin), 100, 0).astype(np.int8)
+    def to_int8(self) -> np.ndarray:
+        """OccupancyGrid data for a costmap's static layer: 100 on tiles, 0 elsewhere."""
+        return np.where(self.mask(), 100, 0).astype(np.int8)
 
 
 def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int = 360):

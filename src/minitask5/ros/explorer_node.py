@@ -15,7 +15,7 @@ import math
 import sys
 import threading
 from pathlib import Path
-from typing import Optional, Tuple
+from typing import Optional
 
 import numpy as np
 import rospy
@@ -29,6 +29,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import MarkerArray
 
+from minitask5.driven import driven_mask, grown_keepout
 from minitask5.explorer.behaviours import Command
 from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, PlacedScan, ScanInput, found_text,
                                         summary_lines)
@@ -86,7 +87,8 @@ class ExplorerNode:
         self._drove = False
         self._last_map_pub = -math.inf
         self._keepout_version = -1
-        self._keepout_grown: Tuple = (None, None, None)  # (keepout version, margin), grown mask, its centres
+        self._keepout_mask: Optional[np.ndarray] = None  # the tiles as last published on ~keepout
+        self._keepout_centres = np.zeros((0, 2))  # their cell centres (m), for ~keepout_cloud
         self.move_base = MoveBaseGoals(p["move_base_action"])
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.map_pub = rospy.Publisher("~map", OccupancyGrid, queue_size=1, latch=True)
@@ -315,21 +317,27 @@ class ExplorerNode:
             self._last_map_pub = t
             self.map_pub.publish(self._grid_msg(self.model.grid.to_int8()))
             self._publish_targets()
+            self._refresh_keepout()  # the path has grown: the margin yields along it
             # an obstacle layer keeps only fresh observations: the tile cloud goes out at 1 Hz, changed or not
-            self.keepout_cloud_pub.publish(cloud_xyz(self._keepout_out()[1], self.p["keepout_cloud_height"],
+            self.keepout_cloud_pub.publish(cloud_xyz(self._keepout_centres, self.p["keepout_cloud_height"],
                                                      self.frame, rospy.Time.now()))
-        if self.model.keepout.version != self._keepout_version:
-            self._keepout_version = self.model.keepout.version
-            self.keepout_pub.publish(self._grid_msg(np.where(self._keepout_out()[0], 100, 0).astype(np.int8)))
+        elif self.model.keepout.version != self._keepout_version:
+            self._refresh_keepout()
 
-    def _keepout_out(self) -> Tuple[np.ndarray, np.ndarray]:
-        """The published tiles: the keepout mask grown by ~keepout_margin, and its cell centres (N, 2) m."""
-        key = (self.model.keepout.version, self.p["keepout_margin"])
-        if self._keepout_grown[0] != key:
-            grown = self.model.keepout.grown_mask(self.p["keepout_margin"])
-            rows, cols = np.nonzero(grown)
-            self._keepout_grown = (key, grown, self.model.grid.geometry.centers_of(rows, cols).reshape(-1, 2))
-        return self._keepout_grown[1], self._keepout_grown[2]
+    def _refresh_keepout(self) -> None:
+        """The published tiles: the keepout cells grown by ~keepout_margin except along the driven path
+        (driven.grown_keepout); ~keepout goes out when they change."""
+        keepout, grid = self.model.keepout, self.model.grid
+        self._keepout_version = keepout.version
+        driven = driven_mask(grid.geometry, self.model.path)
+        mask = grown_keepout(keepout.mask(), self.p["keepout_margin"], grid.geometry.resolution, driven)
+        if self._keepout_mask is not None and self._keepout_mask.shape == mask.shape and \
+                np.array_equal(mask, self._keepout_mask):
+            return
+        self._keepout_mask = mask
+        rows, cols = np.nonzero(mask)
+        self._keepout_centres = grid.geometry.centers_of(rows, cols).reshape(-1, 2)
+        self.keepout_pub.publish(self._grid_msg(np.where(mask, 100, 0).astype(np.int8)))
 
     def _publish_objects(self) -> None:
         self.objects_pub.publish(object_markers(self.model.found_objects(), self.frame))
