@@ -219,11 +219,17 @@ def test_navigator_aborts_an_unreachable_goal_after_planner_patience():
     assert any("cannot plan" in m for m in messages)
 
 
-def test_navigator_recovers_then_aborts_when_it_cannot_move():
+def navigator_with_a_goal_across_the_room():
+    """A navigator (10 s progress timeout) driving from (-1.5, 0) to (1.5, 0) in the empty room; its log lines."""
     _, grid, geometry = room()
     messages = []
     nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0), log=messages.append)
     nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    return nav, messages
+
+
+def test_navigator_recovers_then_aborts_when_it_cannot_move():
+    nav, messages = navigator_with_a_goal_across_the_room()
     t, out, pose = 0.0, None, (-1.5, 0.0, 0.0)
     while t < 60.0:
         out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)  # the robot never moves: wheels stuck
@@ -237,10 +243,7 @@ def test_navigator_recovers_then_aborts_when_it_cannot_move():
 def test_a_goal_interrupted_and_sent_again_goes_on_recovering_and_aborts_in_the_end():
     """The explorer's obstacle avoidance cancelled and resent a wedged robot's goal every few seconds: each resend
     began again at the first recovery, and the robot rotated for good. A resend soon after the cancel goes on."""
-    _, grid, geometry = room()
-    messages = []
-    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0), log=messages.append)
-    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
+    nav, messages = navigator_with_a_goal_across_the_room()
     t, out, pose = 0.0, None, (-1.5, 0.0, 0.0)
     while t < 60.0:
         if t > 0.0 and round(t * 10) % 40 == 0:  # every 4 s: cancelled, and sent again 0.5 s later

@@ -20,8 +20,8 @@ from typing import Dict, List, Optional
 
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import succeeded
-from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, policy_file, policy_name,
-                                         run_mission)
+from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, inprocess_problem, policy_file,
+                                         policy_name, run_mission)
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.evaluation.worldgen import STYLES, generate_world, style_world_name, write_world
 from minitask5.files import write_atomic
@@ -75,8 +75,9 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
             policy_file(policy)
         except ValueError as err:
             parser.error(str(err))
-    if args.engine == "inprocess" and (args.profile != "gazebo" or args.prebuilt_map or args.speed != 0.0):
-        parser.error("--engine inprocess runs the gazebo profile, without --prebuilt-map, at --speed 0")
+    problem = inprocess_problem(args.profile, args.prebuilt_map, args.speed) if args.engine == "inprocess" else None
+    if problem is not None:
+        parser.error(problem)
     if args.prebuilt_map and args.navigator_params:
         parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:

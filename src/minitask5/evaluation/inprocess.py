@@ -184,7 +184,10 @@ class InProcessMission:
             inp.scan = ScanInput(points, self.sim.config.laser.range_max, now - stamp)
             if self._pose is not None and inp.scan.age <= self.p["scan_timeout"] and self._scan_to_mission:
                 self._scan_to_mission = False
-                inp.placed = PlacedScan(laser_pose, points, self._grid_points(ranges, stamp), stamp)
+                cfg = self.sim.config.laser
+                grid = self.mission.grid_points(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                                cfg.range_max, stamp)
+                inp.placed = PlacedScan(laser_pose, points, grid, stamp)
         if self._pose is not None:
             inp.image, self._image = self._image, None
         out = self.mission.step(inp)
@@ -195,15 +198,6 @@ class InProcessMission:
             for line in summary_lines(self.mission.report_data(now)):
                 LOG.info(line)
         return out.over
-
-    def _grid_points(self, ranges, stamp: float) -> Optional[ScanPoints]:
-        """The scan thinned to ``~map_beams`` for the grid, as explorer_node._place makes it."""
-        if self.p["map_beams"] <= 0 or not self.mission.model.grid_due(stamp):
-            return None
-        cfg = self.sim.config.laser
-        zero = zero_means_no_return(ranges, self.p["no_return_zero"])
-        return classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max,
-                             beams=self.p["map_beams"], zero_no_return=zero)
 
     def _apply(self, command: Command, now: float) -> None:
         if command.cancel:

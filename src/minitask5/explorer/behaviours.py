@@ -349,8 +349,7 @@ class Explore(Behaviour):
             if verdict is not None:
                 return verdict
         self.checked_at = ctx.now
-        robot = (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None
-        for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, robot):
+        for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, _position(ctx)):
             self.log(f"explorer: the map round ({entry.x:.2f}, {entry.y:.2f}) has changed since it failed: "
                      f"trying it again")
         targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
@@ -432,8 +431,7 @@ class Explore(Behaviour):
 
     def _fail(self, x: float, y: float, why: str, ctx: Context) -> None:
         now = ctx.now
-        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y),
-                                   (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None)
+        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y), _position(ctx))
         later = (f"tried again in {entry.retry_at - now:.0f} s at the earliest" if math.isfinite(entry.retry_at)
                  else "given up" if entry.failures == 1 else f"given up after {entry.failures} tries")
         self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")
@@ -469,6 +467,11 @@ class Explore(Behaviour):
         self.sent = False  # re-send (or re-choose) when resumed
         self.goal = None
         return Command(cancel=True)
+
+
+def _position(ctx: Context) -> Optional[Tuple[float, float]]:
+    """The robot's (x, y) in m, or None while it has no pose."""
+    return (ctx.pose[0], ctx.pose[1]) if ctx.pose is not None else None
 
 
 def _distance_to(target: Target, ctx: Context) -> float:

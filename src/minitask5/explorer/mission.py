@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Protocol
+from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence
 
 import numpy as np
 
@@ -30,7 +30,7 @@ from minitask5.geometry import Pose
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
-from minitask5.scan import ScanPoints, sectors
+from minitask5.scan import ScanPoints, classify_scan, sectors, zero_means_no_return
 
 CAMERA_PRESENT_FRAMES = 10  # usable images before a camera counts as present (a stray frame does not)
 BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
@@ -201,6 +201,15 @@ class Mission:
             map_signature=model.map_signature, closed_regions=lambda: model.closed_regions(pose),
             map_updated_at=model.grid_stamp)
 
+    def grid_points(self, ranges: Sequence[float], angle_min: float, angle_increment: float, range_min: float,
+                    range_max: float, stamp: float) -> Optional[ScanPoints]:
+        """A scan's beams thinned to ``~map_beams`` for the grid (a PlacedScan's ``grid_points``), or None: the
+        full scan serves (map_beams 0), or the grid does not take the scan stamped ``stamp`` (s)."""
+        if self.p["map_beams"] <= 0 or not self.model.grid_due(stamp):
+            return None
+        return classify_scan(ranges, angle_min, angle_increment, range_min, range_max, beams=self.p["map_beams"],
+                             zero_no_return=zero_means_no_return(ranges, self.p["no_return_zero"]))
+
     # ----------------------------------------------------------------- the camera
 
     def _use_image(self, image: ImageInput, now: float) -> None:
@@ -287,14 +296,17 @@ class Mission:
 
     def report_data(self, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
         """The report as it stands at ``now`` (s), not written (see minitask5.explorer.report)."""
-        elapsed = now - self.started if self.started is not None else 0.0
-        return report_data(self.model, self.finished, elapsed, self.returned_home, errors, self.unreached)
+        return report_data(self.model, self.finished, self._elapsed(now), self.returned_home, errors, self.unreached)
 
     def write_report(self, path: Path, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
         """Write the report as it stands at ``now`` (s) to ``path`` (JSON, PNG and map beside it, each atomically;
         see minitask5.explorer.report); returns it. ``errors``: the failed cycles (minitask5.guard)."""
-        elapsed = now - self.started if self.started is not None else 0.0
-        return write_report(self.model, path, self.finished, elapsed, self.returned_home, errors, self.unreached)
+        return write_report(self.model, path, self.finished, self._elapsed(now), self.returned_home, errors,
+                            self.unreached)
+
+    def _elapsed(self, now: float) -> float:
+        """Seconds since the mission started at ``now`` (0 before it has)."""
+        return now - self.started if self.started is not None else 0.0
 
 
 def found_text(obj: TrackedObject) -> str:

@@ -51,7 +51,7 @@ from minitask5.ros.reconfigure import serve_live_params
 from minitask5.ros.scans import LatestGoodScan
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
 from minitask5.ros.tf_utils import quaternion_of
-from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
+from minitask5.scan import ScanPoints
 
 STATES = {GoalStatus.PENDING: "active", GoalStatus.ACTIVE: "active", GoalStatus.SUCCEEDED: "succeeded",
           GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "aborted", GoalStatus.PREEMPTED: "idle",
@@ -230,11 +230,9 @@ class ExplorerNode:
             rospy.logwarn_throttle(5.0, f"explorer: cannot place the scan: {why}")
             return None
         self._scan_used = scan.header.stamp
-        stamp, grid_scan = scan.header.stamp.to_sec(), None
-        if self.p["map_beams"] > 0 and self.model.grid_due(stamp):  # thinned only for the grid
-            grid_scan = classify_scan(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
-                                      scan.range_max, beams=self.p["map_beams"],
-                                      zero_no_return=zero_means_no_return(scan.ranges, self.p["no_return_zero"]))
+        stamp = scan.header.stamp.to_sec()
+        grid_scan = self.mission.grid_points(scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                                             scan.range_max, stamp)
         return PlacedScan(laser_pose, classified, grid_scan, stamp)
 
     def _image_input(self, image, info: Optional[CameraInfo]) -> Optional[ImageInput]:
@@ -329,8 +327,9 @@ class ExplorerNode:
         (driven.grown_keepout); ~keepout goes out when they change."""
         keepout, grid = self.model.keepout, self.model.grid
         self._keepout_version = keepout.version
-        driven = driven_mask(grid.geometry, self.model.path)
-        mask = grown_keepout(keepout.mask(), self.p["keepout_margin"], grid.geometry.resolution, driven)
+        margin = self.p["keepout_margin"]
+        driven = driven_mask(grid.geometry, self.model.path if margin > 0.0 else ())  # the whole path: only if used
+        mask = grown_keepout(keepout.mask(), margin, grid.geometry.resolution, driven)
         if self._keepout_mask is not None and self._keepout_mask.shape == mask.shape and \
                 np.array_equal(mask, self._keepout_mask):
             return
