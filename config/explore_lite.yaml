@@ -7,6 +7,7 @@
 frontier_scoring: explore_lite
 min_frontier_size: 0.75        # m
 min_unseen_area: 1000.0        # m^2: no area is ever large enough, so only laser frontiers are targets
+sweep_min_area: 0.0            # nor the slivers at the end
 goal_reselect_period: 3.0      # s
 goal_stall_time: 30.0          # s
 goal_max_interruptions: 1000000  # explore_lite gives up on progress timeouts only

@@ -110,6 +110,10 @@ gain_radius: 1.5
 min_unknown_pocket: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]
 min_unseen_area: 0.3
+# When no larger target is left, unseen areas of at least this much that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ... [m^2]
+sweep_min_area: 0.1
+# ... while more than this much of the floor a path reaches is unseen by the camera. [m^2]
+sweep_until: 0.5
 # Pieces of floor the camera has not seen that lie nearer each other than this count as one area (0: each piece alone). [m]
 unseen_join: 1.0
 # A goal this near a reached or failed one is the same goal. [m]
@@ -124,6 +128,10 @@ goal_reselect_period: 2.0
 goal_timeout: 90.0
 # A goal during which the robot drives under 0.1 m for this long is cancelled and blacklisted (a move_base that is stuck but does not say so). [s]
 goal_stall_time: 30.0
+# A goal that fails (aborted, stalled) after the robot drove under 0.1 m for this long leaves it wedged: it backs out along the way it came before the next goal. [s]
+wedge_time: 20.0
+# How far a wedged robot backs out along the way it came (0: never). [m]
+back_out_distance: 0.4
 # A target interrupted this many times (e.g. by obstacle avoidance in a tight spot) with the robot no nearer to it each time it is sent again is blacklisted. [-]
 goal_max_interruptions: 4
 # Nothing left to explore for this long ends the mission. [s]

@@ -475,6 +475,42 @@ def test_a_goal_during_which_the_robot_does_not_move_is_given_up():
     assert command.cancel and (2.0, 0.0) in arb.behaviours[-1].blacklist
 
 
+def test_a_wedged_robot_backs_out_along_the_way_it_came_before_the_next_goal():
+    """The real move_base in the training world: the robot wedged in the 0.5 m slot beside green box 1, DWA found
+    no command, the rotate recovery saw a collision, and every later goal aborted from that spot until the
+    mission ended 'stuck'."""
+    arb = arbiter()
+    ways_out = []
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(-2.0, 0.0, 0.0, "frontier", 2.0)]
+
+    def at(now, state, driven):
+        ctx = context(now=now, goal_state=state, targets=targets)
+        ctx.path_length = driven
+        ctx.escape = lambda: ways_out.append(now) or (-0.05, 0.1)
+        return ctx
+
+    assert arb.step(at(0.0, "idle", 0.0))[0].goal[:2] == (2.0, 0.0)
+    assert arb.step(at(10.0, "active", 1.0))[0].goal is None  # drove 1 m, then stopped in the slot
+    command, _ = arb.step(at(41.0, "active", 1.02))  # 31 s without driving 0.1 m: the goal stalled
+    assert command.cancel and not ways_out
+    command, _ = arb.step(at(41.1, "aborted", 1.02))
+    assert command.drive == (-0.05, 0.1) and command.escaping and command.goal is None
+    command, _ = arb.step(at(45.0, "idle", 1.2))
+    assert command.drive == (-0.05, 0.1)  # 0.18 m out of 0.4 m
+    command, _ = arb.step(at(50.0, "idle", 1.45))  # backed out: the next goal
+    assert command.drive is None and command.goal[:2] == (-2.0, 0.0)
+
+
+def test_a_goal_that_fails_while_the_robot_drives_needs_no_way_out():
+    arb = arbiter()
+    arb.step(context(now=0.0))
+    moving = context(now=5.0, goal_state="aborted")
+    moving.path_length = 0.8
+    moving.escape = lambda: (-0.05, 0.0)
+    command, _ = arb.step(moving)
+    assert command.drive is None and command.goal is not None
+
+
 def test_the_report_keeps_the_path_and_the_grid_beside_it(tmp_path):
     import json
 
@@ -619,13 +655,35 @@ def test_floor_left_unseen_counts_only_what_a_path_reaches():
 
 @pytest.mark.parametrize("join, expected", [(0.0, 0), (1.0, 1)])
 def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, expected):
-    model, xs, ys = square_room_model(unseen_join=join)  # min_unseen_area 0.3 m^2
+    model, xs, ys = square_room_model(unseen_join=join, sweep_min_area=0.0)  # min_unseen_area 0.3 m^2
     for x0 in (-0.9, 0.0):  # two 0.4 m x 0.4 m pieces (0.16 m^2 each), 0.5 m apart
         model.coverage.seen[(xs > x0) & (xs < x0 + 0.4) & (ys > -0.2) & (ys < 0.2)] = False
     unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
     assert len(unseen) == expected
     if unseen:
         assert unseen[0].gain_m2 == pytest.approx(0.32, abs=0.03)  # m^2: both pieces, not the gap between
+
+
+def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_left():
+    """Training seed 1 ended 'explored' with 1.11 m^2 the camera had not seen, in slivers each under
+    min_unseen_area (behind boxes, at wall feet): the explorer's own report called the search unfinished."""
+    model, xs, ys = square_room_model(unseen_join=0.0)  # min_unseen_area 0.3 m^2, sweep_min_area 0.1 m^2
+    sliver = (xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)  # 0.16 m^2 by the east wall
+    model.coverage.seen[sliver] = False
+    model.near_floor = 0.26
+    assert not model.targets((-1.0, 0.8, 0.0), blacklist=[])  # under sweep_until (0.5 m^2) left: done
+    model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1)
+    model.coverage.seen[sliver] = False
+    model.near_floor = 0.26
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    assert len(unseen) == 1
+    goal = unseen[0]
+    assert not sliver[model.grid.geometry.cell_of(goal.x, goal.y)]  # a view of it, not a drive into it
+    assert abs(math.remainder(goal.yaw - math.atan2(0.0 - goal.y, 1.0 - goal.x), 2 * math.pi)) < 0.5
+    model.coverage.seen[(xs < -0.3) & (ys < -0.3)] = False  # a larger area left: the sliver waits
+    assert [t.look_at for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"] != [
+        goal.look_at]
+    assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen")
 
 
 def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():

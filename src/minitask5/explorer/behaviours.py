@@ -24,6 +24,8 @@ NO_WAY_IN = "no way in wide enough for the body"
 PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
+WEDGE_MOTION = 0.1  # m: a robot that drove less than this for wedge_time, with goals failing, is wedged
+BACK_OUT_SPEED = 0.05  # m/s the way out of a wedge goes at (model.ESCAPE_SPEED), for its time bound
 
 
 @dataclass
@@ -85,6 +87,8 @@ class BehaviourConfig:
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
+    wedge_time: float = 20.0  # s: a goal failing after the robot drove under WEDGE_MOTION for this long: back out
+    back_out_distance: float = 0.4  # m driven back along the way it came out of a wedge (0: never)
     goal_max_interruptions: int = 4  # fruitless interruptions of one target before it is given up
     done_patience: float = 3.0
     blacklist_tolerance: float = 0.4
@@ -334,6 +338,8 @@ class Explore(Behaviour):
         self.moved_at, self.moved_length = -math.inf, 0.0  # when (s) and where (path length, m) it last moved
         self.length_at_send = 0.0  # path length (m) at the latest send
         self.yaw_at_send = 0.0  # heading (rad) at the latest send
+        self.drove_at, self.drove_length = -math.inf, 0.0  # when (s) and at what path length (m) it last drove
+        self.back_out_until, self.back_out_from = -math.inf, 0.0  # a way out of a wedge: till when (s), from (m)
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -342,12 +348,16 @@ class Explore(Behaviour):
         cfg = self.config
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
+        self._note_motion(ctx)
         if self.goal is not None and self.sent and ctx.goal_state == "idle":
             self.sent = False  # dropped from outside (a pause, a stale scan, another client): send it again
         if self.goal is not None and self.sent:
             verdict = self._check_goal(ctx)
             if verdict is not None:
                 return verdict
+        backing = self._back_out(ctx)
+        if backing is not None:
+            return backing
         self.checked_at = ctx.now
         for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, _position(ctx)):
             self.log(f"explorer: the map round ({entry.x:.2f}, {entry.y:.2f}) has changed since it failed: "
@@ -413,11 +423,33 @@ class Explore(Behaviour):
         return None
 
     def _give_up(self, why: Optional[str], ctx: Context) -> Command:
-        """Drop the goal under way (counted as a failure with ``why``, unless None) and cancel it."""
+        """Drop the goal under way (counted as a failure with ``why``, unless None) and cancel it; a failure
+        of a robot that has not driven for ``wedge_time`` starts a way out (``_back_out``)."""
         if why is not None and self.goal is not None:
             self._fail(self.goal.x, self.goal.y, why, ctx)
+            if self.config.back_out_distance > 0.0 and ctx.now - self.drove_at >= self.config.wedge_time:
+                self.log(f"explorer: wedged ({ctx.now - self.drove_at:.0f} s without driving "
+                         f"{WEDGE_MOTION:.1f} m): backing out along the way it came")
+                self.back_out_from = ctx.path_length
+                self.back_out_until = ctx.now + 2.0 * self.config.back_out_distance / BACK_OUT_SPEED
         self.goal, self.sent = None, False
         return Command(cancel=True)
+
+    def _note_motion(self, ctx: Context) -> None:
+        if ctx.path_length - self.drove_length >= WEDGE_MOTION or not math.isfinite(self.drove_at):
+            self.drove_at, self.drove_length = ctx.now, ctx.path_length
+
+    def _back_out(self, ctx: Context) -> Optional[Command]:
+        """The way out of a wedge while one is under way (None: none, or it is over): where move_base's own
+        recoveries cannot move the body (a 0.5 m slot beside a box: DWA finds no command, the rotate
+        recovery sees a collision), every goal fails from the same spot until the robot backs out."""
+        if ctx.now >= self.back_out_until:
+            return None
+        way_out = ctx.escape() if ctx.path_length - self.back_out_from < self.config.back_out_distance else None
+        if way_out is None:
+            self.back_out_until = -math.inf
+            return None
+        return Command(drive=way_out, cancel=True, escaping=True)
 
     @property
     def blacklist(self) -> List[Tuple[float, float]]:

@@ -114,6 +114,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_unknown_pocket", float, 0.25, "m^2", "Frontiers that border only enclosed pockets of unknown smaller than "
       "this (specks the laser missed, ringed by mapped cells) are ignored.", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
+    P("sweep_min_area", float, 0.1, "m^2", "When no larger target is left, unseen areas of at least this much "
+      "that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ...", 0.0),
+    P("sweep_until", float, 0.5, "m^2", "... while more than this much of the floor a path reaches is unseen by "
+      "the camera.", 0.0),
     P("unseen_join", float, 1.0, "m", "Pieces of floor the camera has not seen that lie nearer each other than "
       "this count as one area (0: each piece alone).", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a reached or failed one is the same goal.", 0.0),
@@ -127,6 +131,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       1.0),
     P("goal_stall_time", float, 30.0, "s", "A goal during which the robot drives under 0.1 m for this long is "
       "cancelled and blacklisted (a move_base that is stuck but does not say so).", 1.0),
+    P("wedge_time", float, 20.0, "s", "A goal that fails (aborted, stalled) after the robot drove under 0.1 m "
+      "for this long leaves it wedged: it backs out along the way it came before the next goal.", 1.0),
+    P("back_out_distance", float, 0.4, "m", "How far a wedged robot backs out along the way it came (0: never).",
+      0.0),
     P("goal_max_interruptions", int, 4, "-", "A target interrupted this many times (e.g. by obstacle avoidance in a "
       "tight spot) with the robot no nearer to it each time it is sent again is blacklisted.", 1),
     P("done_patience", float, 3.0, "s", "Nothing left to explore for this long ends the mission.", 0.0),
@@ -191,7 +199,9 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
-        min_unseen_area=p["min_unseen_area"], unseen_join=p["unseen_join"], detection_range=p["detection_range"],
+        min_unseen_area=p["min_unseen_area"], sweep_min_area=p["sweep_min_area"],
+        sweep_until=p["sweep_until"], unseen_join=p["unseen_join"],
+        detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"],
         known_object_rule=p["known_object_rule"],
         turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
@@ -207,7 +217,8 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         approach_found_objects=p["approach_found_objects"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
-        goal_stall_time=p["goal_stall_time"], goal_max_interruptions=p["goal_max_interruptions"],
+        goal_stall_time=p["goal_stall_time"], wedge_time=p["wedge_time"],
+        back_out_distance=p["back_out_distance"], goal_max_interruptions=p["goal_max_interruptions"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
         goal_retries=p["goal_retries"], goal_retry_after=p["goal_retry_after"],
         goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])

@@ -114,10 +114,23 @@ class TargetSearch:
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
-        found += self._unseen_targets(drivable, costs, goal_costs, blacklist)
+        found += self._unseen_targets(drivable, costs, goal_costs, blacklist, self.model.config.min_unseen_area)
+        if not found and self._sweep_due(drivable, costs):
+            # nothing larger left: the slivers (behind boxes, at wall feet), looked at from views
+            found = self._unseen_targets(drivable, costs, goal_costs, blacklist, self.model.config.sweep_min_area,
+                                         views_only=True)
         found.sort(key=lambda t: t.score)
         self.model.last_targets = found
         return found
+
+    def _sweep_due(self, drivable: np.ndarray, costs: np.ndarray) -> bool:
+        """Whether the slivers are to be swept: more than ``sweep_until`` m^2 of the floor a path reaches is
+        unseen by the camera, and slivers of ``sweep_min_area`` are worth a target at all."""
+        config = self.model.config
+        if not 0.0 < config.sweep_min_area < config.min_unseen_area:
+            return False
+        unseen = drivable & ~self.model.floor_checked() & np.isfinite(costs)
+        return np.count_nonzero(unseen) * self.model.grid.geometry.resolution ** 2 > config.sweep_until
 
     def _blacklisted(self, x: float, y: float, blacklist: List[Tuple[float, float]]) -> bool:
         tolerance = self.model.config.frontiers.blacklist_tolerance
@@ -151,15 +164,18 @@ class TargetSearch:
             reach[reach >= 1e9] = np.inf
         return reach
 
-    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray, blacklist
-                        ) -> List[Target]:
-        """Reachable areas of drivable cells the camera has not seen, as targets facing into them.
+    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray, blacklist,
+                        min_area: float, views_only: bool = False) -> List[Target]:
+        """Reachable areas of at least ``min_area`` m^2 of drivable cells the camera has not seen, as targets
+        facing into them.
 
         Areas larger than ``unseen_chunk`` squared are cut into squares of that side, each a target of its
         own: with a prebuilt map the whole floor is one unseen area, and one target for it (reached at
         once, at the robot's own cell) ended the mission. Each target's goal is a view of it (see
         ``_view_goal``) or, where no cell gives one, its cheapest reachable cell (a roomy one where there
-        is one) that is not near a goal already given up.
+        is one) that is not near a goal already given up. ``views_only`` (the end sweep of slivers): only
+        targets with a view that takes in ``min_area`` of the area; driving into a sliver behind a box is how
+        a body gets wedged.
         """
         geometry = self.model.grid.geometry
         res = geometry.resolution
@@ -167,7 +183,7 @@ class TargetSearch:
         unseen = drivable & ~checked & np.isfinite(costs)
         labels, count = self._unseen_areas(unseen)
         allowed = ~self._near_blacklist(blacklist)
-        min_cells = self.model.config.min_unseen_area / res ** 2
+        min_cells = min_area / res ** 2
         viewable = np.where(allowed & self._turn_safe(checked), goal_costs, np.inf)
         cells_of = _cells_by_label(labels, count)
         out: List[Target] = []
@@ -177,8 +193,8 @@ class TargetSearch:
                 continue
             cx = geometry.origin_x + (cols.mean() + 0.5) * res
             cy = geometry.origin_y + (rows.mean() + 0.5) * res
-            goal = self._view_goal(rows, cols, (cx, cy), viewable)
-            if goal is None:
+            goal = self._view_goal(rows, cols, (cx, cy), viewable, min_area if views_only else 0.0)
+            if goal is None and not views_only:
                 goal = self._inside_goal(rows, cols, allowed, costs, goal_costs)
             if goal is None:
                 continue
@@ -201,11 +217,11 @@ class TargetSearch:
         gx, gy = self.model.grid.geometry.center_of(int(rows_ok[pick]), int(cols_ok[pick]))
         return gx, gy, float(costs[rows_ok[pick], cols_ok[pick]])
 
-    def _view_goal(self, rows: np.ndarray, cols: np.ndarray, centre: Tuple[float, float], viewable: np.ndarray
-                   ) -> Optional[Tuple[float, float, float]]:
+    def _view_goal(self, rows: np.ndarray, cols: np.ndarray, centre: Tuple[float, float], viewable: np.ndarray,
+                   min_in_view: float = 0.0) -> Optional[Tuple[float, float, float]]:
         """(x, y, path cost) of a cell from which the camera, facing ``centre``, sees the unseen area of cells
         (``rows``, ``cols``), chosen as ``path - gain_weight x area in view`` among the candidates of
-        ``_view_candidates``; None if none sees it.
+        ``_view_candidates``; None if none sees more than ``min_in_view`` m^2 of it.
 
         A viewable cell (``viewable``: path costs, m; inf elsewhere) is one where the body can turn on floor
         the camera has seen: driving into floor the camera has not seen, and turning there, is how a tile
@@ -220,7 +236,7 @@ class TargetSearch:
             x, y = geometry.center_of(row, col)
             in_view = self._in_view_m2(occupied, where, x, y, math.atan2(centre[1] - y, centre[0] - x))
             score = path - self.model.config.frontiers.gain_weight * in_view
-            if in_view > 0.0 and score < best_score:
+            if in_view > min_in_view and score < best_score:
                 best, best_score = (x, y, path), score
         return best
 
