@@ -345,7 +345,6 @@ class Explore(Behaviour):
         return True
 
     def act(self, ctx: Context) -> Command:
-        cfg = self.config
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
         self._note_motion(ctx)
@@ -359,30 +358,45 @@ class Explore(Behaviour):
         if backing is not None:
             return backing
         self.checked_at = ctx.now
+        targets = self._current_targets(ctx)
+        if not targets:
+            return self._nothing_left(ctx)
+        self.nothing_since = None
+        if self.goal is not None and self.sent and _still_useful(self.goal, targets, self.config.blacklist_tolerance):
+            return Command()
+        return self._send(targets[0], ctx)
+
+    def _current_targets(self, ctx: Context) -> List[Target]:
+        """The targets to choose from: failed goals whose surroundings changed come back, and the ones waiting
+        for a retry come back at once when nothing else is left."""
         for entry in self.given_up.revive_changed(ctx.now, ctx.map_signature, _position(ctx)):
             self.log(f"explorer: the map round ({entry.x:.2f}, {entry.y:.2f}) has changed since it failed: "
                      f"trying it again")
         targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
-        if not targets and self.given_up.retry_now(ctx.now):  # nothing else left: the waiting ones, at once
+        if not targets and self.given_up.retry_now(ctx.now):
             self.log("explorer: nothing else left: trying the goals given up for a while again")
             targets = self._targets(ctx, self.given_up.kept_out(ctx.now))
-        if not targets:
-            self.goal = None
-            if self.nothing_since is None and math.isfinite(ctx.map_updated_at):
-                self.nothing_since = ctx.now
-            if self.nothing_since is not None and ctx.now - self.nothing_since >= cfg.done_patience \
-                    and ctx.map_updated_at >= self.nothing_since:
-                self.unreached = self._unreached(ctx)
-                return Command(cancel=True, done="unreachable" if self.unreached else "explored")
-            return Command(cancel=self.sent)
-        self.nothing_since = None
-        if self.goal is not None and self.sent and _still_useful(self.goal, targets, cfg.blacklist_tolerance):
-            return Command()
-        chosen = targets[0]
+        return targets
+
+    def _nothing_left(self, ctx: Context) -> Command:
+        """No target: the mission ends after ``done_patience`` s of it on a map that is being updated."""
+        self.goal = None
+        if self.nothing_since is None and math.isfinite(ctx.map_updated_at):
+            self.nothing_since = ctx.now
+        if self.nothing_since is not None and ctx.now - self.nothing_since >= self.config.done_patience \
+                and ctx.map_updated_at >= self.nothing_since:
+            self.unreached = self._unreached(ctx)
+            return Command(cancel=True, done="unreachable" if self.unreached else "explored")
+        return Command(cancel=self.sent)
+
+    def _send(self, chosen: Target, ctx: Context) -> Command:
+        """Send ``chosen`` (a new target starts its clock; one sent again after an interruption does not, and is
+        given up after ``goal_max_interruptions`` that left the robot no nearer)."""
+        cfg = self.config
         same = self.last_target is not None and math.hypot(chosen.x - self.last_target[0],
                                                            chosen.y - self.last_target[1]) <= cfg.blacklist_tolerance
         distance = _distance_to(chosen, ctx)
-        if not same:  # a new target starts its clock; sending an interrupted one again does not
+        if not same:
             self.last_target, self.sent_at, self.fruitless = (chosen.x, chosen.y), ctx.now, 0
             self.log(f"explorer: next target: {describe(chosen)}")
         elif self.interrupted:
@@ -397,7 +411,7 @@ class Explore(Behaviour):
         self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
         self.goals_sent += 1
-        return Command(goal=(self.goal.x, self.goal.y, self.goal.yaw))
+        return Command(goal=(chosen.x, chosen.y, chosen.yaw))
 
     def _check_goal(self, ctx: Context) -> Optional[Command]:
         """What becomes of the goal under way: the command that ends the cycle (kept, or given up and cancelled),
