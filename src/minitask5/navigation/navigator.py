@@ -145,27 +145,38 @@ class Navigator:
             return Output(0.0, 0.0, Status.IDLE)
         if pose is None:
             return Output(0.0, 0.0, Status.ACTIVE, "waiting for the robot's pose")
-        cfg = self.config
-        x, y, yaw = pose
         if goal.recovery is not None:
             return self._recover(goal, now, pose, points)
-        if math.hypot(goal.x - x, goal.y - y) <= cfg.xy_goal_tolerance:
-            error = abs(wrap_angle(goal.yaw - yaw))
-            if error <= cfg.yaw_goal_tolerance:
-                self.goal = None
-                return Output(0.0, 0.0, Status.SUCCEEDED, "goal reached")
-            if goal.turning_since is None or error < goal.best_yaw_error - 0.1:
-                goal.turning_since = goal.turning_since if goal.turning_since is not None else now
-                goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
-            if now - goal.yaw_progress_at > cfg.progress_timeout / 4.0 and "backoff" not in goal.recoveries_done:
-                self._start_recovery(goal, now, pose, ("backoff",), points, goal.yaw_progress_at)  # room to turn
-                return self._recover(goal, now, pose, points)
-            if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
-                return self._abort(f"at the goal but cannot turn to its heading (blocked for "
-                                   f"{now - goal.yaw_progress_at:.0f} s)")
-            if now - goal.turning_since > 2.0 * cfg.progress_timeout:
-                return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
-            return self._turn_to_heading(goal, now, yaw, points)
+        if math.hypot(goal.x - pose[0], goal.y - pose[1]) <= self.config.xy_goal_tolerance:
+            return self._at_goal(goal, now, pose, points)
+        return self._follow_plan(goal, now, pose, points, clearance)
+
+    def _at_goal(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray) -> Output:
+        """Within the goal's position tolerance: turn to its heading (room made by a backoff once), or abort
+        when the turn is blocked or does not settle."""
+        cfg = self.config
+        error = abs(wrap_angle(goal.yaw - pose[2]))
+        if error <= cfg.yaw_goal_tolerance:
+            self.goal = None
+            return Output(0.0, 0.0, Status.SUCCEEDED, "goal reached")
+        if goal.turning_since is None or error < goal.best_yaw_error - 0.1:
+            goal.turning_since = goal.turning_since if goal.turning_since is not None else now
+            goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
+        if now - goal.yaw_progress_at > cfg.progress_timeout / 4.0 and "backoff" not in goal.recoveries_done:
+            self._start_recovery(goal, now, pose, ("backoff",), points, goal.yaw_progress_at)  # room to turn
+            return self._recover(goal, now, pose, points)
+        if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
+            return self._abort(f"at the goal but cannot turn to its heading (blocked for "
+                               f"{now - goal.yaw_progress_at:.0f} s)")
+        if now - goal.turning_since > 2.0 * cfg.progress_timeout:
+            return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
+        return self._turn_to_heading(goal, now, pose[2], points)
+
+    def _follow_plan(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray, clearance: float) -> Output:
+        """On the way: plan when due, watch progress (recoveries, then an abort that closes the spot to plans
+        for a while), and follow the plan under the safety check."""
+        cfg = self.config
+        x, y = pose[0], pose[1]
         new_plan = False
         if goal.plan is None or now - goal.planned_at >= 1.0 / cfg.planner_frequency or self._blocked(goal):
             new_plan = self._replan(goal, now, pose)
