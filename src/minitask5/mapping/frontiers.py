@@ -107,37 +107,42 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         if cells < min_cells:
             continue
         r, c = rows[bounds[label - 1]:bounds[label]], cols[bounds[label - 1]:bounds[label]]
-        centroid = (geometry.origin_x + (centroids[label][0] + 0.5) * res,
-                    geometry.origin_y + (centroids[label][1] + 0.5) * res)
-        if config.scoring == "nearest":
-            pick = _nearest_open_cell(r, c, geometry, robot, blacklist, config.blacklist_tolerance)
-            if pick is None:
-                continue
-            path_cost = np.inf
-        elif path_costs is not None:  # the cheapest cell to reach away from goals given up or visited
-            reach = np.where(_open_cells(r, c, geometry, blacklist, config.blacklist_tolerance), path_costs[r, c],
-                             np.inf)
-            pick = int(np.argmin(reach))
-            path_cost = float(reach[pick])
-            if not np.isfinite(path_cost):
-                continue
-        else:
-            pick = int(np.argmin((c - centroids[label][0]) ** 2 + (r - centroids[label][1]) ** 2))
-            path_cost = np.inf
+        picked = _goal_cell(r, c, centroids[label], geometry, robot, config, path_costs, blacklist)
+        if picked is None:
+            continue
+        pick, path_cost = picked
         goal = geometry.center_of(int(r[pick]), int(c[pick]))
         if any(np.hypot(goal[0] - bx, goal[1] - by) <= config.blacklist_tolerance for bx, by in blacklist):
             continue
-        size = cells * res
         if config.scoring != "path_gain":
             gain = 0.0
         elif blocking is not None:
             gain = visible_unknown_area(unknown, blocking, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
         else:
             gain = float(gain_map[r[pick], c[pick]])
-        frontier = Frontier(size, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
+        centroid = (geometry.origin_x + (centroids[label][0] + 0.5) * res,
+                    geometry.origin_y + (centroids[label][1] + 0.5) * res)
+        frontier = Frontier(cells * res, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
         frontiers.append(_scored(frontier, r, c, geometry, robot, config))
     frontiers.sort(key=lambda f: f.score)
     return frontiers
+
+
+def _goal_cell(rows: np.ndarray, cols: np.ndarray, centroid: np.ndarray, geometry: GridGeometry, robot: Point,
+               config: FrontierConfig, path_costs: Optional[np.ndarray], blacklist: Sequence[Point]
+               ) -> Optional[Tuple[int, float]]:
+    """(index into the cluster's cells, path cost) of its goal cell, None if it has none: the nearest open
+    cell ("nearest"), the cheapest cell to reach away from goals given up or visited (with ``path_costs``), else
+    the cell nearest the centroid (column, row)."""
+    if config.scoring == "nearest":
+        pick = _nearest_open_cell(rows, cols, geometry, robot, blacklist, config.blacklist_tolerance)
+        return None if pick is None else (pick, np.inf)
+    if path_costs is not None:
+        reach = np.where(_open_cells(rows, cols, geometry, blacklist, config.blacklist_tolerance),
+                         path_costs[rows, cols], np.inf)
+        pick = int(np.argmin(reach))
+        return (pick, float(reach[pick])) if np.isfinite(reach[pick]) else None
+    return int(np.argmin((cols - centroid[0]) ** 2 + (rows - centroid[1]) ** 2)), np.inf
 
 
 def _scored(f: Frontier, rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, robot: Point,
