@@ -25,6 +25,10 @@ PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much near
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
 WEDGE_MOTION = 0.1  # m: a robot that drove less than this for wedge_time, with goals failing, is wedged
+TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
+SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
+LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
+SEARCH_TURN = 0.4  # rad/s: the turn toward where an object was last seen
 BACK_OUT_SPEED = 0.05  # m/s the way out of a wedge goes at (model.ESCAPE_SPEED), for its time bound
 
 
@@ -101,6 +105,10 @@ class BehaviourConfig:
 class Behaviour:
     name = "behaviour"
 
+    def observe(self, ctx: Context) -> None:
+        """Update what the behaviour tracks (its triggers, its target) from this cycle's view; called by the
+        arbiter just before :meth:`wants`, which only answers."""
+
     def wants(self, ctx: Context) -> bool:
         raise NotImplementedError
 
@@ -163,12 +171,13 @@ class AvoidTile(Behaviour):
         self.turn_around_until: Optional[float] = None
         self.last_release = -math.inf
 
-    def wants(self, ctx: Context) -> bool:
-        turning_around = self.turn_around_until is not None and ctx.now < self.turn_around_until
-        wanted = ctx.tile_ahead or turning_around
+    def observe(self, ctx: Context) -> None:
+        """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
+        start a half turn."""
+        wanted = self._wanted(ctx)
         if wanted and not self.active:
             self.active = True
-            self.triggers = self.triggers + 1 if ctx.now - self.last_release < 10.0 else 1
+            self.triggers = self.triggers + 1 if ctx.now - self.last_release < TRIGGER_WINDOW else 1
             self.turn_left = -ctx.tile_side
             if self.triggers >= self.config.blue_escape_count:
                 self.turn_around_until = ctx.now + math.pi / self.config.turn_speed
@@ -176,7 +185,12 @@ class AvoidTile(Behaviour):
         if not wanted and self.active:
             self.active = False
             self.last_release = ctx.now
-        return wanted
+
+    def _wanted(self, ctx: Context) -> bool:
+        return ctx.tile_ahead or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
+
+    def wants(self, ctx: Context) -> bool:
+        return self._wanted(ctx)
 
     def act(self, ctx: Context) -> Command:
         """Turn away from the tile; the other way where only that one has room; else back straight off,
@@ -220,28 +234,29 @@ class ApproachObject(Behaviour):
 
     def _candidate(self, ctx: Context) -> Optional[ObjectInView]:
         new = [o for o in ctx.objects if o.cls == self.cls and (self.config.approach_found_objects or not o.known)
-               and all(math.hypot(o.x - x, o.y - y) > 0.8 for x, y in self.done_near)]
+               and all(math.hypot(o.x - x, o.y - y) > SAME_OBJECT for x, y in self.done_near)]
         return min(new, key=lambda o: o.range) if new else None
 
-    def wants(self, ctx: Context) -> bool:
+    def observe(self, ctx: Context) -> None:
+        """Take the nearest new object of the class in view as the target; end the approach once it is
+        announced, or out of view for LOST_TIME."""
         candidate = self._candidate(ctx)
         if candidate is not None:
             self.target, self.last_seen = candidate, ctx.now
             if self.started is None:
                 self.started = ctx.now
-            return True
-        if self.started is not None and self._target_found(ctx):
+        elif self.started is not None and self._target_found(ctx):
             self._finish()  # announced: its position is estimated, exploring goes on
-            return False
-        if self.started is not None and ctx.now - self.last_seen < 1.5:
-            return True  # lost it for a moment: keep turning toward where it was
-        self._finish()
-        return False
+        elif self.started is None or ctx.now - self.last_seen >= LOST_TIME:
+            self._finish()
+
+    def wants(self, ctx: Context) -> bool:
+        return self.started is not None  # lost for a moment (under LOST_TIME): keep turning toward where it was
 
     def _target_found(self, ctx: Context) -> bool:
         target = self.target
         return (not self.config.approach_found_objects and target is not None
-                and any(o.cls == self.cls and o.known and math.hypot(o.x - target.x, o.y - target.y) <= 0.8
+                and any(o.cls == self.cls and o.known and math.hypot(o.x - target.x, o.y - target.y) <= SAME_OBJECT
                         for o in ctx.objects))
 
     def act(self, ctx: Context) -> Command:
@@ -252,7 +267,7 @@ class ApproachObject(Behaviour):
             self._finish()
             return Command(drive=(0.0, 0.0), cancel=True)
         if not seen_now:
-            return Command(drive=(0.0, math.copysign(0.4, self.target.bearing)), cancel=True)
+            return Command(drive=(0.0, math.copysign(SEARCH_TURN, self.target.bearing)), cancel=True)
         distance = min(self.target.range, ctx.front_range)
         if distance <= cfg.stop_distance:
             self._finish()  # stopped in front of it, in view: the nearest sightings weigh most
@@ -556,7 +571,7 @@ class Arbiter:
     switches: List[Tuple[float, str]] = field(default_factory=list)
 
     def step(self, ctx: Context) -> Tuple[Command, Behaviour]:
-        chosen = next(b for b in self.behaviours if b.wants(ctx))
+        chosen = next(b for b in self.behaviours if _observed(b, ctx).wants(ctx))
         handover = Command()
         if chosen is not self.active:
             if self.active is not None:
@@ -573,6 +588,11 @@ class Arbiter:
         """Give every behaviour a new config (live parameter changes); their state is kept."""
         for behaviour in self.behaviours:
             behaviour.config = config
+
+
+def _observed(behaviour: Behaviour, ctx: Context) -> Behaviour:
+    behaviour.observe(ctx)
+    return behaviour
 
 
 def default_behaviours(config: BehaviourConfig, log: Callable[[str], None]) -> List[Behaviour]:
