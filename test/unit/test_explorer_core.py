@@ -675,15 +675,27 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1)
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26
-    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    unseen = model.targets((-1.0, 0.8, 0.0), blacklist=[])
+    assert [t.kind for t in unseen] == ["sliver"]
     assert len(unseen) == 1
     goal = unseen[0]
     assert not sliver[model.grid.geometry.cell_of(goal.x, goal.y)]  # a view of it, not a drive into it
     assert abs(math.remainder(goal.yaw - math.atan2(0.0 - goal.y, 1.0 - goal.x), 2 * math.pi)) < 0.5
     model.coverage.seen[(xs < -0.3) & (ys < -0.3)] = False  # a larger area left: the sliver waits
-    assert [t.look_at for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"] != [
-        goal.look_at]
-    assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen")
+    assert {t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=[])} == {"unseen"}
+    assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]))
+
+
+def test_a_sliver_whose_goal_fails_is_given_up_at_once():
+    """The training world on the real move_base: views of slivers aborted beside the slanted posts came back
+    after the back-off, one after another, until the mission ran into its time limit."""
+    arb = arbiter()
+    sliver = Target(1.0, 1.0, 0.0, "sliver", 1.0, gain_m2=0.15)
+    arb.step(context(now=0.0, targets=[sliver]))
+    arb.step(context(now=2.0, goal_state="aborted", targets=[sliver]))
+    explore = arb.behaviours[-1]
+    assert [(f.x, f.y, f.retry_at) for f in explore.given_up.failed] == [(1.0, 1.0, math.inf)]
+    assert not explore.given_up.retry_now(3.0)  # nothing waits: the mission can end
 
 
 def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():

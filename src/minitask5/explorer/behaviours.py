@@ -452,10 +452,11 @@ class Explore(Behaviour):
         return None
 
     def _give_up(self, why: Optional[str], ctx: Context) -> Command:
-        """Drop the goal under way (counted as a failure with ``why``, unless None) and cancel it; a failure
-        of a robot that has not driven for ``wedge_time`` starts a way out (``_back_out``)."""
+        """Drop the goal under way (counted as a failure with ``why``, unless None: a sliver of the end sweep is
+        given up for good at once) and cancel it; a failure of a robot that has not driven for ``wedge_time``
+        starts a way out (``_back_out``)."""
         if why is not None and self.goal is not None:
-            self._fail(self.goal.x, self.goal.y, why, ctx)
+            self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.kind == "sliver")
             if self.config.back_out_distance > 0.0 and ctx.now - self.drove_at >= self.config.wedge_time:
                 self.log(f"explorer: wedged ({ctx.now - self.drove_at:.0f} s without driving "
                          f"{WEDGE_MOTION:.1f} m): backing out along the way it came")
@@ -490,9 +491,9 @@ class Explore(Behaviour):
         return [t for t in ctx.targets(kept_out)  # never a target kept out, whatever the source
                 if all(math.hypot(t.x - x, t.y - y) > tolerance for x, y in kept_out)]
 
-    def _fail(self, x: float, y: float, why: str, ctx: Context) -> None:
+    def _fail(self, x: float, y: float, why: str, ctx: Context, for_good: bool = False) -> None:
         now = ctx.now
-        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y), _position(ctx))
+        entry = self.given_up.fail(x, y, why, now, ctx.map_signature(x, y), _position(ctx), for_good)
         later = (f"tried again in {entry.retry_at - now:.0f} s at the earliest" if math.isfinite(entry.retry_at)
                  else "given up" if entry.failures == 1 else f"given up after {entry.failures} tries")
         self.log(f"explorer: goal ({x:.2f}, {y:.2f}): {why}: {later}")
@@ -544,9 +545,12 @@ def _distance_to(target: Target, ctx: Context) -> float:
     return math.hypot(target.x - ctx.pose[0], target.y - ctx.pose[1])
 
 
+TARGET_WORDS = {"frontier": "frontier", "sliver": "sliver the camera has not seen"}
+
+
 def describe(target: Target) -> str:
     """One line on a target for the log: what it is, what it may reveal, how far."""
-    what = "frontier" if target.kind == "frontier" else "area the camera has not seen"
+    what = TARGET_WORDS.get(target.kind, "area the camera has not seen")
     gain = f", {target.gain_m2:.1f} m^2 to reveal" if target.gain_m2 > 0.0 else ""
     away = f", {target.path_m:.1f} m away" if math.isfinite(target.path_m) else ""
     return f"{what} at ({target.x:.2f}, {target.y:.2f}){gain}{away}"

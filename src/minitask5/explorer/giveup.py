@@ -51,9 +51,9 @@ class GivenUp:
         self.visited.append((x, y))
 
     def fail(self, x: float, y: float, why: str, now: float, signature: Signature = (),
-             robot: Optional[Tuple[float, float]] = None) -> FailedGoal:
+             robot: Optional[Tuple[float, float]] = None, for_good: bool = False) -> FailedGoal:
         """Record a failure of the goal at (x, y) with the map around it then (``signature``) and the robot at
-        ``robot``; returns its entry (``retry_at`` says when it comes back)."""
+        ``robot``; returns its entry (``retry_at`` says when it comes back; never, ``for_good``)."""
         entry = self._entry(x, y)
         if entry is None:
             entry = FailedGoal(x, y, why)
@@ -63,7 +63,7 @@ class GivenUp:
         entry.signature, entry.failed_from = signature, robot
         cfg = self.config
         entry.retry_at = (now + cfg.retry_after * 2.0 ** (entry.failures - 1)
-                          if entry.failures <= cfg.retries else math.inf)
+                          if entry.failures <= cfg.retries and not for_good else math.inf)
         return entry
 
     def kept_out(self, now: float) -> List[Tuple[float, float]]:
@@ -120,5 +120,5 @@ class Unreached:
     x: float
     y: float
     area_m2: float  # what it would have revealed
-    kind: str  # "frontier" (unknown floor) or "unseen" (floor the camera has not seen)
+    kind: str  # "frontier" (unknown floor), "unseen" or "sliver" (floor the camera has not seen)
     why: str

@@ -39,7 +39,7 @@ class Target:
     x: float
     y: float
     yaw: float
-    kind: str  # "frontier" (laser) or "unseen" (camera)
+    kind: str  # "frontier" (laser), "unseen" (camera) or "sliver" (camera, the end sweep: one try only)
     score: float
     path_m: float = math.inf  # path length from the robot on the explorer's grid (m)
     gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
@@ -202,7 +202,7 @@ class TargetSearch:
             area = rows.size * res ** 2
             score = path - self.model.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
-            out.append(Target(gx, gy, yaw, "unseen", score, path, area, (cx, cy)))
+            out.append(Target(gx, gy, yaw, "sliver" if views_only else "unseen", score, path, area, (cx, cy)))
         return out
 
     def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,

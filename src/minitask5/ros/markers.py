@@ -11,7 +11,7 @@ from minitask5.perception.objects import TrackedObject
 from minitask5.ros.tf_utils import quaternion_of
 
 OBJECT_RGB = {"red": (0.9, 0.1, 0.1), "green": (0.1, 0.8, 0.1)}
-TARGET_RGB = {"frontier": (1.0, 0.55, 0.0), "unseen": (0.2, 0.5, 1.0)}
+TARGET_RGB = {"frontier": (1.0, 0.55, 0.0), "unseen": (0.2, 0.5, 1.0), "sliver": (0.5, 0.7, 1.0)}
 
 
 def object_markers(objects: Sequence[TrackedObject], frame: str) -> MarkerArray:
