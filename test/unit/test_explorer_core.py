@@ -218,14 +218,14 @@ def test_direct_turns_never_swing_the_body_onto_a_tile():
     half = np.array([WAFFLE.length / 2, WAFFLE.width / 2])
     pose, turned = (0.0, 0.0, 0.0), 0.0
     for _ in range(100):  # keep asking to turn right, as avoid-tile would, for 10 s
-        v, w = model.safe_drive(pose, 0.0, -0.8)
+        v, w = model.safety.safe_drive(pose, 0.0, -0.8)
         pose = integrate_pose(*pose, v, w, 0.1)
         turned += w * 0.1
         centre = np.array([pose[0] + WAFFLE.footprint_center_x * math.cos(pose[2]),
                            pose[1] + WAFFLE.footprint_center_x * math.sin(pose[2])])
         assert not rectangle_overlaps_boxes(centre, half, pose[2], box).any(), pose
     assert turned > 0.5  # it got round the other way instead of freezing
-    assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] > 0  # driving away is fine
+    assert model.safety.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] > 0  # driving away is fine
 
 
 def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
@@ -293,9 +293,9 @@ def test_direct_drives_stop_short_of_a_spot_where_a_tile_would_block_turning():
     rows, cols = np.mgrid[0:geometry.height, 0:geometry.width]
     centres = geometry.centers_of(rows.ravel(), cols.ravel()).reshape(geometry.height, geometry.width, 2)
     model.keepout.hits[(np.abs(centres[..., 0] - 0.3) <= 0.25) & (np.abs(centres[..., 1] - 0.5) <= 0.25)] = 10
-    assert model.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] == 0.0  # 0.2 m on, the tile is within turning reach
-    assert model.safe_drive((0.0, -0.5, 0.0), 0.2, 0.0)[0] > 0.0  # passing well clear of it
-    assert model.safe_drive((0.3, -0.05, math.pi / 2), -0.1, 0.0)[0] < 0.0  # backing away from it
+    assert model.safety.safe_drive((0.0, 0.0, 0.0), 0.2, 0.0)[0] == 0.0  # 0.2 m on, the tile is within turning reach
+    assert model.safety.safe_drive((0.0, -0.5, 0.0), 0.2, 0.0)[0] > 0.0  # passing well clear of it
+    assert model.safety.safe_drive((0.3, -0.05, math.pi / 2), -0.1, 0.0)[0] < 0.0  # backing away from it
 
 
 def test_a_live_config_change_reaches_every_behaviour():
@@ -339,12 +339,12 @@ def test_the_way_out_backs_along_the_path_it_came_by_even_toward_a_tile():
     model.add_pose((0.0, 0.0, math.pi / 4))
     model.laser_points = np.array([[0.25 + 0.02 * k, 0.25 - 0.02 * k] for k in range(-8, 9)])  # a wall ahead
     pose = (0.0, 0.0, math.pi / 4)
-    v, w = model.escape_command(pose)
+    v, w = model.safety.escape_command(pose)
     assert v < 0.0 and abs(w) < 0.2  # straight back the way it came, near enough
     xs, ys = np.meshgrid(np.linspace(-0.6, -0.3, 7), np.linspace(-0.1, 0.1, 5))  # a tile beside the way back
     model.keepout.add(np.stack([xs.ravel(), ys.ravel()], axis=1))
-    assert not model.drive_ok(pose, -0.05, 0.0) or model.escape_command(pose) is not None
-    assert model.safe_drive(pose, v, w, escaping=True)[0] < 0.0  # the escape is only checked for its sweep
+    assert not model.safety.drive_ok(pose, -0.05, 0.0) or model.safety.escape_command(pose) is not None
+    assert model.safety.safe_drive(pose, v, w, escaping=True)[0] < 0.0  # the escape is only checked for its sweep
     # boxed in on every side: things all round the footprint, 4 cm off it
     x0, x1 = WAFFLE.footprint_center_x - WAFFLE.length / 2 - 0.04, WAFFLE.footprint_center_x + WAFFLE.length / 2 + 0.04
     half = WAFFLE.width / 2 + 0.04
@@ -352,7 +352,7 @@ def test_the_way_out_backs_along_the_path_it_came_by_even_toward_a_tile():
     ring += [(x, y) for x in (x0, x1) for y in np.linspace(-half, half, 30)]
     c, s = math.cos(pose[2]), math.sin(pose[2])
     model.laser_points = np.array([[c * x - s * y, s * x + c * y] for x, y in ring])
-    assert model.escape_command(pose) is None
+    assert model.safety.escape_command(pose) is None
 
 
 def test_a_robot_too_near_things_for_the_safety_margin_turns_with_the_escapes():
@@ -365,18 +365,19 @@ def test_a_robot_too_near_things_for_the_safety_margin_turns_with_the_escapes():
     pose = (0.0, 0.0, 0.0)
     from minitask5.explorer.behaviours import MIN_TURN_CHECK
 
-    assert model.turn_room(pose, MIN_TURN_CHECK) == (False, False) and not model.drive_ok(pose, -0.05, 0.0)
-    v, w = model.escape_command(pose)
+    assert model.safety.turn_room(pose, MIN_TURN_CHECK) == (False, False)
+    assert not model.safety.drive_ok(pose, -0.05, 0.0)
+    v, w = model.safety.escape_command(pose)
     assert v == 0.0 and w != 0.0
-    assert model.safe_drive(pose, v, w, escaping=True) == (v, w)
+    assert model.safety.safe_drive(pose, v, w, escaping=True) == (v, w)
 
 
 def test_the_model_knows_when_a_turn_on_the_spot_would_hit_something():
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -2, 2, 2))))
     model.laser_points = np.array([[0.2, y] for y in np.linspace(-0.15, 0.05, 9)])  # a crate's face 0.2 m ahead
-    assert model.turn_room((0.0, 0.0, 0.0)) == (False, False)
+    assert model.safety.turn_room((0.0, 0.0, 0.0)) == (False, False)
     model.laser_points = np.array([[0.6, y] for y in np.linspace(-0.15, 0.05, 9)])
-    assert model.turn_room((0.0, 0.0, 0.0)) == (True, True)
+    assert model.safety.turn_room((0.0, 0.0, 0.0)) == (True, True)
 
 
 def test_a_prebuilt_map_leaves_only_camera_targets():

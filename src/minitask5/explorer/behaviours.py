@@ -29,7 +29,7 @@ TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count tow
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
 LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
 SEARCH_TURN = 0.4  # rad/s: the turn toward where an object was last seen
-BACK_OUT_SPEED = 0.05  # m/s the way out of a wedge goes at (model.ESCAPE_SPEED), for its time bound
+BACK_OUT_SPEED = 0.05  # m/s the way out of a wedge goes at (safety.ESCAPE_SPEED), for its time bound
 
 
 @dataclass

@@ -184,7 +184,7 @@ class Mission:
 
     def _safe(self, command: Command, pose: Pose) -> Command:
         if command.drive is not None:
-            command.drive = self.model.safe_drive(pose, *command.drive, escaping=command.escaping)
+            command.drive = self.model.safety.safe_drive(pose, *command.drive, escaping=command.escaping)
         return command
 
     def _context(self, inp: CycleInput) -> Context:
@@ -196,8 +196,8 @@ class Mission:
             right_space=around.right, tile_ahead=model.tile_ahead(pose), tile_side=model.tile_side(pose),
             objects=model.objects_in_view, goal_state=inp.goal_state,
             targets=lambda blacklist: model.targets(pose, blacklist),
-            turn_room=lambda angle: model.turn_room(pose, angle), path_length=model.path_length,
-            drive_ok=lambda v, w: model.drive_ok(pose, v, w), escape=lambda: model.escape_command(pose),
+            turn_room=lambda angle: model.safety.turn_room(pose, angle), path_length=model.path_length,
+            drive_ok=lambda v, w: model.safety.drive_ok(pose, v, w), escape=lambda: model.safety.escape_command(pose),
             map_signature=model.map_signature, closed_regions=lambda: model.closed_regions(pose),
             map_updated_at=model.grid_stamp)
 
