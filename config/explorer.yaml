@@ -113,7 +113,7 @@ min_unseen_area: 0.3
 # When no larger target is left, unseen areas of at least this much that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ... [m^2]
 sweep_min_area: 0.1
 # ... while more than this much of the floor a path reaches is unseen by the camera. [m^2]
-sweep_until: 0.5
+sweep_until: 0.8
 # Pieces of floor the camera has not seen that lie nearer each other than this count as one area (0: each piece alone). [m]
 unseen_join: 1.0
 # A goal this near a reached or failed one is the same goal. [m]

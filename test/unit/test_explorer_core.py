@@ -672,7 +672,7 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     sliver = (xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)  # 0.16 m^2 by the east wall
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26
-    assert not model.targets((-1.0, 0.8, 0.0), blacklist=[])  # under sweep_until (0.5 m^2) left: done
+    assert not model.targets((-1.0, 0.8, 0.0), blacklist=[])  # under sweep_until (0.8 m^2) left: done
     model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1)
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26

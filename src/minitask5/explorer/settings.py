@@ -116,7 +116,7 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
     P("sweep_min_area", float, 0.1, "m^2", "When no larger target is left, unseen areas of at least this much "
       "that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ...", 0.0),
-    P("sweep_until", float, 0.5, "m^2", "... while more than this much of the floor a path reaches is unseen by "
+    P("sweep_until", float, 0.8, "m^2", "... while more than this much of the floor a path reaches is unseen by "
       "the camera.", 0.0),
     P("unseen_join", float, 1.0, "m", "Pieces of floor the camera has not seen that lie nearer each other than "
       "this count as one area (0: each piece alone).", 0.0),
