@@ -67,6 +67,18 @@ def test_a_tile_ahead_with_no_room_to_turn_backs_off_or_takes_a_way_out():
     assert command.drive == (-0.05, 0.3) and command.escaping
 
 
+def test_a_tile_ahead_that_turning_does_not_clear_is_left_along_the_way_it_came():
+    """test_drift's own-localiser mission: tiles placed round the robot from a drifting pose kept one ahead
+    whichever way it turned; 'avoid blue tile' turned on the spot for 100 s and the mission ended 'stuck'."""
+    arb = arbiter()
+    for t in np.arange(0.0, 12.0, 0.5):
+        ctx = context(now=t, tile=True)
+        ctx.escape = lambda: (-0.05, 0.1)
+        command, behaviour = arb.step(ctx)
+        assert behaviour.name == "avoid blue tile"
+        assert (command.drive == (-0.05, 0.1)) == (t >= 10.0), (t, command.drive)
+
+
 def test_repeated_tile_triggers_turn_all_the_way_round():
     arb = arbiter()
     t = 0.0

@@ -25,6 +25,7 @@ PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much near
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
 WEDGE_MOTION = 0.1  # m: a robot that drove less than this for wedge_time, with goals failing, is wedged
+TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
 TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
 LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
@@ -170,13 +171,14 @@ class AvoidTile(Behaviour):
         self.turn_left = 0.0
         self.turn_around_until: Optional[float] = None
         self.last_release = -math.inf
+        self.active_since = math.inf  # s: when the tile ahead came (inf: none ahead)
 
     def observe(self, ctx: Context) -> None:
         """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
         start a half turn."""
         wanted = self._wanted(ctx)
         if wanted and not self.active:
-            self.active = True
+            self.active, self.active_since = True, ctx.now
             self.triggers = self.triggers + 1 if ctx.now - self.last_release < TRIGGER_WINDOW else 1
             self.turn_left = -ctx.tile_side
             if self.triggers >= self.config.blue_escape_count:
@@ -196,6 +198,12 @@ class AvoidTile(Behaviour):
         """Turn away from the tile; the other way where only that one has room; else back straight off,
         else take a way out (a robot beside a tile and a wall may have room for neither turn)."""
         turn = self.turn_left * self.config.turn_speed
+        if ctx.now - self.active_since >= TILE_TURN_TIME:
+            # turned for a full circle's time with a tile still ahead (tiles all round, as placed from a drifting
+            # pose): back along the way it came, where the body has been
+            way_out = ctx.escape()
+            if way_out is not None:
+                return Command(drive=way_out, cancel=True, escaping=True)
         room_left, room_right = ctx.turn_room(MIN_TURN_CHECK)
         if room_left if turn > 0 else room_right:
             return Command(drive=(0.0, turn), cancel=True)
