@@ -14,6 +14,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
 from minitask5.explorer.model import ObjectInView
+from minitask5.explorer.safety import ESCAPE_SPEED
 from minitask5.explorer.targets import Target
 from minitask5.geometry import Pose, wrap_angle
 
@@ -24,13 +25,12 @@ NO_WAY_IN = "no way in wide enough for the body"
 PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
-WEDGE_MOTION = 0.1  # m: a robot that drove less than this for wedge_time, with goals failing, is wedged
+MIN_MOTION = 0.1  # m: driving less than this is not moving (a goal stalls, a robot with goals failing is wedged)
 TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
 TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
 LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
 SEARCH_TURN = 0.4  # rad/s: the turn toward where an object was last seen
-BACK_OUT_SPEED = 0.05  # m/s the way out of a wedge goes at (safety.ESCAPE_SPEED), for its time bound
 
 
 @dataclass
@@ -92,7 +92,7 @@ class BehaviourConfig:
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
     goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
-    wedge_time: float = 20.0  # s: a goal failing after the robot drove under WEDGE_MOTION for this long: back out
+    wedge_time: float = 20.0  # s: a goal failing after the robot drove under MIN_MOTION for this long: back out
     back_out_distance: float = 0.4  # m driven back along the way it came out of a wedge (0: never)
     goal_max_interruptions: int = 4  # fruitless interruptions of one target before it is given up
     done_patience: float = 3.0
@@ -467,14 +467,14 @@ class Explore(Behaviour):
             self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.kind == "sliver")
             if self.config.back_out_distance > 0.0 and ctx.now - self.drove_at >= self.config.wedge_time:
                 self.log(f"explorer: wedged ({ctx.now - self.drove_at:.0f} s without driving "
-                         f"{WEDGE_MOTION:.1f} m): backing out along the way it came")
+                         f"{MIN_MOTION:.1f} m): backing out along the way it came")
                 self.back_out_from = ctx.path_length
-                self.back_out_until = ctx.now + 2.0 * self.config.back_out_distance / BACK_OUT_SPEED
+                self.back_out_until = ctx.now + 2.0 * self.config.back_out_distance / ESCAPE_SPEED
         self.goal, self.sent = None, False
         return Command(cancel=True)
 
     def _note_motion(self, ctx: Context) -> None:
-        if ctx.path_length - self.drove_length >= WEDGE_MOTION or not math.isfinite(self.drove_at):
+        if ctx.path_length - self.drove_length >= MIN_MOTION or not math.isfinite(self.drove_at):
             self.drove_at, self.drove_length = ctx.now, ctx.path_length
 
     def _back_out(self, ctx: Context) -> Optional[Command]:
@@ -528,7 +528,7 @@ class Explore(Behaviour):
 
     def _stalled(self, ctx: Context) -> bool:
         """Whether the active goal has gone ``goal_stall_time`` without the robot driving 0.1 m."""
-        if ctx.path_length - self.moved_length >= 0.1:
+        if ctx.path_length - self.moved_length >= MIN_MOTION:
             self.moved_at, self.moved_length = ctx.now, ctx.path_length
         return ctx.now - self.moved_at > self.config.goal_stall_time
 

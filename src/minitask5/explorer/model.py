@@ -305,7 +305,12 @@ class WorldModel:
         if reached is None:
             return self._drivable() & ~self.floor_checked()
         costs, drivable, _ = reached
-        return drivable & ~self.floor_checked() & np.isfinite(costs)
+        return self.unseen_floor(drivable, costs, self.floor_checked())
+
+    @staticmethod
+    def unseen_floor(drivable: np.ndarray, costs: np.ndarray, checked: np.ndarray) -> np.ndarray:
+        """Drivable cells a path reaches (``costs`` finite) that are not ``checked`` (bool grid)."""
+        return drivable & ~checked & np.isfinite(costs)
 
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""

@@ -114,22 +114,24 @@ class TargetSearch:
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
-        found += self._unseen_targets(drivable, costs, goal_costs, blacklist, self.model.config.min_unseen_area)
-        if not found and self._sweep_due(drivable, costs):
+        checked = self.model.floor_checked()
+        unseen = self.model.unseen_floor(drivable, costs, checked)
+        found += self._unseen_targets(unseen, checked, costs, goal_costs, blacklist,
+                                      self.model.config.min_unseen_area)
+        if not found and self._sweep_due(unseen):
             # nothing larger left: the slivers (behind boxes, at wall feet), looked at from views
-            found = self._unseen_targets(drivable, costs, goal_costs, blacklist, self.model.config.sweep_min_area,
-                                         views_only=True)
+            found = self._unseen_targets(unseen, checked, costs, goal_costs, blacklist,
+                                         self.model.config.sweep_min_area, views_only=True)
         found.sort(key=lambda t: t.score)
         self.model.last_targets = found
         return found
 
-    def _sweep_due(self, drivable: np.ndarray, costs: np.ndarray) -> bool:
+    def _sweep_due(self, unseen: np.ndarray) -> bool:
         """Whether the slivers are to be swept: more than ``sweep_until`` m^2 of the floor a path reaches is
-        unseen by the camera, and slivers of ``sweep_min_area`` are worth a target at all."""
+        ``unseen`` by the camera, and slivers of ``sweep_min_area`` are worth a target at all."""
         config = self.model.config
         if not 0.0 < config.sweep_min_area < config.min_unseen_area:
             return False
-        unseen = drivable & ~self.model.floor_checked() & np.isfinite(costs)
         return np.count_nonzero(unseen) * self.model.grid.geometry.resolution ** 2 > config.sweep_until
 
     def _blacklisted(self, x: float, y: float, blacklist: List[Tuple[float, float]]) -> bool:
@@ -164,10 +166,10 @@ class TargetSearch:
             reach[reach >= 1e9] = np.inf
         return reach
 
-    def _unseen_targets(self, drivable: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray, blacklist,
-                        min_area: float, views_only: bool = False) -> List[Target]:
-        """Reachable areas of at least ``min_area`` m^2 of drivable cells the camera has not seen, as targets
-        facing into them.
+    def _unseen_targets(self, unseen: np.ndarray, checked: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray,
+                        blacklist, min_area: float, views_only: bool = False) -> List[Target]:
+        """Areas of at least ``min_area`` m^2 of ``unseen`` cells (drivable, reachable, not ``checked`` by the
+        camera), as targets facing into them.
 
         Areas larger than ``unseen_chunk`` squared are cut into squares of that side, each a target of its
         own: with a prebuilt map the whole floor is one unseen area, and one target for it (reached at
@@ -179,8 +181,6 @@ class TargetSearch:
         """
         geometry = self.model.grid.geometry
         res = geometry.resolution
-        checked = self.model.floor_checked()
-        unseen = drivable & ~checked & np.isfinite(costs)
         labels, count = self._unseen_areas(unseen)
         allowed = ~self._near_blacklist(blacklist)
         min_cells = min_area / res ** 2
