@@ -29,3 +29,30 @@ def test_the_same_seed_gives_the_same_mission_byte_for_byte(tmp_path):
                      "--time-limit", "20"]) == 0
     for file in ("report.json", "stats.json"):
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
+
+
+def test_the_real_turtlebot3_profile_runs_in_process_with_the_explorers_own_localiser(tmp_path):
+    # tb3_real: LDS-01 zeros, a JPEG camera, odometry 2 % long and 3 % over-turning, nobody publishing
+    # map -> odom; the explorer's scan matching must hold the pose that odometry loses
+    world = open_world("comp4034_training")
+    run_inprocess(world, tmp_path, None, seed=2, time_limit=60.0, profile="tb3_real")
+    stats = json.loads((tmp_path / "stats.json").read_text())
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert stats["max_odom_error_m"] > 0.15, stats  # odometry alone would have drifted this far
+    assert stats["localisation_error"]["max_m"] < 0.1, stats["localisation_error"]
+    assert stats["collisions"] == 0 and stats["tile_entries"] == 0
+    assert report["objects"], report  # objects seen through the JPEG camera, placed with the matched pose
+    result = mission_result(world, "default@tb3_real", 2, tmp_path, 1.0, None, None, 60.0)
+    assert result["false_positives"] == 0, result
+
+
+def test_a_jpeg_round_trip_keeps_the_colours_the_blob_finder_needs():
+    import numpy as np
+    from minitask5.evaluation.inprocess import jpeg_round_trip
+    image = np.zeros((48, 64, 3), np.uint8)
+    image[:, :32] = (200, 20, 20)  # red left half
+    image[:, 32:] = (20, 160, 30)  # green right half
+    out = jpeg_round_trip(image, 80)
+    assert out.shape == image.shape and out.dtype == np.uint8
+    assert np.abs(out[8:40, 4:28].astype(int) - (200, 20, 20)).max() < 25
+    assert np.abs(out[8:40, 36:60].astype(int) - (20, 160, 30)).max() < 25

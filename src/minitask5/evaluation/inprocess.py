@@ -5,9 +5,12 @@ one physics step at a time, every output produced when it is due at the rates th
 (laser, camera and odometry as config/sim.yaml says, the explorer's ``~rate``, the navigator's
 ``~controller_frequency``, the explorer's map and keepout handed to the navigator's costmap once a
 second and on change, as ``~map`` and ``~keepout`` are published). The same seed gives the same
-mission, byte for byte. It stands for mission.launch with the Gazebo profile: a perfect localiser
-(poses are the true ones), ``~keepout_margin`` 0. The ROS engine stays the reference: what ROS adds
-is transport (latency, message order), which this engine leaves out.
+mission, byte for byte. It stands for mission.launch with ``~keepout_margin`` 0 and either profile:
+poses come as the tf tree would give them (frames.py: the true ones with the Gazebo profile's perfect
+localiser; with tb3_real's none, the explorer's own scan matching on drifting odometry), and with
+``camera_transport: compressed`` each image is a JPEG round trip, as the explorer decodes it. The ROS
+engine stays the reference: what ROS adds is transport (latency, message order), which this engine
+leaves out.
 
 Poses (x, y m, yaw rad) are in the map frame; times in sim seconds.
 """
@@ -23,12 +26,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
+import cv2
 import numpy as np
 import yaml
 
 from minitask5.explorer.behaviours import Command
 from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, PlacedScan, ScanInput,
                                         summary_lines)
+from minitask5.evaluation.frames import InProcessFrames
 from minitask5.explorer.settings import EXPLORER_PARAMS
 from minitask5.files import package_path, write_atomic
 from minitask5.geometry import Pose
@@ -100,6 +105,10 @@ class InProcessMission:
                  log: logging.Logger = LOG):
         config, self.settings = sim_config(sim_values)
         self.sim = Simulator(world, config)
+        self.frames = InProcessFrames(self.sim, self.settings.localization, self.settings.localization_period,
+                                      explorer_values["localise"], (explorer_values["initial_pose_x"],
+                                      explorer_values["initial_pose_y"], explorer_values["initial_pose_a"]),
+                                      explorer_values["localise_reach"])
         self.clock = 0.0
         throttled = ThrottledLog(log.info, log.warning, log.error, lambda: self.clock)
         self.mission = Mission(explorer_values, throttled, Names())
@@ -116,9 +125,11 @@ class InProcessMission:
         cam = config.camera
         self.intrinsics = Intrinsics.from_k([cam.fx, 0.0, cam.cx, 0.0, cam.fx, cam.cy, 0.0, 0.0, 1.0],
                                             cam.width, cam.height)
-        self._scan: Optional[Tuple[ScanPoints, float, Pose, Any]] = None  # points, stamp, laser pose, ranges
+        # points, stamp, the laser's odometry and true poses, ranges
+        self._scan: Optional[Tuple[ScanPoints, float, Pose, Pose, Any]] = None
+        self._laser_pose: Optional[Pose] = None  # the latest scan's laser pose in the map frame, once placed
         self._scan_to_mission = self._scan_to_navigator = False  # a new scan not yet taken
-        self._image: Optional[ImageInput] = None
+        self._image: Optional[Tuple[np.ndarray, Pose, Pose]] = None  # pixels, the camera's odometry and true poses
         self._pose: Optional[Pose] = None  # at the latest odometry tick
         self._command: Optional[Tuple[float, float]] = None  # the latest cmd_vel, applied at the next step
         self._explorer_drove = self._navigator_drove = False
@@ -153,8 +164,7 @@ class InProcessMission:
     # ----------------------------------------------------------------- the sensors
 
     def _odom(self, now: float) -> bool:
-        body = self.sim.body
-        self._pose = (body.x, body.y, body.yaw)  # a perfect localiser: map -> base_footprint is the truth
+        self._pose = self.frames.sensor()  # map -> base_footprint as tf gives it at this odometry tick
         return False
 
     def _laser(self, now: float) -> bool:
@@ -164,32 +174,58 @@ class InProcessMission:
         cfg = self.sim.config.laser  # its layout is checked when the simulator is made
         points = classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max,
                                zero_no_return=zero_means_no_return(ranges, self.p["no_return_zero"]))
-        self._scan = (points, now, self.sim.sensor_pose(WAFFLE.scan_xyz), ranges)
+        self._scan = (points, now, self.frames.odom_pose(WAFFLE.scan_xyz), self.sim.sensor_pose(WAFFLE.scan_xyz),
+                      ranges)
+        self._laser_pose = None
         self._scan_to_mission = self._scan_to_navigator = True
         return False
 
     def _camera(self, now: float) -> bool:
         pixels = self.sim.published_image()
         if pixels is not None:
-            x, y, yaw = self.sim.sensor_pose(WAFFLE.camera_xyz)
-            self._image = ImageInput(pixels, self.intrinsics, CameraPose(x, y, yaw, WAFFLE.camera_height))
+            if self.settings.camera_transport == "compressed":
+                pixels = jpeg_round_trip(pixels, self.settings.camera_jpeg_quality)
+            self._image = (pixels, self.frames.odom_pose(WAFFLE.camera_xyz), self.sim.sensor_pose(WAFFLE.camera_xyz))
         return False
+
+    def _image_input(self) -> Optional[ImageInput]:
+        """The latest image, placed where the camera was with the correction of now (as MapFrame.camera)."""
+        if self._image is None:
+            return None
+        pixels, odom_pose, true_pose = self._image
+        self._image = None
+        x, y, yaw = true_pose if self.frames.truth else self.frames.place(odom_pose)
+        return ImageInput(pixels, self.intrinsics, CameraPose(x, y, yaw, WAFFLE.camera_height))
+
+    def _placed_laser(self) -> Optional[Pose]:
+        """The latest scan's laser pose in the map frame (matched once, when the explorer takes the scan)."""
+        if self._scan is None:
+            return None
+        if self._laser_pose is None:
+            points, _, odom_pose, true_pose, _ = self._scan
+            self._laser_pose = self.frames.laser_for_scan(odom_pose, true_pose, points)
+        return self._laser_pose
+
+    def _navigator_laser(self) -> Pose:
+        """The latest scan's laser pose as the navigator's tf lookup gives it: the correction of now."""
+        _, _, odom_pose, true_pose, _ = self._scan
+        return true_pose if self.frames.truth else self.frames.place(odom_pose)
 
     # ----------------------------------------------------------------- the explorer
 
     def _explorer(self, now: float) -> bool:
         inp = CycleInput(now=now, pose=self._pose, goal_state=self.goal.state())
         if self._scan is not None:
-            points, stamp, laser_pose, ranges = self._scan
+            points, stamp, _, _, ranges = self._scan
             inp.scan = ScanInput(points, self.sim.config.laser.range_max, now - stamp)
             if self._pose is not None and inp.scan.age <= self.p["scan_timeout"] and self._scan_to_mission:
                 self._scan_to_mission = False
                 cfg = self.sim.config.laser
                 grid = self.mission.grid_points(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min,
                                                 cfg.range_max, stamp)
-                inp.placed = PlacedScan(laser_pose, points, grid, stamp)
+                inp.placed = PlacedScan(self._placed_laser(), points, grid, stamp)
         if self._pose is not None:
-            inp.image, self._image = self._image, None
+            inp.image = self._image_input()
         out = self.mission.step(inp)
         self._apply(out.command, now)
         if out.behaviour is not None:
@@ -223,11 +259,11 @@ class InProcessMission:
     def _navigator_cycle(self, now: float) -> bool:
         pose, points, clearance, fresh = self._pose, np.zeros((0, 2)), 0.0, False
         if self._scan is not None:
-            scan, stamp, laser_pose, _ = self._scan
+            scan, stamp, _, _, _ = self._scan
             fresh = now - stamp <= self.np["scan_timeout"]
             if self._scan_to_navigator:
                 self._scan_to_navigator = False
-                mark_scan(self.costmap, laser_pose, scan, self.np["raytrace_range"])
+                mark_scan(self.costmap, self._navigator_laser(), scan, self.np["raytrace_range"])
             points, clearance = near_points(scan, (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0), self.costmap, pose)
         out = self.navigator.update(now, pose, points, clearance)
         if not self.goal.active or self.goal.status != "active":
@@ -242,22 +278,36 @@ class InProcessMission:
         return False
 
 
+def jpeg_round_trip(pixels: np.ndarray, quality: int) -> np.ndarray:
+    """An RGB image as the explorer gets it through CompressedImage: JPEG at ``quality``, decoded again."""
+    _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    return cv2.cvtColor(cv2.imdecode(encoded, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+
+
 def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed: int, time_limit: float,
                   wall_limit: float = math.inf, sim_params: Optional[Path] = None,
-                  navigator_params: Optional[Path] = None, navigator_map: bool = False) -> None:
-    """One mission in this process, as mission.launch would run it; writes ``report.json`` (+ PNG and map) and
-    ``stats.json`` into ``folder``, as the ROS engine's nodes do."""
+                  navigator_params: Optional[Path] = None, navigator_map: bool = False,
+                  profile: str = "gazebo") -> None:
+    """One mission in this process, as mission.launch would run it (``profile`` gazebo or tb3_real, as its
+    ``profile:=``; tb3_real starts the explorer's own localiser at the spawn, as the evaluation's ROS engine
+    does); writes ``report.json`` (+ PNG and map) and ``stats.json`` into ``folder``, as the nodes do."""
     folder.mkdir(parents=True, exist_ok=True)
-    sim_values = load_values(SIM_PARAMS, sim_params or CONFIG_DIR / "sim.yaml", world=str(world.source),
+    profile_params = CONFIG_DIR / ("sim_tb3_real.yaml" if profile == "tb3_real" else "sim.yaml")
+    sim_values = load_values(SIM_PARAMS, sim_params or profile_params, world=str(world.source),
                              seed=seed, speed=0.0, time_limit=time_limit, sync_topics=[])
+    spawn = world.robot_pose
+    real = {"camera_transport": "compressed", "initial_pose_x": spawn.x, "initial_pose_y": spawn.y,
+            "initial_pose_a": spawn.yaw} if profile == "tb3_real" else {}
     explorer_values = load_values(EXPLORER_PARAMS, CONFIG_DIR / "explorer.yaml", policy_file,
-                                  time_limit=time_limit, keepout_margin=0.0, report_path=str(folder / "report.json"))
+                                  time_limit=time_limit, keepout_margin=0.0, report_path=str(folder / "report.json"),
+                                  **real)
     navigator_values = load_values(NAV_PARAMS, CONFIG_DIR / "navigator.yaml", navigator_params, fault_seed=seed)
     prebuilt = rasterize_world(world, 0.05) if navigator_map else None
     mission = InProcessMission(world, sim_values, explorer_values, navigator_values, prebuilt)
     mission.run(time_limit, wall_limit)
     mission.mission.write_report(folder / "report.json", mission.clock)
-    stats = {**mission.sim.stats(), "errors": {"count": 0, "last": None}}
+    stats = {**mission.sim.stats(), "errors": {"count": 0, "last": None},
+             "localisation_error": mission.frames.error_stats()}
     write_atomic(folder / "stats.json", json.dumps(stats, indent=2) + "\n")
 
 
@@ -273,6 +323,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--sim-params", default="", help="simulator parameter file (default config/sim.yaml)")
     parser.add_argument("--navigator-params", default="", help="navigator parameters on top of config/navigator.yaml")
     parser.add_argument("--navigator-map", action="store_true", help="the navigator plans on the world's map")
+    parser.add_argument("--profile", choices=("gazebo", "tb3_real"), default="gazebo",
+                        help="robot profile, as mission.launch's profile:=")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stdout)
     try:
@@ -283,7 +335,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     run_inprocess(world, Path(args.folder), Path(args.policy_file) if args.policy_file else None, args.seed,
                   args.time_limit, sim_params=Path(args.sim_params) if args.sim_params else None,
                   navigator_params=Path(args.navigator_params) if args.navigator_params else None,
-                  navigator_map=args.navigator_map)
+                  navigator_map=args.navigator_map, profile=args.profile)
     return 0
 
 

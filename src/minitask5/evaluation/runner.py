@@ -110,22 +110,23 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
     return command
 
 
-def inprocess_problem(profile: str, prebuilt_map: bool, speed: float) -> Optional[str]:
-    """Why the in-process engine cannot run such a mission, or None: it stands for mission.launch's Gazebo
-    profile without a prebuilt map, as fast as it goes."""
-    if profile != "gazebo" or prebuilt_map or speed != 0.0:
-        return "--engine inprocess runs the gazebo profile, without --prebuilt-map, at --speed 0"
+def inprocess_problem(prebuilt_map: bool, speed: float) -> Optional[str]:
+    """Why the in-process engine cannot run such a mission, or None: it stands for mission.launch (either
+    profile) without a prebuilt map, as fast as it goes."""
+    if prebuilt_map or speed != 0.0:
+        return "--engine inprocess runs missions without --prebuilt-map, at --speed 0"
     return None
 
 
 def inprocess_command(spec: MissionSpec) -> List[str]:
-    """The in-process engine's command for ``spec``: mission.launch's Gazebo profile, in one process."""
-    problem = inprocess_problem(spec.profile, spec.prebuilt_map, spec.speed)
+    """The in-process engine's command for ``spec``: mission.launch with its profile, in one process."""
+    problem = inprocess_problem(spec.prebuilt_map, spec.speed)
     if problem is not None:
         raise ValueError(problem)
     folder = spec.folder.resolve()
     command = [sys.executable, "-m", "minitask5.evaluation.inprocess", "--world", str(spec.world_path.resolve()),
-               "--folder", str(folder), "--seed", str(spec.seed), "--time-limit", str(spec.time_limit)]
+               "--folder", str(folder), "--seed", str(spec.seed), "--time-limit", str(spec.time_limit),
+               "--profile", spec.profile]
     overrides = policy_file(spec.policy)
     if overrides is not None:
         command += ["--policy-file", str(overrides)]
