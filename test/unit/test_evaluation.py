@@ -156,16 +156,18 @@ def test_a_real_turtlebot3_mission_starts_the_explorer_at_the_spawn_and_names_it
     assert policy_name("original") == "original" and parse_args(["--profile", "tb3_real"]).profile == "tb3_real"
 
 
-def test_the_in_process_engine_runs_either_profile_but_not_a_prebuilt_map_or_a_real_time_speed(tmp_path):
+def test_the_in_process_engine_runs_either_profile_and_a_prebuilt_map_but_not_a_real_time_speed(tmp_path):
     from minitask5.evaluation.runner import MissionSpec, inprocess_command, inprocess_problem
 
     real = MissionSpec(WORLD, tmp_path / "w.yaml", "default", 2, tmp_path / "m", profile="tb3_real", engine="inprocess")
     command = inprocess_command(real)
     assert command[command.index("--profile") + 1] == "tb3_real" and command[command.index("--seed") + 1] == "2"
-    assert inprocess_problem(False, 0.0) is None
-    assert "--prebuilt-map" in inprocess_problem(True, 0.0) and "--speed" in inprocess_problem(False, 1.0)
+    assert "--prebuilt-map" not in command and inprocess_problem(0.0) is None
+    assert "--prebuilt-map" in inprocess_command(MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m",
+                                                             prebuilt_map=True, engine="inprocess"))
+    assert "--speed 0" in inprocess_problem(1.0)
     with pytest.raises(ValueError):
-        inprocess_command(MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m", prebuilt_map=True))
+        inprocess_command(MissionSpec(WORLD, tmp_path / "w.yaml", "default", 1, tmp_path / "m", speed=1.0))
 
 
 def test_a_prebuilt_map_mission_runs_mission_map_launch_with_the_worlds_map(tmp_path):

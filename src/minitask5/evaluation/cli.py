@@ -61,7 +61,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--engine", choices=("ros", "inprocess"), default="ros",
                         help="ros: each mission through roscore and the nodes (the reference); inprocess: the "
                              "simulator, the mission and the navigator cores stepped in one process on sim time "
-                             "(deterministic, no roscore; without --prebuilt-map)")
+                             "(deterministic, no roscore; --speed 0)")
     parser.add_argument("--out", default="out/evaluation", help="output folder")
     parser.add_argument("--resume", action="store_true",
                         help="missions whose folder in --out already holds their result.json are not run again; "
@@ -75,7 +75,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
             policy_file(policy)
         except ValueError as err:
             parser.error(str(err))
-    problem = inprocess_problem(args.prebuilt_map, args.speed) if args.engine == "inprocess" else None
+    problem = inprocess_problem(args.speed) if args.engine == "inprocess" else None
     if problem is not None:
         parser.error(problem)
     if args.prebuilt_map and args.navigator_params:

@@ -102,7 +102,7 @@ class InProcessMission:
 
     def __init__(self, world: World, sim_values: Dict[str, Any], explorer_values: Dict[str, Any],
                  navigator_values: Dict[str, Any], navigator_map: Optional[GridMap] = None,
-                 log: logging.Logger = LOG):
+                 explorer_map: Optional[GridMap] = None, log: logging.Logger = LOG):
         config, self.settings = sim_config(sim_values)
         self.sim = Simulator(world, config)
         self.frames = InProcessFrames(self.sim, self.settings.localization, self.settings.localization_period,
@@ -122,6 +122,10 @@ class InProcessMission:
             self.costmap.set_static(navigator_map.data, GridGeometry(
                 navigator_map.resolution, navigator_map.origin[0], navigator_map.origin[1], navigator_map.width,
                 navigator_map.height))
+        if explorer_map is not None:  # mission_map.launch: the explorer starts its grid from /map
+            self.mission.model.seed_map(explorer_map)
+            if self.frames.matcher is not None:
+                self.frames.matcher.seed(self.mission.model.grid)
         cam = config.camera
         self.intrinsics = Intrinsics.from_k([cam.fx, 0.0, cam.cx, 0.0, cam.fx, cam.cy, 0.0, 0.0, 1.0],
                                             cam.width, cam.height)
@@ -287,10 +291,12 @@ def jpeg_round_trip(pixels: np.ndarray, quality: int) -> np.ndarray:
 def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed: int, time_limit: float,
                   wall_limit: float = math.inf, sim_params: Optional[Path] = None,
                   navigator_params: Optional[Path] = None, navigator_map: bool = False,
-                  profile: str = "gazebo") -> None:
+                  profile: str = "gazebo", prebuilt_map: bool = False) -> None:
     """One mission in this process, as mission.launch would run it (``profile`` gazebo or tb3_real, as its
     ``profile:=``; tb3_real starts the explorer's own localiser at the spawn, as the evaluation's ROS engine
-    does); writes ``report.json`` (+ PNG and map) and ``stats.json`` into ``folder``, as the nodes do."""
+    does), or as mission_map.launch with ``prebuilt_map`` (the world's map for the navigator and the
+    explorer's grid); writes ``report.json`` (+ PNG and map) and ``stats.json`` into ``folder``, as the nodes
+    do."""
     folder.mkdir(parents=True, exist_ok=True)
     profile_params = CONFIG_DIR / ("sim_tb3_real.yaml" if profile == "tb3_real" else "sim.yaml")
     sim_values = load_values(SIM_PARAMS, sim_params or profile_params, world=str(world.source),
@@ -302,8 +308,9 @@ def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed:
                                   time_limit=time_limit, keepout_margin=0.0, report_path=str(folder / "report.json"),
                                   **real)
     navigator_values = load_values(NAV_PARAMS, CONFIG_DIR / "navigator.yaml", navigator_params, fault_seed=seed)
-    prebuilt = rasterize_world(world, 0.05) if navigator_map else None
-    mission = InProcessMission(world, sim_values, explorer_values, navigator_values, prebuilt)
+    prebuilt = rasterize_world(world, 0.05) if navigator_map or prebuilt_map else None
+    mission = InProcessMission(world, sim_values, explorer_values, navigator_values, prebuilt,
+                               prebuilt if prebuilt_map else None)
     mission.run(time_limit, wall_limit)
     mission.mission.write_report(folder / "report.json", mission.clock)
     stats = {**mission.sim.stats(), "errors": {"count": 0, "last": None},
@@ -325,6 +332,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--navigator-map", action="store_true", help="the navigator plans on the world's map")
     parser.add_argument("--profile", choices=("gazebo", "tb3_real"), default="gazebo",
                         help="robot profile, as mission.launch's profile:=")
+    parser.add_argument("--prebuilt-map", action="store_true",
+                        help="as mission_map.launch: the navigator and the explorer start from the world's map")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stdout)
     try:
@@ -335,7 +344,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     run_inprocess(world, Path(args.folder), Path(args.policy_file) if args.policy_file else None, args.seed,
                   args.time_limit, sim_params=Path(args.sim_params) if args.sim_params else None,
                   navigator_params=Path(args.navigator_params) if args.navigator_params else None,
-                  navigator_map=args.navigator_map, profile=args.profile)
+                  navigator_map=args.navigator_map, profile=args.profile,
+                  prebuilt_map=args.prebuilt_map)
     return 0
 
 

@@ -110,17 +110,17 @@ def launch_command(spec: MissionSpec, port: int) -> List[str]:
     return command
 
 
-def inprocess_problem(prebuilt_map: bool, speed: float) -> Optional[str]:
-    """Why the in-process engine cannot run such a mission, or None: it stands for mission.launch (either
-    profile) without a prebuilt map, as fast as it goes."""
-    if prebuilt_map or speed != 0.0:
-        return "--engine inprocess runs missions without --prebuilt-map, at --speed 0"
+def inprocess_problem(speed: float) -> Optional[str]:
+    """Why the in-process engine cannot run such a mission, or None: it stands for mission.launch and
+    mission_map.launch (either profile), as fast as they go."""
+    if speed != 0.0:
+        return "--engine inprocess runs missions as fast as they go: --speed 0"
     return None
 
 
 def inprocess_command(spec: MissionSpec) -> List[str]:
     """The in-process engine's command for ``spec``: mission.launch with its profile, in one process."""
-    problem = inprocess_problem(spec.prebuilt_map, spec.speed)
+    problem = inprocess_problem(spec.speed)
     if problem is not None:
         raise ValueError(problem)
     folder = spec.folder.resolve()
@@ -130,7 +130,9 @@ def inprocess_command(spec: MissionSpec) -> List[str]:
     overrides = policy_file(spec.policy)
     if overrides is not None:
         command += ["--policy-file", str(overrides)]
-    if spec.policy in PREBUILT_MAP_POLICIES:
+    if spec.prebuilt_map:
+        command.append("--prebuilt-map")
+    elif spec.policy in PREBUILT_MAP_POLICIES:
         command.append("--navigator-map")
     if spec.sim_params is not None:
         command += ["--sim-params", str(spec.sim_params.resolve())]
