@@ -62,8 +62,8 @@ map_beams: 0
 map_update_period: 0.0
 # Range within which camera coverage counts a cell as searched. [m]
 camera_range: 2.5
-# Clearance the planner keeps from obstacles (keep equal to move_base's). [m]
-robot_radius: 0.18
+# Clearance the planner keeps from obstacles (keep equal to move_base's inscribed radius). [m]
+robot_radius: 0.163
 # Clearance from tiles that goals keep (the body turns there) and the planner prefers (keep equal to the navigator's). [m]
 keepout_radius: 0.27
 # Closest the planner's paths come to a tile: half the body's width plus 0.05 m (keep equal to the navigator's). [m]
@@ -112,8 +112,10 @@ min_unknown_pocket: 0.25
 min_unseen_area: 0.3
 # When no larger target is left, unseen areas of at least this much that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ... [m^2]
 sweep_min_area: 0.1
-# ... while more than this much of the floor a path reaches is unseen by the camera. [m^2]
+# ... while more than this much of the floor a path reaches is unseen by the camera ... [m^2]
 sweep_until: 0.8
+# ... and only those whose view lies within this path length of the robot (a sliver across the arena is not worth the drive). [m]
+sweep_reach: 3.0
 # Pieces of floor the camera has not seen that lie nearer each other than this count as one area (0: each piece alone). [m]
 unseen_join: 1.0
 # A goal this near a reached or failed one is the same goal. [m]

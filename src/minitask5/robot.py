@@ -44,3 +44,8 @@ class WaffleModel:
 
 
 WAFFLE = WaffleModel()
+FOOTPRINT_PADDING = 0.01  # m round the footprint, as config/move_base's footprint_padding
+# m: the closest a planner lets the centre come to an obstacle's edge: move_base's inscribed radius for the waffle
+# (half its width plus the padding), so that a straight passage of 0.45 m stays open on a 0.05 m grid however its
+# walls fall on the cells (the centre cell then lies at least 0.175 m from both)
+INSCRIBED_RADIUS = round(WAFFLE.width / 2.0 + FOOTPRINT_PADDING, 3)

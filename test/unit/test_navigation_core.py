@@ -406,3 +406,29 @@ def test_the_first_goals_can_be_doomed_to_an_abort_whatever_the_share():
         doomed.append(far_only.abort_due(0.0))
         far_only.goal_ended()
     assert doomed == [False, True, False]  # the near one does not count
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.013, 0.025, 0.038])
+def test_a_straight_passage_of_045_m_is_open_to_plans_however_its_walls_fall_on_the_cells(offset):
+    """Issue 15: the waffle is 0.306 m wide, so a 0.45 m passage is passable; a 0.18 m circle round the centre
+    (the old robot_radius) closed it whenever its walls fell badly on the 0.05 m grid."""
+    from minitask5.explorer.model import ModelConfig, WorldModel
+    from minitask5.mapping.occupancy import GridConfig
+
+    south, north = -0.225 + offset, 0.225 + offset  # the passage's faces (m), 0.45 m apart, 1 m long
+    walls = [{"center": [0.0, (north + 2.0) / 2], "size": [1.0, 2.0 - north]},
+             {"center": [0.0, (south - 2.0) / 2], "size": [1.0, 2.0 + south]},
+             {"center": [0, 2.05], "size": [4.2, 0.1]}, {"center": [0, -2.05], "size": [4.2, 0.1]},
+             {"center": [2.05, 0], "size": [4.2, 0.1], "yaw": math.pi / 2},
+             {"center": [-2.05, 0], "size": [4.2, 0.1], "yaw": math.pi / 2}]
+    world = parse_world({"name": "passage", "robot": {"pose": [-1.5, 0.0, 0.0]}, "walls": walls})
+    grid = rasterize_world(world, RES, margin=0.3)
+    geometry = GridGeometry(RES, grid.origin[0], grid.origin[1], grid.width, grid.height)
+    plan = plan_path(costmap_of(grid, geometry).costs(), geometry, (-1.5, 0.0), (1.5, 0.0))
+    assert plan.path is not None, offset
+    inside = plan.path[np.abs(plan.path[:, 0]) < 0.45]
+    assert np.all((inside[:, 1] - south > 0.15) & (north - inside[:, 1] > 0.15))  # the body's half width off
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2.5, -2.5, 2.5, 2.5))))
+    model.seed_map(grid)
+    costs, _, _ = model._path_costs((-1.5, 0.0, 0.0))
+    assert np.isfinite(costs[model.grid.geometry.cell_of(1.5, 0.0)]), offset  # the explorer calls it reachable

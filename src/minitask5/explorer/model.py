@@ -27,7 +27,7 @@ from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_beari
 from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
 from minitask5.explorer.safety import MotionSafety
 from minitask5.explorer.targets import Target, TargetSearch
-from minitask5.robot import WAFFLE
+from minitask5.robot import INSCRIBED_RADIUS, WAFFLE
 from minitask5.scan import ScanPoints, transform_points
 
 BODY_CELLS = 2  # cells round the centre's path that the body has surely covered (0.1 m at 0.05 m a cell)
@@ -45,9 +45,10 @@ class ModelConfig:
     min_unseen_area: float = 0.3  # m^2
     sweep_min_area: float = 0.1  # m^2: when nothing larger is left, unseen areas this large that a view takes in
     sweep_until: float = 0.8  # m^2: are looked at while more than this much reachable floor is unseen
+    sweep_reach: float = 3.0  # m: and only from views within this path length of the robot
     unseen_chunk: float = 2.0  # m: unseen areas larger than this squared are cut into squares of this side
     unseen_join: float = 1.0  # m: unseen pieces nearer each other than this are one area
-    robot_radius: float = 0.18  # m: as the planner's, so that what the explorer calls reachable is
+    robot_radius: float = INSCRIBED_RADIUS  # m: as the planner's, so that what the explorer calls reachable is
     keepout_radius: float = 0.27  # m: goals keep this far off tiles, so the body can turn there
     tile_clearance: float = TILE_CLEARANCE  # m: paths keep this far off tiles, as the planner's hard limit
     turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there

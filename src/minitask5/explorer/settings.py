@@ -11,6 +11,7 @@ from minitask5.mapping.coverage import CoverageConfig
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.params import ParamSpec
+from minitask5.robot import INSCRIBED_RADIUS
 from minitask5.scan import NO_RETURN_ZERO_MODES
 from minitask5.perception.blobs import BlobConfig, ColorClass
 from minitask5.perception.objects import MemoryConfig
@@ -71,7 +72,7 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("map_update_period", float, 0.0, "s", "Shortest time between two grid updates (0: every decision cycle; the "
       "original design updated once a second).", 0.0),
     P("camera_range", float, 2.5, "m", "Range within which camera coverage counts a cell as searched.", 0.5),
-    P("robot_radius", float, 0.18, "m", "Clearance the planner keeps from obstacles (keep equal to move_base's).",
+    P("robot_radius", float, INSCRIBED_RADIUS, "m", "Clearance the planner keeps from obstacles (keep equal to move_base's inscribed radius).",
       0.05),
     P("keepout_radius", float, 0.27, "m", "Clearance from tiles that goals keep (the body turns there) and the "
       "planner prefers (keep equal to the navigator's).", 0.05),
@@ -117,7 +118,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("sweep_min_area", float, 0.1, "m^2", "When no larger target is left, unseen areas of at least this much "
       "that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ...", 0.0),
     P("sweep_until", float, 0.8, "m^2", "... while more than this much of the floor a path reaches is unseen by "
-      "the camera.", 0.0),
+      "the camera ...", 0.0),
+    P("sweep_reach", float, 3.0, "m", "... and only those whose view lies within this path length of the robot "
+      "(a sliver across the arena is not worth the drive).", 0.0),
     P("unseen_join", float, 1.0, "m", "Pieces of floor the camera has not seen that lie nearer each other than "
       "this count as one area (0: each piece alone).", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a reached or failed one is the same goal.", 0.0),
@@ -200,7 +203,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
                             merge_radius=p["association_radius"] + ModelConfig.found_margin),
         min_unseen_area=p["min_unseen_area"], sweep_min_area=p["sweep_min_area"],
-        sweep_until=p["sweep_until"], unseen_join=p["unseen_join"],
+        sweep_until=p["sweep_until"], sweep_reach=p["sweep_reach"], unseen_join=p["unseen_join"],
         detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"],
         known_object_rule=p["known_object_rule"],

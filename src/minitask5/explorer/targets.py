@@ -199,6 +199,8 @@ class TargetSearch:
             if goal is None:
                 continue
             gx, gy, path = goal
+            if views_only and path > self.model.config.sweep_reach:
+                continue  # a sliver far off is not worth the drive (an end sweep across the arena ran past 600 s)
             area = rows.size * res ** 2
             score = path - self.model.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0

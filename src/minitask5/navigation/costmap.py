@@ -19,6 +19,7 @@ import numpy as np
 
 from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
 from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
+from minitask5.robot import INSCRIBED_RADIUS
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
 BAND_COST = 252  # a cell in a tile's band (nearer than keepout_radius, clear of the hard limit): the dearest passable
@@ -29,7 +30,7 @@ TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round 
 class CostmapConfig:
     """Radii (m) and thresholds of the costmap."""
 
-    robot_radius: float = 0.18  # m: the centre never comes closer than this to an obstacle
+    robot_radius: float = INSCRIBED_RADIUS  # m: the centre never comes closer than this to an obstacle's edge
     inflation_radius: float = 0.55  # m: beyond this an obstacle adds no cost
     cost_scaling_factor: float = 8.0  # 1/m: how fast inflated cost decays (costmap_2d's formula)
     keepout_radius: float = 0.27  # m: the centre prefers this far from tiles (the waffle's swept radius)

@@ -11,6 +11,7 @@ from minitask5.navigation.navigator import NavigatorConfig
 from minitask5.navigation.planner import PlannerConfig
 from minitask5.navigation.safety import SafetyConfig
 from minitask5.params import ParamSpec
+from minitask5.robot import INSCRIBED_RADIUS
 from minitask5.scan import NO_RETURN_ZERO_MODES
 
 P = ParamSpec
@@ -29,7 +30,7 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
       "stood (a 0.15 m disc, priced as inscribed space) for this long, unless no other way is left (0: never).", 0.0),
     P("allow_unknown", bool, True, "-", "Plan through unknown cells, as move_base's planners do."),
     P("unknown_price", float, 2.0, "-", "Path price per metre through unknown cells (free floor is 1).", 1.0),
-    P("robot_radius", float, 0.18, "m", "Closest the robot's centre may come to an obstacle.", 0.05),
+    P("robot_radius", float, INSCRIBED_RADIUS, "m", "Closest the robot's centre may come to an obstacle's edge (the waffle's half width + 0.01 m, as move_base's inscribed radius).", 0.05),
     P("keepout_radius", float, 0.27, "m", "Distance from a tile the robot's centre prefers (the swept radius: it "
       "can turn there); nearer costs the most a passable cell can.", 0.05),
     P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
