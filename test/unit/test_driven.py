@@ -9,6 +9,7 @@ from minitask5.maps import rasterize_tiles
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL
 from minitask5.navigation.planner import plan_path
+from minitask5.robot import INSCRIBED_RADIUS
 
 from test_navigation_core import RES, costmap_of, room
 
@@ -19,6 +20,7 @@ WALL = (0.0, -0.5, 2.9, np.pi / 2)  # centre, length along y: y in [-1.95, 0.95]
 TILE = (0.0, 1.7)
 GAP_Y = 1.2  # m: the gap's middle on the grid
 SWEPT = 0.27  # m: a clearance as large as the swept radius, as the keepout band was before issue 15
+OLD_RADIUS = 0.18  # m: the circle the planners kept round the centre then (now INSCRIBED_RADIUS, 0.163 m)
 
 
 def gap_world():
@@ -46,15 +48,15 @@ def test_a_gap_of_0_45_m_between_a_wall_and_a_tile_is_passable_at_a_price_and_ha
     assert plan.path is not None
     near = plan.path[np.abs(plan.path[:, 0]) < 0.1]
     assert np.all(1.40 - near[:, 1] > TILE_CLEARANCE - RES / 2)  # the body's side keeps 0.05 m off the tile
-    assert np.all(near[:, 1] - 0.95 > 0.18 - RES / 2)  # and the wall its robot_radius
+    assert np.all(near[:, 1] - 0.95 > INSCRIBED_RADIUS - RES / 2)  # and the wall its robot_radius
 
 
 def test_with_the_swept_radius_as_the_limit_the_gap_is_closed_and_the_explorer_agrees():
     grid, geometry, tiles, tile_geometry = gap_world()
-    closed = costmap_of(grid, geometry, tile_clearance=SWEPT)
+    closed = costmap_of(grid, geometry, tile_clearance=SWEPT, robot_radius=OLD_RADIUS)
     closed.set_keepout(tiles.data, tile_geometry)
     assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None
-    model = explorer_model(grid, tiles, tile_geometry, tile_clearance=SWEPT)
+    model = explorer_model(grid, tiles, tile_geometry, tile_clearance=SWEPT, robot_radius=OLD_RADIUS)
     assert not model._drivable()[model.grid.geometry.cell_of(0.0, GAP_Y)]
     drivable = explorer_model(grid, tiles, tile_geometry)._drivable()
     assert any(drivable[model.grid.geometry.cell_of(0.0, y)] for y in np.arange(1.0, 1.45, RES))
@@ -62,10 +64,10 @@ def test_with_the_swept_radius_as_the_limit_the_gap_is_closed_and_the_explorer_a
 
 def test_the_navigator_plans_back_through_a_gap_it_drove_through_but_never_over_the_tile(clearance=SWEPT):
     grid, geometry, tiles, tile_geometry = gap_world()
-    closed = costmap_of(grid, geometry, tile_clearance=clearance)
+    closed = costmap_of(grid, geometry, tile_clearance=clearance, robot_radius=OLD_RADIUS)
     closed.set_keepout(tiles.data, tile_geometry)
     assert plan_path(closed.costs(), geometry, (1.0, GAP_Y), (-1.0, GAP_Y)).path is None  # the limit closes it
-    costmap = costmap_of(grid, geometry, tile_clearance=clearance)
+    costmap = costmap_of(grid, geometry, tile_clearance=clearance, robot_radius=OLD_RADIUS)
     costmap.set_keepout(tiles.data, tile_geometry)
     for x in np.arange(-1.0, 1.01, 0.02):  # it drove through before the tile was seen
         costmap.add_driven(float(x), GAP_Y)

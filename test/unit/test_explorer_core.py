@@ -702,7 +702,7 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
 def test_a_sliver_farther_than_sweep_reach_is_not_worth_the_drive():
     """The prebuilt-map mission (clean-clone make test) ran into its 600 s limit driving 9 m for a 0.1 m^2
     sliver, one after another."""
-    for reach, expected in ((3.0, ["sliver"]), (1.0, [])):
+    for reach, expected in ((3.0, ["sliver"]), (0.3, [])):
         model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1, sweep_reach=reach)
         model.coverage.seen[(xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)] = False  # ~2 m from the robot
         model.near_floor = 0.26

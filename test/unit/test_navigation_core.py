@@ -134,10 +134,10 @@ def test_planner_reports_no_path_to_an_enclosed_goal_and_inside_a_wall():
     cost = costmap_of(grid, geometry).costs()
     enclosed = plan_path(cost, geometry, (-1.5, 0.0), (1.0, 0.0))
     assert enclosed.path is None and "not connected" in enclosed.reason
-    in_wall = plan_path(cost, geometry, (-1.5, 0.0), (0.0, 1.99))
+    in_wall = plan_path(cost, geometry, (-1.5, 0.0), (0.0, 1.99), PlannerConfig(goal_search_radius=0.2))
     assert in_wall.path is None and "obstacle" in in_wall.reason
-    near_wall = plan_path(cost, geometry, (-1.5, 0.0), (-1.0, 1.75))  # in inscribed space: moved
-    assert near_wall.path is not None and near_wall.goal_used[1] < 1.75
+    near_wall = plan_path(cost, geometry, (-1.5, 0.0), (-1.0, 1.8))  # in inscribed space: moved
+    assert near_wall.path is not None and near_wall.goal_used[1] < 1.8
 
 
 def test_planner_lets_a_robot_near_a_wall_escape_and_treats_unknown_as_configured():
@@ -207,7 +207,7 @@ def test_navigator_aborts_an_unreachable_goal_after_planner_patience():
     _, grid, geometry = room()
     messages = []
     nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(planner_patience=2.0), log=messages.append)
-    nav.set_goal(0.0, 1.99, 0.0, now=0.0)
+    nav.set_goal(0.0, 2.2, 0.0, now=0.0)  # beyond the room's north wall
     t, out = 0.0, None
     while t < 20.0:
         out = nav.update(t, (-1.5, 0.0, 0.0), np.zeros((0, 2)), clearance=3.0)

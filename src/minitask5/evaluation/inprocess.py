@@ -105,10 +105,9 @@ class InProcessMission:
                  explorer_map: Optional[GridMap] = None, log: logging.Logger = LOG):
         config, self.settings = sim_config(sim_values)
         self.sim = Simulator(world, config)
+        start = tuple(explorer_values[f"initial_pose_{axis}"] for axis in "xya")
         self.frames = InProcessFrames(self.sim, self.settings.localization, self.settings.localization_period,
-                                      explorer_values["localise"], (explorer_values["initial_pose_x"],
-                                      explorer_values["initial_pose_y"], explorer_values["initial_pose_a"]),
-                                      explorer_values["localise_reach"])
+                                      explorer_values["localise"], start, explorer_values["localise_reach"])
         self.clock = 0.0
         throttled = ThrottledLog(log.info, log.warning, log.error, lambda: self.clock)
         self.mission = Mission(explorer_values, throttled, Names())

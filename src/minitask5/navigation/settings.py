@@ -30,7 +30,8 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
       "stood (a 0.15 m disc, priced as inscribed space) for this long, unless no other way is left (0: never).", 0.0),
     P("allow_unknown", bool, True, "-", "Plan through unknown cells, as move_base's planners do."),
     P("unknown_price", float, 2.0, "-", "Path price per metre through unknown cells (free floor is 1).", 1.0),
-    P("robot_radius", float, INSCRIBED_RADIUS, "m", "Closest the robot's centre may come to an obstacle's edge (the waffle's half width + 0.01 m, as move_base's inscribed radius).", 0.05),
+    P("robot_radius", float, INSCRIBED_RADIUS, "m", "Closest the robot's centre may come to an obstacle's edge (the "
+      "waffle's half width + 0.01 m, as move_base's inscribed radius).", 0.05),
     P("keepout_radius", float, 0.27, "m", "Distance from a tile the robot's centre prefers (the swept radius: it "
       "can turn there); nearer costs the most a passable cell can.", 0.05),
     P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
