@@ -514,6 +514,26 @@ def test_a_wedged_robot_backs_out_along_the_way_it_came_before_the_next_goal():
     assert command.drive is None and command.goal[:2] == (-2.0, 0.0)
 
 
+def test_a_goal_that_fails_after_a_long_pause_is_no_wedge():
+    """The wedge clock counted a pause (or a stale scan, a blind camera) as time without driving: a goal failing
+    soon after the robot was held still for 20 s started a back-out from open floor."""
+    arb = arbiter()
+    ways_out = []
+
+    def at(now, state, driven):
+        ctx = context(now=now, goal_state=state)
+        ctx.path_length = driven
+        ctx.escape = lambda: ways_out.append(now) or (-0.05, 0.1)
+        return ctx
+
+    arb.step(at(0.0, "idle", 0.0))
+    arb.step(at(1.0, "active", 0.5))
+    arb.hold()  # paused from 1 s to 40 s: the mission asks no behaviour
+    arb.step(at(40.0, "idle", 0.5))  # resumed: the goal is sent again
+    command, _ = arb.step(at(42.0, "aborted", 0.52))
+    assert not ways_out and command.drive is None  # no back-out: chosen again or the next target
+
+
 def test_a_goal_that_fails_while_the_robot_drives_needs_no_way_out():
     arb = arbiter()
     arb.step(context(now=0.0))

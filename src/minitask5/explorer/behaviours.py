@@ -110,6 +110,10 @@ class Behaviour:
         """Update what the behaviour tracks (its triggers, its target) from this cycle's view; called by the
         arbiter just before :meth:`wants`, which only answers."""
 
+    def hold(self) -> None:
+        """The mission holds the robot still before any behaviour is asked (a pause, a stale scan, a blind
+        camera): whatever the behaviour times must not count that wait."""
+
     def wants(self, ctx: Context) -> bool:
         raise NotImplementedError
 
@@ -473,6 +477,9 @@ class Explore(Behaviour):
         self.goal, self.sent = None, False
         return Command(cancel=True)
 
+    def hold(self) -> None:
+        self.drove_at = -math.inf  # a pause is not a wedge: the clock starts again at the next act
+
     def _note_motion(self, ctx: Context) -> None:
         if ctx.path_length - self.drove_length >= MIN_MOTION or not math.isfinite(self.drove_at):
             self.drove_at, self.drove_length = ctx.now, ctx.path_length
@@ -595,6 +602,11 @@ class Arbiter:
         if command.drive is None and command.goal is None and handover.drive is not None:
             command.drive = handover.drive
         return command, chosen
+
+    def hold(self) -> None:
+        """The mission holds the robot still this cycle, without asking the behaviours (see Behaviour.hold)."""
+        for behaviour in self.behaviours:
+            behaviour.hold()
 
     def reconfigure(self, config: BehaviourConfig) -> None:
         """Give every behaviour a new config (live parameter changes); their state is kept."""

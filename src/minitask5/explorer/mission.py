@@ -178,8 +178,10 @@ class Mission:
         return None
 
     def _hold_still(self) -> CycleOutput:
-        """Stop, cancel the goal, and do not count the wait toward ``stuck`` (stale laser, blind camera, pause)."""
+        """Stop, cancel the goal, and do not count the wait toward ``stuck`` nor a wedge (stale laser, blind camera,
+        pause)."""
         self.progress.hold()
+        self.arbiter.hold()
         return CycleOutput(Command(drive=(0.0, 0.0), cancel=True))
 
     def _safe(self, command: Command, pose: Pose) -> Command:
