@@ -19,6 +19,17 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 
+def _interrupt(signum, frame) -> None:
+    """SIGTERM as Ctrl-C: pytest then unwinds, so that run_launch's ``finally`` and the fixtures end what they
+    started (by default SIGTERM ends the interpreter at once, and roslaunch, the master and the nodes of a test
+    under way were left running)."""
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def pytest_configure(config) -> None:
+    signal.signal(signal.SIGTERM, _interrupt)
+
+
 def free_port() -> int:
     """A TCP port on loopback that nothing listens on right now."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
