@@ -709,7 +709,7 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26
     unseen = model.targets((-1.0, 0.8, 0.0), blacklist=[])
-    assert [t.kind for t in unseen] == ["sliver"]
+    assert [t.kind for t in unseen] == ["sliver"] and unseen[0].one_try
     assert len(unseen) == 1
     goal = unseen[0]
     assert not sliver[model.grid.geometry.cell_of(goal.x, goal.y)]  # a view of it, not a drive into it
@@ -733,7 +733,7 @@ def test_a_sliver_whose_goal_fails_is_given_up_at_once():
     """The training world on the real move_base: views of slivers aborted beside the slanted posts came back
     after the back-off, one after another, until the mission ran into its time limit."""
     arb = arbiter()
-    sliver = Target(1.0, 1.0, 0.0, "sliver", 1.0, gain_m2=0.15)
+    sliver = Target(1.0, 1.0, 0.0, "sliver", 1.0, gain_m2=0.15, one_try=True)
     arb.step(context(now=0.0, targets=[sliver]))
     arb.step(context(now=2.0, goal_state="aborted", targets=[sliver]))
     explore = arb.behaviours[-1]

@@ -464,11 +464,11 @@ class Explore(Behaviour):
         return None
 
     def _give_up(self, why: Optional[str], ctx: Context) -> Command:
-        """Drop the goal under way (counted as a failure with ``why``, unless None: a sliver of the end sweep is
-        given up for good at once) and cancel it; a failure of a robot that has not driven for ``wedge_time``
-        starts a way out (``_back_out``)."""
+        """Drop the goal under way (counted as a failure with ``why``, unless None; a ``one_try`` target, a sliver
+        of the end sweep, is given up for good at once) and cancel it; a failure of a robot that has not driven
+        for ``wedge_time`` starts a way out (``_back_out``)."""
         if why is not None and self.goal is not None:
-            self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.kind == "sliver")
+            self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.one_try)
             if self.config.back_out_distance > 0.0 and ctx.now - self.drove_at >= self.config.wedge_time:
                 self.log(f"explorer: wedged ({ctx.now - self.drove_at:.0f} s without driving "
                          f"{MIN_MOTION:.1f} m): backing out along the way it came")

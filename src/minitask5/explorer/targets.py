@@ -44,6 +44,7 @@ class Target:
     path_m: float = math.inf  # path length from the robot on the explorer's grid (m)
     gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
     look_at: Optional[Tuple[float, float]] = None  # m: the middle of the unseen area a camera target's goal views
+    one_try: bool = False  # given up for good at its first failure (the end sweep's slivers: not worth a retry)
 
 
 class TargetSearch:
@@ -204,7 +205,8 @@ class TargetSearch:
             area = rows.size * res ** 2
             score = path - self.model.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
-            out.append(Target(gx, gy, yaw, "sliver" if views_only else "unseen", score, path, area, (cx, cy)))
+            out.append(Target(gx, gy, yaw, "sliver" if views_only else "unseen", score, path, area, (cx, cy),
+                              one_try=views_only))
         return out
 
     def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,
