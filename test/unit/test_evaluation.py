@@ -193,3 +193,30 @@ def test_package_files_are_found_in_the_source_tree_and_a_missing_one_is_named(t
     assert (package_path("config") / "explorer.yaml").is_file()
     with pytest.raises(FileNotFoundError, match="no_such_folder: not in the package"):
         package_path("no_such_folder")
+
+
+def test_a_mission_ended_by_the_evaluators_ctrl_c_is_no_result_and_resume_runs_it_again(tmp_path):
+    """Ctrl-C on evaluate ended the running missions, and each left a result.json (an error, or the report of half
+    a mission) that --resume then took as the mission's result."""
+    import threading
+    import time as clock
+    from pathlib import Path
+
+    from minitask5.evaluation import runner
+    from minitask5.evaluation.cli import earlier_result
+    from minitask5.evaluation.runner import MissionSpec, end_all_running, run_mission
+
+    room = Path(__file__).resolve().parents[1] / "data" / "worlds" / "room_red_ahead.yaml"
+    spec = MissionSpec(open_world(str(room)), room, "default", 1, tmp_path / "m", time_limit=600.0,
+                       engine="inprocess")
+    out = {}
+    worker = threading.Thread(target=lambda: out.update(run_mission(spec, None)))
+    try:
+        worker.start()
+        clock.sleep(4.0)
+        assert end_all_running() == 1
+        worker.join(60)
+    finally:
+        runner._ending.clear()
+    assert out["interrupted"] and not (tmp_path / "m" / "result.json").exists()
+    assert earlier_result(spec) is None  # so --resume runs it again

@@ -161,7 +161,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         for future in futures:
             future.cancel()
         print(f"\nevaluate: interrupted; ended {end_all_running()} running missions", file=sys.stderr)
-        results += [f.result() for f in futures if f.done() and not f.cancelled() and f.result() not in results]
+        results += [f.result() for f in futures if f.done() and not f.cancelled()
+                    and not f.result().get("interrupted") and f.result() not in results]
     pool.shutdown(wait=True)
     if not results:
         return 130
