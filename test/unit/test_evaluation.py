@@ -211,12 +211,10 @@ def test_a_mission_ended_by_the_evaluators_ctrl_c_is_no_result_and_resume_runs_i
                        engine="inprocess")
     out = {}
     worker = threading.Thread(target=lambda: out.update(run_mission(spec, None)))
-    try:
-        worker.start()
-        clock.sleep(4.0)
-        assert end_all_running() == 1
-        worker.join(60)
-    finally:
-        runner._ending.clear()
+    worker.start()
+    clock.sleep(4.0)
+    assert end_all_running() == 1
+    worker.join(60)
+    assert not runner._ended  # only that mission was marked: the next one runs as usual
     assert out["interrupted"] and not (tmp_path / "m" / "result.json").exists()
     assert earlier_result(spec) is None  # so --resume runs it again

@@ -56,6 +56,11 @@ class InProcessFrames:
         """An odometry pose in the map frame with the correction of now."""
         return compose(self.correction, odom_pose)
 
+    def as_tf(self, odom_pose: Pose, true_pose: Pose) -> Pose:
+        """The map pose tf gives, with the correction of now, for a sensor that was at ``odom_pose`` (odom frame)
+        and truly at ``true_pose``: the truth itself with a perfect localiser."""
+        return true_pose if self.truth else self.place(odom_pose)
+
     def sensor(self, offset: Offset = (0.0, 0.0, 0.0)) -> Pose:
         """Map pose of the body (or a sensor at ``offset``) now."""
         if self.truth:
@@ -66,7 +71,7 @@ class InProcessFrames:
         """The laser's map pose for ``scan`` taken at ``odom_pose`` (odom frame): matched to the walls when the
         explorer localises itself (updating the correction), else as tf gives it."""
         pose = self.matcher.pose_for(odom_pose, scan, reach=self.reach) if self.matcher is not None else \
-            (true_pose if self.truth else self.place(odom_pose))
+            self.as_tf(odom_pose, true_pose)
         self._errors.append(math.hypot(pose[0] - true_pose[0], pose[1] - true_pose[1]))
         return pose
 

@@ -24,7 +24,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, NamedTuple, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -48,6 +48,7 @@ from minitask5.params import ParamSpec, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return
+from minitask5.sim.camera import encode_jpeg
 from minitask5.sim.settings import SIM_PARAMS, sim_config
 from minitask5.sim.simulator import Simulator
 from minitask5.world import World, WorldError, open_world
@@ -66,6 +67,17 @@ def load_values(specs: Tuple[ParamSpec, ...], *files: Optional[Path], **given: A
     values.update(given)
     return read_params(specs, lambda name, default: values.get(name[1:], default), source="in-process mission",
                        present=values.keys())
+
+
+class LatestScan(NamedTuple):
+    """The latest scan as the nodes get it: classified points, stamp (sim s), where the laser was (odometry and
+    true poses) and the raw ranges."""
+
+    points: ScanPoints
+    stamp: float
+    odom_pose: Pose
+    true_pose: Pose
+    ranges: np.ndarray
 
 
 @dataclass
@@ -128,8 +140,7 @@ class InProcessMission:
         cam = config.camera
         self.intrinsics = Intrinsics.from_k([cam.fx, 0.0, cam.cx, 0.0, cam.fx, cam.cy, 0.0, 0.0, 1.0],
                                             cam.width, cam.height)
-        # points, stamp, the laser's odometry and true poses, ranges
-        self._scan: Optional[Tuple[ScanPoints, float, Pose, Pose, Any]] = None
+        self._scan: Optional[LatestScan] = None
         self._laser_pose: Optional[Pose] = None  # the latest scan's laser pose in the map frame, once placed
         self._scan_to_mission = self._scan_to_navigator = False  # a new scan not yet taken
         self._image: Optional[Tuple[np.ndarray, Pose, Pose]] = None  # pixels, the camera's odometry and true poses
@@ -177,8 +188,8 @@ class InProcessMission:
         cfg = self.sim.config.laser  # its layout is checked when the simulator is made
         points = classify_scan(ranges, cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max,
                                zero_no_return=zero_means_no_return(ranges, self.p["no_return_zero"]))
-        self._scan = (points, now, self.frames.odom_pose(WAFFLE.scan_xyz), self.sim.sensor_pose(WAFFLE.scan_xyz),
-                      ranges)
+        self._scan = LatestScan(points, now, self.frames.odom_pose(WAFFLE.scan_xyz),
+                                self.sim.sensor_pose(WAFFLE.scan_xyz), ranges)
         self._laser_pose = None
         self._scan_to_mission = self._scan_to_navigator = True
         return False
@@ -197,7 +208,7 @@ class InProcessMission:
             return None
         pixels, odom_pose, true_pose = self._image
         self._image = None
-        x, y, yaw = true_pose if self.frames.truth else self.frames.place(odom_pose)
+        x, y, yaw = self.frames.as_tf(odom_pose, true_pose)
         return ImageInput(pixels, self.intrinsics, CameraPose(x, y, yaw, WAFFLE.camera_height))
 
     def _placed_laser(self) -> Optional[Pose]:
@@ -205,21 +216,21 @@ class InProcessMission:
         if self._scan is None:
             return None
         if self._laser_pose is None:
-            points, _, odom_pose, true_pose, _ = self._scan
-            self._laser_pose = self.frames.laser_for_scan(odom_pose, true_pose, points)
+            scan = self._scan
+            self._laser_pose = self.frames.laser_for_scan(scan.odom_pose, scan.true_pose, scan.points)
         return self._laser_pose
 
     def _navigator_laser(self) -> Pose:
         """The latest scan's laser pose as the navigator's tf lookup gives it: the correction of now."""
-        _, _, odom_pose, true_pose, _ = self._scan
-        return true_pose if self.frames.truth else self.frames.place(odom_pose)
+        assert self._scan is not None
+        return self.frames.as_tf(self._scan.odom_pose, self._scan.true_pose)
 
     # ----------------------------------------------------------------- the explorer
 
     def _explorer(self, now: float) -> bool:
         inp = CycleInput(now=now, pose=self._pose, goal_state=self.goal.state())
         if self._scan is not None:
-            points, stamp, _, _, ranges = self._scan
+            points, stamp, ranges = self._scan.points, self._scan.stamp, self._scan.ranges
             inp.scan = ScanInput(points, self.sim.config.laser.range_max, now - stamp)
             if self._pose is not None and inp.scan.age <= self.p["scan_timeout"] and self._scan_to_mission:
                 self._scan_to_mission = False
@@ -262,7 +273,7 @@ class InProcessMission:
     def _navigator_cycle(self, now: float) -> bool:
         pose, points, clearance, fresh = self._pose, np.zeros((0, 2)), 0.0, False
         if self._scan is not None:
-            scan, stamp, _, _, _ = self._scan
+            scan, stamp = self._scan.points, self._scan.stamp
             fresh = now - stamp <= self.np["scan_timeout"]
             if self._scan_to_navigator:
                 self._scan_to_navigator = False
@@ -283,7 +294,7 @@ class InProcessMission:
 
 def jpeg_round_trip(pixels: np.ndarray, quality: int) -> np.ndarray:
     """An RGB image as the explorer gets it through CompressedImage: JPEG at ``quality``, decoded again."""
-    _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    encoded = np.frombuffer(encode_jpeg(pixels, quality), dtype=np.uint8)
     return cv2.cvtColor(cv2.imdecode(encoded, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
 
 

@@ -17,7 +17,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Set
 
 import cv2
 
@@ -32,7 +32,7 @@ POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml"
                 "explore_lite": CONFIG_DIR / "explore_lite.yaml"}
 PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map: the navigator gets the world's
 _running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
-_ending = threading.Event()  # set once end_all_running was called: missions ended under way are no results
+_ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
 _running_lock = threading.Lock()
 
 
@@ -176,9 +176,9 @@ def end_launch(proc: subprocess.Popen, port: int) -> None:
 def end_all_running() -> int:
     """End every mission still running (Ctrl-C on the evaluator); returns how many there were. Each comes back
     from :func:`run_mission` marked ``interrupted``, with no result.json, so that ``--resume`` runs it again."""
-    _ending.set()
     with _running_lock:
         running = list(_running.items())
+        _ended.update(port for port, _ in running)
     for port, proc in running:
         end_launch(proc, port)
     return len(running)
@@ -205,7 +205,10 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
             with _running_lock:
                 _running.pop(port, None)
     wall = time.monotonic() - started
-    if _ending.is_set():  # ended by the evaluator's Ctrl-C: what it wrote is half a mission, not a result
+    with _running_lock:
+        interrupted = port in _ended
+        _ended.discard(port)
+    if interrupted:  # ended by the evaluator's Ctrl-C: what it wrote is half a mission, not a result
         return {"world": spec.world.name, "policy": spec.name, "seed": spec.seed, "engine": spec.engine,
                 "interrupted": True}
     if error is None and not (spec.folder / "report.json").exists():

@@ -18,7 +18,6 @@ import threading
 import time
 from typing import List, Optional, Tuple
 
-import cv2
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Quaternion, TransformStamped, Twist
@@ -33,6 +32,7 @@ from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.params import ParamError, read_params
 from minitask5.robot import WAFFLE
 from minitask5.ros.conversions import private_names
+from minitask5.sim.camera import encode_jpeg
 from minitask5.sim.localiser import LocaliserModel
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
@@ -255,9 +255,8 @@ class SimNode:
 
     def _compressed(self, pixels) -> CompressedImage:
         """A JPEG as image_transport's compressed publisher makes it (raspicam_node's format says "jpeg")."""
-        quality = [cv2.IMWRITE_JPEG_QUALITY, self.settings.camera_jpeg_quality]
-        _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), quality)
-        return CompressedImage(format="rgb8; jpeg compressed bgr8", data=encoded.tobytes())
+        return CompressedImage(format="rgb8; jpeg compressed bgr8",
+                               data=encode_jpeg(pixels, self.settings.camera_jpeg_quality))
 
     def _camera_info(self) -> CameraInfo:
         cfg = self.sim.config.camera

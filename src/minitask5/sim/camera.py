@@ -24,6 +24,13 @@ MAX_LAYERS = 8  # nearest hits painted per column; farther ones are behind a tal
 NEAR_PLANE = 0.02  # m: floor polygons are clipped at this depth before projection
 
 
+def encode_jpeg(pixels: np.ndarray, quality: int) -> bytes:
+    """An rgb8 image (H, W, 3) as the JPEG bytes a compressed camera sends (bgr8 inside, as image_transport's
+    compressed publisher and raspicam_node write it), at ``quality`` (1-100)."""
+    _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    return encoded.tobytes()
+
+
 def _clip_near(polygon: np.ndarray, near: float) -> np.ndarray:
     """Clip a polygon of (depth, lateral) points to depth >= ``near`` (Sutherland-Hodgman, one plane)."""
     kept = []
