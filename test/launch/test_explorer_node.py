@@ -21,9 +21,11 @@ def test_explorer_with_an_aborting_move_base_retries_answers_services_and_report
     nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_x{n}", "_speed:=3.0", "_camera_width:=320",
                 "_camera_height:=240")
     nodes.start("rosrun", "minitask5", "fake_move_base", "__name:=move_base", "_script:=[aborted]", "_delay:=0.5")
-    # retried without end, so that the mission goes on until Ctrl-C (with 2 retries it ends 'unreachable')
+    # Retried without end, so that the mission goes on until Ctrl-C (with 2 retries it ends 'unreachable'); the
+    # robot never moves, so without stuck_timeout 0 the mission would end 'stuck' after 120 s of sim time (40 s of
+    # wall time at speed 3: a loaded CI machine reached the service call after that).
     explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_x{n}", f"_report_path:={report}",
-                           "_progress_log_period:=2.0", "_goal_retries:=1000")
+                           "_progress_log_period:=2.0", "_goal_retries:=1000", "_stuck_timeout:=0.0")
     service = f"/explorer_x{n}/report"
     ros_client.wait_for_service(service, timeout=30)
     from visualization_msgs.msg import MarkerArray
