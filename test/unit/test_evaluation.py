@@ -218,3 +218,31 @@ def test_a_mission_ended_by_the_evaluators_ctrl_c_is_no_result_and_resume_runs_i
     assert not runner._ended  # only that mission was marked: the next one runs as usual
     assert out["interrupted"] and not (tmp_path / "m" / "result.json").exists()
     assert earlier_result(spec) is None  # so --resume runs it again
+
+
+def test_unseen_floor_is_where_the_laser_never_looked_when_the_simulator_says_not_a_map_a_few_cm_off(tmp_path):
+    """With nothing but the explorer correcting drift its map may lie a few cm off the world: measured on
+    that map, a strip along a wall is "unseen". The simulator's record of where the beams went is not."""
+    from minitask5.maps import GridMap
+    from minitask5.sim.coverage import LaserCoverage, world_geometry
+
+    truth = rasterize_world(WORLD, 0.05)
+    shifted = GridMap(truth.data, truth.resolution, (truth.origin[0] - 0.4, truth.origin[1]))  # 0.4 m west
+    folder = mission_folder(tmp_path / "shifted", true_reports())
+    save_map(shifted, folder, "report_map")
+    coverage = LaserCoverage(world_geometry(WORLD))
+    coverage.seen[:] = True  # the beams crossed every cell
+    stats = json.loads((folder / "stats.json").read_text())
+    (folder / "stats.json").write_text(json.dumps({**stats, "laser_seen": coverage.as_dict()}))
+    result = mission_result(WORLD, "default", 1, folder, 100.0, 50.0)
+    assert result["unseen_map_m2"] > 1.0  # the strip along the east walls, on the map alone
+    assert result["unseen_laser_m2"] == 0.0 and not result["premature"] and succeeded(result)
+
+    coverage.seen[:, : coverage.seen.shape[1] // 2] = False  # the west half never looked at
+    (folder / "stats.json").write_text(json.dumps({**stats, "laser_seen": coverage.as_dict()}))
+    early = mission_result(WORLD, "default", 1, folder, 100.0, 50.0)
+    assert early["unseen_laser_m2"] > 5.0 and early["premature"]
+
+    (folder / "stats.json").write_text(json.dumps({**stats, "laser_seen": {"resolution": 0.05}}))
+    broken = mission_result(WORLD, "default", 1, folder, 100.0, 50.0)
+    assert broken["finished"] == "error" and "laser_seen" in broken["error"]

@@ -358,3 +358,29 @@ def test_wheel_slip_moves_the_body_less_than_odometry_says():
     assert slipping.body.x < steady.body.x - 0.2  # the body lagged during the slips
     assert slipping.odom.x == pytest.approx(steady.odom.x, abs=0.05)  # the wheels turned in full
     assert slipping.stats()["faults"]["wheel_slips"] == slipping.faults.slip.count
+
+
+def test_the_laser_coverage_marks_the_floor_the_beams_crossed_and_not_what_lies_behind_walls_or_lost_returns():
+    from minitask5.sim.coverage import coverage_from_dict
+
+    world = open_world("comp4034_training")
+    sim = Simulator(world, SimConfig(seed=1))
+    x, y, yaw = sim.sensor_pose(WAFFLE.scan_xyz)
+    sim.published_scan()
+    seen, geometry = sim.coverage.seen.copy(), sim.coverage.geometry
+    assert seen[geometry.cell_of(x, y - 1.5)]  # down the spawn corridor
+    assert not seen[geometry.cell_of(x + 1.5, y)]  # beyond the corridor's east wall
+    assert not seen[geometry.cell_of(1.0, -1.0)]  # the far room
+    back = coverage_from_dict(sim.stats(with_coverage=True)["laser_seen"])
+    assert back[0] == geometry and np.array_equal(back[1], seen)
+
+    sim.coverage.seen[:] = False
+    sim.coverage._marked_at = None
+    lost = np.zeros(sim.config.laser.beams, dtype=np.float32)  # every return lost (zeros)
+    sim._mark_coverage(lost)
+    beside_the_wall = geometry.cell_of(x - 0.4, y)  # only beams that hit the corridor's west wall cross it
+    assert seen[beside_the_wall] and not sim.coverage.seen[beside_the_wall]
+    assert sim.coverage.seen[geometry.cell_of(x, y - 1.5)]  # down the corridor nothing lies within range_max
+    sim.coverage.seen[:] = False
+    sim._mark_coverage(sim.scan())  # at the same pose: not marked again (a still robot adds nothing)
+    assert not sim.coverage.seen.any()

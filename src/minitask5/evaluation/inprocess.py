@@ -323,7 +323,7 @@ def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed:
                                prebuilt if prebuilt_map else None)
     mission.run(time_limit, wall_limit)
     mission.mission.write_report(folder / "report.json", mission.clock)
-    stats = {**mission.sim.stats(), "errors": {"count": 0, "last": None},
+    stats = {**mission.sim.stats(with_coverage=True), "errors": {"count": 0, "last": None},
              "localisation_error": mission.frames.error_stats()}
     write_atomic(folder / "stats.json", json.dumps(stats, indent=2) + "\n")
 

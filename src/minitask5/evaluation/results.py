@@ -17,6 +17,7 @@ from minitask5.evaluation.scoring import score_objects
 from minitask5.gridgeom import GridGeometry, resample_nearest
 from minitask5.maps import FREE, OCCUPIED, UNKNOWN, GridMap, MapFileError, load_map, rasterize_tiles, rasterize_world
 from minitask5.robot import WAFFLE
+from minitask5.sim.coverage import coverage_from_dict
 from minitask5.world import World
 
 MATCH_RADIUS = 0.5  # m: a report farther than this from every true object of its class is false
@@ -78,6 +79,21 @@ def _reachable_and_observed(world: World, explored: Optional[GridMap]):
     return reachable, observed, truth.resolution
 
 
+def laser_unseen_m2(world: World, stats: Dict[str, Any]) -> Optional[float]:
+    """Area (m^2) of the floor the robot can reach that no beam of its laser looked at, by the simulator's
+    true poses (stats ``laser_seen``, sim/coverage.py); None when the statistics do not hold it (older runs).
+
+    Unlike :func:`unseen_floor_m2` this does not depend on how well the explorer registered its map: a map
+    mapped a few cm off along a wall leaves no strip "unseen" here."""
+    if not isinstance(stats.get("laser_seen"), dict):
+        return None
+    source, seen = coverage_from_dict(stats["laser_seen"])
+    truth = reachable_floor(world)
+    target = GridGeometry(truth.resolution, truth.origin[0], truth.origin[1], truth.width, truth.height)
+    observed = resample_nearest(seen.astype(np.int8), source, target, 0) == 1
+    return float(((truth.data == FREE) & ~observed).sum()) * truth.resolution ** 2
+
+
 def camera_unseen_m2(report: Dict[str, Any]) -> Optional[float]:
     """Drivable floor (m^2) the explorer's camera never saw, by its own count (None: not in the report).
     Reports from before ``camera_unseen_m2`` give the uncovered share of all mapped free floor instead."""
@@ -118,8 +134,13 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
     found_times = [reported[r]["found_at_s"] for r, _, _ in score.matches]
     all_found = score.all_found and bool(found_times)
     time_to_all = max(found_times) if all_found else None
+    map_unseen, camera_unseen = round(unseen_floor_m2(world, explored), 2), camera_unseen_m2(report)
+    try:
+        looked_unseen = laser_unseen_m2(world, stats)
+    except ValueError as err:
+        looked_unseen, problem = None, problem or f"{folder / 'stats.json'}: {err}"
+    laser_unseen = map_unseen if looked_unseen is None else round(looked_unseen, 2)
     finished = "error" if problem else report.get("finished")
-    laser_unseen, camera_unseen = round(unseen_floor_m2(world, explored), 2), camera_unseen_m2(report)
     return {
         "world": world.name, "policy": policy, "seed": seed,
         "finished": finished, "error": problem,
@@ -128,7 +149,7 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
         "collisions": stats.get("collisions"), "tile_entries": stats.get("tile_entries"),
         "coverage": round(laser_coverage(world, explored), 4),
         "camera_coverage": report.get("camera_coverage"),
-        "unseen_laser_m2": laser_unseen, "unseen_camera_m2": camera_unseen,
+        "unseen_laser_m2": laser_unseen, "unseen_map_m2": map_unseen, "unseen_camera_m2": camera_unseen,
         "premature": premature(finished, laser_unseen, camera_unseen),
         "unreached": report.get("unreached", []),
         "objects_total": score.objects_total, "objects_found": score.objects_found,

@@ -284,6 +284,7 @@ class SimNode:
         stats = self._stats()
         self.stats_pub.publish(String(data=json.dumps(stats)))
         if self.settings.stats_path:
+            stats["laser_seen"] = self.sim.coverage.as_dict()  # the file only: large, and read once, by the evaluation
             write_atomic(self.settings.stats_path, json.dumps(stats, indent=2) + "\n")
         rospy.loginfo(f"sim: {stats['sim_time_s']} s simulated, {stats['path_length_m']} m driven, "
                       f"{stats['collisions']} collisions, {stats['tile_entries']} tile entries"

@@ -17,6 +17,7 @@ from minitask5.robot import WAFFLE
 from minitask5.scan import compose
 from minitask5.sim.camera import Camera, CameraConfig
 from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes, rectangle_overlaps_circles
+from minitask5.sim.coverage import LaserCoverage, world_geometry
 from minitask5.sim.drive import BodyState, DriveLimits, integrate_pose, ramp_velocities
 from minitask5.sim.faults import FaultConfig, Faults
 from minitask5.sim.laser import Laser, LaserConfig
@@ -79,6 +80,7 @@ class Simulator:
         self._half = np.array([WAFFLE.length / 2.0, WAFFLE.width / 2.0])
         self.laser = Laser(self.scene, config.laser)
         self.camera = Camera(self.scene, config.camera)
+        self.coverage = LaserCoverage(world_geometry(world))
         streams = np.random.SeedSequence(config.seed).spawn(4)  # a fourth stream leaves the first three as they were
         self.laser_rng, self.camera_rng, self.odom_rng, fault_rng = (np.random.default_rng(s) for s in streams)
         self.faults = Faults(config.faults, fault_rng)
@@ -208,8 +210,23 @@ class Simulator:
         return self.camera.render(x, y, WAFFLE.camera_height, yaw, self.camera_rng)
 
     def published_scan(self) -> Optional[np.ndarray]:
-        """The scan as the faults let it out: None when it is lost, else ranges with any bad beams."""
-        return self.faults.scan(self.scan(), self.time)
+        """The scan as the faults let it out: None when it is lost, else ranges with any bad beams. The beams
+        that got out mark the floor the laser truly looked at (:attr:`coverage`)."""
+        ranges = self.faults.scan(self.scan(), self.time)
+        if ranges is not None:
+            self._mark_coverage(ranges)
+        return ranges
+
+    def _mark_coverage(self, ranges: np.ndarray) -> None:
+        pose = self.sensor_pose(WAFFLE.scan_xyz)
+        if not self.coverage.due(pose):
+            return
+        cfg = self.config.laser
+        with np.errstate(invalid="ignore"):
+            returned = np.isfinite(ranges) & (ranges >= cfg.range_min) & (ranges <= cfg.range_max)
+        open_beams = ~returned & ~np.isfinite(self.laser.true_ranges(*pose))  # nothing within range_max
+        lengths = np.where(returned, np.nan_to_num(ranges), np.where(open_beams, cfg.range_max, 0.0))
+        self.coverage.add(pose, self.laser.beam_angles, lengths)
 
     def published_image(self) -> Optional[np.ndarray]:
         """The image as the faults let it out: None when it is lost, else a fresh, frozen or dark frame."""
@@ -231,9 +248,10 @@ class Simulator:
 
     # ----------------------------------------------------------------- statistics
 
-    def stats(self) -> Dict[str, Any]:
-        """What happened so far, as JSON-ready data (sim time s, path m, counts and event lists)."""
-        return {
+    def stats(self, with_coverage: bool = False) -> Dict[str, Any]:
+        """What happened so far, as JSON-ready data (sim time s, path m, counts and event lists); with
+        ``with_coverage`` also ``laser_seen``, the floor the laser truly looked at (sim/coverage.py)."""
+        stats = {
             "world": self.world.name,
             "seed": self.config.seed,
             "sim_time_s": round(self.time, 3),
@@ -247,3 +265,6 @@ class Simulator:
             "odom_error_m": round(self.odom_error(), 3),
             "max_odom_error_m": round(self.max_odom_error, 3),
         }
+        if with_coverage:
+            stats["laser_seen"] = self.coverage.as_dict()
+        return stats
