@@ -6,6 +6,7 @@ import pytest
 
 from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, Explore, default_behaviours
 from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.robot import WAFFLE
@@ -186,7 +187,7 @@ def test_model_maps_sees_and_finds_a_hydrant_in_the_simulated_training_world():
     assert [o.label for o in found] == ["red object 1"]
     assert math.hypot(found[0].x - 1.026, found[0].y + 0.236) < 0.2
     assert model.coverage.seen.sum() > 100 and model.keepout.mask().sum() > 0  # it also saw tiles
-    targets = model.targets((1.0, 1.2, -1.57), blacklist=[])
+    targets = model.targets((1.0, 1.2, -1.57), blacklist=Blacklist())
     assert targets and all(np.isfinite(t.score) for t in targets)
     rows, cols = np.nonzero(model.keepout.mask())
     west = int(np.argmin(cols))  # the westmost tile cell: approach it from the west
@@ -400,15 +401,15 @@ def test_a_prebuilt_map_leaves_only_camera_targets():
     model.seed_map(rasterize_world(world, 0.05))
     assert model.coverage.seen.shape == model.grid.geometry.shape == model.keepout.mask().shape
     pose = (world.robot_pose.x, world.robot_pose.y, world.robot_pose.yaw)
-    targets = model.targets(pose, blacklist=[])
+    targets = model.targets(pose, blacklist=Blacklist())
     assert targets and {t.kind for t in targets} == {"unseen"}  # no laser frontier is left to explore
     # the floor is one unseen area of about 50 m^2: cut into 2 m squares, each a target of its own, so that
     # reaching the nearest (at the robot's own cell) and giving it up leaves the others
     assert len(targets) >= 10 and max(t.gain_m2 for t in targets) <= 4.0 + 1e-9
-    blacklist = [(targets[0].x, targets[0].y)]
+    blacklist = Blacklist(((targets[0].x, targets[0].y),))
     after = model.targets(pose, blacklist=blacklist)
     assert len(after) >= len(targets) - 1
-    assert all(math.hypot(t.x - blacklist[0][0], t.y - blacklist[0][1]) > 0.4 for t in after)
+    assert all(math.hypot(t.x - blacklist.points[0][0], t.y - blacklist.points[0][1]) > 0.4 for t in after)
 
 
 def test_original_design_goal_loop_cancels_each_goal_after_the_hold_time_and_sends_again():
@@ -634,7 +635,7 @@ def test_goals_keep_room_to_turn_where_the_area_allows():
     # the camera has seen all but a strip along the north wall (next to the robot, but hugging the wall)
     # that opens into a block in the north-east corner (far, but roomy)
     model.coverage.seen[(ys > 1.2) | ((xs > 0.6) & (ys > 0.5))] = False
-    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert unseen
     goal = unseen[0]
     assert 1.5 - abs(goal.x) >= 0.28 and 1.5 - abs(goal.y) >= 0.28, (goal.x, goal.y)  # room to turn there
@@ -649,7 +650,7 @@ def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
     model, xs, ys = square_room_model(min_unseen_area=0.05)
     model.coverage.seen[(xs > 0.3) & (ys < -0.3)] = False  # the south-east corner: 1.2 m x 1.2 m not seen
     model.near_floor = 0.26
-    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert len(unseen) == 1
     goal = unseen[0]
     outside = (xs <= 0.3) | (ys >= -0.3)
@@ -691,7 +692,7 @@ def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, 
     model, xs, ys = square_room_model(unseen_join=join, sweep_min_area=0.0)  # min_unseen_area 0.3 m^2
     for x0 in (-0.9, 0.0):  # two 0.4 m x 0.4 m pieces (0.16 m^2 each), 0.5 m apart
         model.coverage.seen[(xs > x0) & (xs < x0 + 0.4) & (ys > -0.2) & (ys < 0.2)] = False
-    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]) if t.kind == "unseen"]
+    unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert len(unseen) == expected
     if unseen:
         assert unseen[0].gain_m2 == pytest.approx(0.32, abs=0.03)  # m^2: both pieces, not the gap between
@@ -704,19 +705,19 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     sliver = (xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)  # 0.16 m^2 by the east wall
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26
-    assert not model.targets((-1.0, 0.8, 0.0), blacklist=[])  # under sweep_until (0.8 m^2) left: done
+    assert not model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())  # under sweep_until (0.8 m^2) left: done
     model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1)
     model.coverage.seen[sliver] = False
     model.near_floor = 0.26
-    unseen = model.targets((-1.0, 0.8, 0.0), blacklist=[])
+    unseen = model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())
     assert [t.kind for t in unseen] == ["sliver"] and unseen[0].one_try
     assert len(unseen) == 1
     goal = unseen[0]
     assert not sliver[model.grid.geometry.cell_of(goal.x, goal.y)]  # a view of it, not a drive into it
     assert abs(math.remainder(goal.yaw - math.atan2(0.0 - goal.y, 1.0 - goal.x), 2 * math.pi)) < 0.5
     model.coverage.seen[(xs < -0.3) & (ys < -0.3)] = False  # a larger area left: the sliver waits
-    assert {t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=[])} == {"unseen"}
-    assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=[]))
+    assert {t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())} == {"unseen"}
+    assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()))
 
 
 def test_a_sliver_farther_than_sweep_reach_is_not_worth_the_drive():
@@ -726,7 +727,7 @@ def test_a_sliver_farther_than_sweep_reach_is_not_worth_the_drive():
         model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1, sweep_reach=reach)
         model.coverage.seen[(xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)] = False  # ~2 m from the robot
         model.near_floor = 0.26
-        assert [t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=[])] == expected, reach
+        assert [t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())] == expected, reach
 
 
 def test_a_sliver_whose_goal_fails_is_given_up_at_once():
@@ -776,7 +777,7 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
             model.add_scan((0.0, 0.0, 0.0), classify_scan(laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0)),
                                                           cfg.angle_min, cfg.angle_increment, cfg.range_min,
                                                           cfg.range_max))
-        frontiers = [t for t in model.targets((0.0, 0.0, 0.0), blacklist=[]) if t.kind == "frontier"]
+        frontiers = [t for t in model.targets((0.0, 0.0, 0.0), blacklist=Blacklist()) if t.kind == "frontier"]
         assert any(t.x > 1.6 for t in frontiers) is expect_beyond, (rule, [(t.x, t.y) for t in frontiers])
     closed = model.closed_regions((0.0, 0.0, 0.0))  # what the body cannot get to, to be named at the end
     assert closed and all(t.x > 1.5 and t.kind == "closed" for t in closed) and max(t.gain_m2 for t in closed) >= 1.0
@@ -812,12 +813,12 @@ def test_every_goal_is_a_cell_the_robot_can_stand_on_even_where_a_wall_is_half_m
     hole = (np.abs(xs - 1.55) < 0.1) & (np.abs(ys) < 0.3)  # the east wall, unknown over 0.6 m
     model.grid.log_odds[hole], model.grid.observed[hole] = 0.0, False
     pose = (0.0, 0.0, 0.0)
-    near_hole = [t for t in model.targets(pose, blacklist=[]) if t.kind == "frontier" and t.x > 0.8]
+    near_hole = [t for t in model.targets(pose, blacklist=Blacklist()) if t.kind == "frontier" and t.x > 0.8]
     assert near_hole  # the hole is a frontier, its goal off the wall
     visited = [(1.0, y) for y in (-0.35, 0.0, 0.35)]  # been there, looked at it: 0.47 m from the wall
     costs, drivable, _ = model._path_costs(pose)
     g = model.grid.geometry
-    for target in model.targets(pose, blacklist=visited):
+    for target in model.targets(pose, blacklist=Blacklist(tuple(visited))):
         assert np.isfinite(costs[g.cell_of(target.x, target.y)]), target  # never a cell in the wall
 
 
@@ -896,7 +897,7 @@ def test_a_frontier_survives_behind_the_band_a_moving_laser_crossed_only_once():
     rows, cols = np.nonzero(cells)
     points = grid.geometry.centers_of(rows, cols)
     assert np.any((points[:, 0] > 4.0) & (np.abs(points[:, 1]) < 1.0))  # the frontier stands behind the band
-    assert any(t.kind == "frontier" for t in model.targets((1.0, 0.0, 0.0), blacklist=[]))
+    assert any(t.kind == "frontier" for t in model.targets((1.0, 0.0, 0.0), blacklist=Blacklist()))
 
 
 def test_later_sightings_of_a_found_object_keep_refining_it_unless_the_cardinal_rule_skips_them():
@@ -938,8 +939,8 @@ def test_a_frontier_that_survives_a_visit_is_offered_again_with_a_goal_away_from
     model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(0, 0, 3, 3))))
     model.seed_map(GridMap(data, 0.05, (0.0, 0.0)))
     pose = (0.5, 1.5, 0.0)
-    first = [t for t in model.targets(pose, []) if t.kind == "frontier"][0]
-    again = [t for t in model.targets(pose, [(first.x, first.y)]) if t.kind == "frontier"]
+    first = [t for t in model.targets(pose, Blacklist()) if t.kind == "frontier"][0]
+    again = [t for t in model.targets(pose, Blacklist(((first.x, first.y),))) if t.kind == "frontier"]
     assert again, "the frontier is still there: it must be offered again"
     assert math.hypot(again[0].x - first.x, again[0].y - first.y) > 0.4
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from minitask5.gridgeom import GridGeometry
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers, frontier_mask
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
@@ -161,8 +162,8 @@ def test_frontiers_of_a_half_explored_room():
 def test_frontier_min_size_blacklist_and_reachability():
     geometry, free, unknown = half_explored_room()
     assert find_frontiers(free, unknown, geometry, (0.5, 1.0), FrontierConfig(min_size=2.0)) == []
-    assert find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=[(1.9, 1.05)]) == []
-    assert len(find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=[(0.5, 0.5)])) == 1
+    assert find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=Blacklist(((1.9, 1.05),))) == []
+    assert len(find_frontiers(free, unknown, geometry, (0.5, 1.0), blacklist=Blacklist(((0.5, 0.5),)))) == 1
     blocked = np.full(free.shape, np.inf)
     assert find_frontiers(free, unknown, geometry, (0.5, 1.0), path_costs=blocked) == []
     with pytest.raises(ValueError, match="scoring must be one of"):
@@ -414,13 +415,13 @@ def test_nearest_scoring_marks_cells_unreachable_not_whole_frontiers_as_the_orig
     unknown = np.zeros((10, 20), bool)
     free[:, :10], unknown[:, 10:] = True, True  # one frontier along x = 4.75, rows 0..9
     robot = (1.0, 0.25)
-    config = FrontierConfig(scoring="nearest", blacklist_tolerance=0.4)
+    config = FrontierConfig(scoring="nearest")
     first = find_frontiers(free, unknown, geometry, robot, config)[0]
     assert first.goal == pytest.approx((4.75, 0.25)) and first.score == pytest.approx(3.75)
-    second = find_frontiers(free, unknown, geometry, robot, config, blacklist=[first.goal])[0]
+    second = find_frontiers(free, unknown, geometry, robot, config, blacklist=Blacklist((first.goal,), 0.4))[0]
     assert second.goal == pytest.approx((4.75, 0.75))  # the next cell of the same frontier
     everything = [geometry.center_of(r, 9) for r in range(10)]
-    assert find_frontiers(free, unknown, geometry, robot, config, blacklist=everything) == []
+    assert find_frontiers(free, unknown, geometry, robot, config, blacklist=Blacklist(tuple(everything), 0.4)) == []
 
 
 def test_the_global_frame_comes_from_tf_when_someone_publishes_it_and_from_own_matching_otherwise():
@@ -481,3 +482,17 @@ def test_sectors_name_the_nearest_hit_ahead_and_behind_and_the_mean_clearance_be
     assert around.left == np.mean([0.4, 1.0]) and around.right == np.mean([1.5, 3.0])
     empty = sectors(np.zeros(0), np.zeros(0), limit=3.5)
     assert (empty.front, empty.back, empty.left, empty.right) == (3.5, 3.5, 3.5, 3.5)
+
+
+def test_one_blacklist_says_what_the_same_goal_is_for_points_cells_and_grids():
+    geometry = GridGeometry(0.05, -2.0, -2.0, 80, 80)
+    blacklist = Blacklist(((0.0, 0.0), (1.0, -0.5)), tolerance=0.4)
+    assert (0.3, 0.2) in blacklist and (0.0, 0.41) not in blacklist and (1.0, -0.1) in blacklist
+    assert (0.5, 0.5) not in Blacklist() and len(blacklist.plus((1.5, 1.5))) == 3
+    rows, cols = np.nonzero(np.ones(geometry.shape, dtype=bool))
+    centres = geometry.centers_of(rows, cols)
+    inside = ~blacklist.clear_of(centres)
+    assert np.array_equal(inside, np.array([tuple(c) in blacklist for c in centres]))
+    covered = blacklist.mask(geometry, margin_cells=1)[rows, cols]
+    assert np.all(covered[inside])  # with a cell of margin the grid covers every cell a goal check would refuse
+    assert not Blacklist().mask(geometry).any()

@@ -17,6 +17,7 @@ from minitask5.explorer.model import ObjectInView
 from minitask5.explorer.safety import ESCAPE_SPEED
 from minitask5.explorer.targets import Target
 from minitask5.geometry import Pose, wrap_angle
+from minitask5.mapping.blacklist import Blacklist
 
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector
 HOLD_MIN_MOTION = 0.05  # m: with goal_hold_time, a goal that moved the robot less in its hold
@@ -47,7 +48,7 @@ class Context:
     tile_side: float  # +1: tiles mostly on the left
     objects: List[ObjectInView]
     goal_state: str  # "idle", "active", "succeeded", "aborted", "unavailable"
-    targets: Callable[[List[Tuple[float, float]]], List[Target]]
+    targets: Callable[[Blacklist], List[Target]]
     # whether a turn on the spot by this angle (rad) to the left, and to the right, keeps the body clear
     turn_room: Callable[[float], Tuple[bool, bool]] = lambda angle: (True, True)
     # whether a direct drive (v, w) would go through the safety filter unchanged
@@ -497,14 +498,13 @@ class Explore(Behaviour):
         return Command(drive=way_out, cancel=True, escaping=True)
 
     @property
-    def blacklist(self) -> List[Tuple[float, float]]:
+    def blacklist(self) -> Blacklist:
         """Goals kept out of the choice: visited ones, and failed ones given up or waiting for a retry."""
-        return self.given_up.visited + [(f.x, f.y) for f in self.given_up.failed]
+        return self.given_up.all_goals()
 
-    def _targets(self, ctx: Context, kept_out: List[Tuple[float, float]]) -> List[Target]:
-        tolerance = self.config.blacklist_tolerance
-        return [t for t in ctx.targets(kept_out)  # never a target kept out, whatever the source
-                if all(math.hypot(t.x - x, t.y - y) > tolerance for x, y in kept_out)]
+    @staticmethod
+    def _targets(ctx: Context, kept_out: Blacklist) -> List[Target]:
+        return [t for t in ctx.targets(kept_out) if (t.x, t.y) not in kept_out]  # whatever the source
 
     def _fail(self, x: float, y: float, why: str, ctx: Context, for_good: bool = False) -> None:
         now = ctx.now
@@ -516,7 +516,7 @@ class Explore(Behaviour):
     def _unreached(self, ctx: Context) -> List[Unreached]:
         """The targets still there that were given up for good, and the regions no path reaches: where, how
         much, why."""
-        found = self._targets(ctx, self.given_up.visited)
+        found = self._targets(ctx, self.given_up.visited_goals())
         unreached = []
         for target in found:
             why = next((f.why for f in self.given_up.for_good()

@@ -16,6 +16,8 @@ import math
 from dataclasses import dataclass
 from typing import Callable, List, Optional, Tuple
 
+from minitask5.mapping.blacklist import Blacklist
+
 Signature = Tuple[int, ...]  # what the map holds around a place (counts of cells), to tell when it changed
 
 
@@ -66,9 +68,18 @@ class GivenUp:
                           if entry.failures <= cfg.retries and not for_good else math.inf)
         return entry
 
-    def kept_out(self, now: float) -> List[Tuple[float, float]]:
+    def kept_out(self, now: float) -> Blacklist:
         """Goals not to choose now: every visited one and each failed one still in its back-off."""
-        return self.visited + [(f.x, f.y) for f in self.failed if now < f.retry_at]
+        return Blacklist(tuple(self.visited) + tuple((f.x, f.y) for f in self.failed if now < f.retry_at),
+                         self.config.tolerance)
+
+    def all_goals(self) -> Blacklist:
+        """Every goal visited or failed, in back-off or not."""
+        return Blacklist(tuple(self.visited) + tuple((f.x, f.y) for f in self.failed), self.config.tolerance)
+
+    def visited_goals(self) -> Blacklist:
+        """The goals visited (the failed ones left out)."""
+        return Blacklist(tuple(self.visited), self.config.tolerance)
 
     def waiting(self, now: float) -> List[FailedGoal]:
         """Failed goals that will be tried again, later."""

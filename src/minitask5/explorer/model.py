@@ -15,6 +15,7 @@ import numpy as np
 
 from minitask5.geometry import Pose
 from minitask5.gridgraph import cost_wave
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
@@ -272,7 +273,7 @@ class WorldModel:
         (within ``BODY_CELLS`` of the centre's path)."""
         return self.coverage.seen | driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
 
-    def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
+    def targets(self, pose: Pose, blacklist: Blacklist) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first (see
         explorer/targets.py)."""
         return self.search.targets(pose, blacklist)

@@ -197,7 +197,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         grid=GridConfig(resolution=p["resolution"]),
         coverage=CoverageConfig(max_range=p["camera_range"]),
         frontiers=FrontierConfig(min_size=p["min_frontier_size"], scoring=p["frontier_scoring"],
-                                 blacklist_tolerance=p["blacklist_tolerance"], gain_weight=p["gain_weight"],
+                                 gain_weight=p["gain_weight"],
                                  gain_radius=p["gain_radius"], min_pocket=p["min_unknown_pocket"]),
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],

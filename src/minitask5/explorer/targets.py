@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from minitask5.geometry import Pose
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 from minitask5.mapping.frontiers import find_frontiers
 from minitask5.navigation.escape import TURN_RADIUS
@@ -88,8 +89,9 @@ class TargetSearch:
         return bool(mask[max(0, cell[0] - reach):cell[0] + reach + 1, max(0, cell[1] - reach):cell[1] + reach + 1]
                     .any())
 
-    def targets(self, pose: Pose, blacklist: List[Tuple[float, float]]) -> List[Target]:
-        """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first."""
+    def targets(self, pose: Pose, blacklist: Blacklist) -> List[Target]:
+        """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first; none whose
+        goal is on ``blacklist``."""
         geometry = self.model.grid.geometry
         reached = self.model._path_costs(pose)
         if reached is None:
@@ -101,7 +103,7 @@ class TargetSearch:
         found: List[Target] = []
         path_costs = self._reach(costs, drivable) if self.model.config.reachable_targets_only else None
         # a frontier that survived a visit is offered again with a goal away from where that visit ended
-        off_blacklist = ~self._near_blacklist(blacklist, margin_cells=1)  # a cell more: the check below is exact
+        off_blacklist = ~blacklist.mask(geometry, margin_cells=1)  # a cell more: the check below is exact
         goal_costs_off = np.where(off_blacklist, goal_costs, np.inf)
         costs_off = np.where(off_blacklist, costs, np.inf)
         for f in find_frontiers(free, unknown, geometry, pose[:2], self.model.config.frontiers, path_costs=path_costs,
@@ -109,7 +111,7 @@ class TargetSearch:
             goal = self._drivable_near(f.goal_cell, costs_off, goal_costs_off)  # the frontier cell may hug a wall
             if goal is None and not self.model.config.reachable_targets_only:
                 goal = geometry.center_of(*f.goal_cell)  # the planner finds a way or fails
-            if goal is None or self._blacklisted(*goal, blacklist):  # the blacklist holds goals as sent
+            if goal is None or goal in blacklist:  # the blacklist holds goals as sent
                 continue  # no cell to stand on near it but those visited or given up: looked at from there
             gx, gy = goal
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
@@ -134,10 +136,6 @@ class TargetSearch:
         if not 0.0 < config.sweep_min_area < config.min_unseen_area:
             return False
         return np.count_nonzero(unseen) * self.model.grid.geometry.resolution ** 2 > config.sweep_until
-
-    def _blacklisted(self, x: float, y: float, blacklist: List[Tuple[float, float]]) -> bool:
-        tolerance = self.model.config.frontiers.blacklist_tolerance
-        return any(math.hypot(x - bx, y - by) <= tolerance for bx, by in blacklist)
 
     def _drivable_near(self, cell: Tuple[int, int], costs: np.ndarray, goal_costs: np.ndarray
                        ) -> Optional[Tuple[float, float]]:
@@ -168,7 +166,7 @@ class TargetSearch:
         return reach
 
     def _unseen_targets(self, unseen: np.ndarray, checked: np.ndarray, costs: np.ndarray, goal_costs: np.ndarray,
-                        blacklist, min_area: float, views_only: bool = False) -> List[Target]:
+                        blacklist: Blacklist, min_area: float, views_only: bool = False) -> List[Target]:
         """Areas of at least ``min_area`` m^2 of ``unseen`` cells (drivable, reachable, not ``checked`` by the
         camera), as targets facing into them.
 
@@ -183,7 +181,7 @@ class TargetSearch:
         geometry = self.model.grid.geometry
         res = geometry.resolution
         labels, count = self._unseen_areas(unseen)
-        allowed = ~self._near_blacklist(blacklist)
+        allowed = ~blacklist.mask(geometry)
         min_cells = min_area / res ** 2
         viewable = np.where(allowed & self._turn_safe(checked), goal_costs, np.inf)
         cells_of = _cells_by_label(labels, count)
@@ -314,18 +312,6 @@ class TargetSearch:
         disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1))
         count, labels = cv2.connectedComponents(cv2.dilate(unseen.astype(np.uint8), disc), connectivity=8)
         return count, np.where(unseen, labels, 0).astype(labels.dtype)
-
-    def _near_blacklist(self, blacklist: List[Tuple[float, float]], margin_cells: int = 0) -> np.ndarray:
-        """Cells within blacklist_tolerance (plus ``margin_cells``) of a goal already given up (bool grid)."""
-        near = np.zeros(self.model.grid.geometry.shape, dtype=bool)
-        if not blacklist:
-            return near
-        geometry = self.model.grid.geometry
-        radius = int(np.ceil(self.model.config.frontiers.blacklist_tolerance / geometry.resolution)) + margin_cells
-        for bx, by in blacklist:
-            row, col = geometry.cell_of(bx, by)
-            cv2.circle(near.view(np.uint8), (col, row), radius, 1, -1)
-        return near
 
 
 def _cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:

@@ -4,11 +4,11 @@ A frontier cell is free and has an unknown 4-neighbour. 8-connected frontier cel
 cluster with a size (m, cells x resolution), a centroid (m), and a goal cell: the cluster's
 cell that is cheapest to reach from the robot (from a path-cost wave), or the one nearest
 the centroid when no wave is given. Clusters smaller than ``min_size`` are dropped, and so
-is any whose goal lies within ``tolerance`` of a blacklisted point.
+is any whose goal is on the blacklist (mapping/blacklist.py: within its tolerance of a goal given up).
 
 Scoring (lower is better):
 - ``nearest``: the original design's: the goal is the cluster's cell nearest the robot in a
-  straight line that is not within ``tolerance`` of a blacklisted point (it marked single
+  straight line that is clear of the blacklist (it marked single
   cells unreachable, not whole frontiers), scored by that distance.
 - ``explore_lite``: potential_scale x straight-line distance - gain_scale x size (explore_lite's
   formula, which also uses the frontier's nearest point to the robot).
@@ -24,12 +24,13 @@ the grid counts as unbounded.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Tuple
 
 import cv2
 import numpy as np
 
 from minitask5.gridgeom import GridGeometry
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 
 Point = Tuple[float, float]
@@ -52,7 +53,6 @@ class Frontier:
 @dataclass(frozen=True)
 class FrontierConfig:
     min_size: float = 0.3  # m
-    blacklist_tolerance: float = 0.4  # m
     scoring: str = "path_gain"
     potential_scale: float = 3.0  # explore_lite
     gain_scale: float = 1.0  # explore_lite
@@ -76,7 +76,7 @@ def frontier_mask(free: np.ndarray, unknown: np.ndarray) -> np.ndarray:
 
 def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, robot: Point,
                    config: FrontierConfig = FrontierConfig(), path_costs: Optional[np.ndarray] = None,
-                   blacklist: Sequence[Point] = (), occupied: Optional[np.ndarray] = None) -> List[Frontier]:
+                   blacklist: Blacklist = Blacklist(), occupied: Optional[np.ndarray] = None) -> List[Frontier]:
     """Scored frontier clusters, best first. ``path_costs`` (H, W): cost from the robot (inf = unreachable).
 
     With ``occupied`` (H, W bool), a path_gain frontier's gain is the unknown area in line of sight of its
@@ -112,7 +112,7 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
             continue
         pick, path_cost = picked
         goal = geometry.center_of(int(r[pick]), int(c[pick]))
-        if any(np.hypot(goal[0] - bx, goal[1] - by) <= config.blacklist_tolerance for bx, by in blacklist):
+        if goal in blacklist:
             continue
         if config.scoring != "path_gain":
             gain = 0.0
@@ -129,17 +129,16 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
 
 
 def _goal_cell(rows: np.ndarray, cols: np.ndarray, centroid: np.ndarray, geometry: GridGeometry, robot: Point,
-               config: FrontierConfig, path_costs: Optional[np.ndarray], blacklist: Sequence[Point]
+               config: FrontierConfig, path_costs: Optional[np.ndarray], blacklist: Blacklist
                ) -> Optional[Tuple[int, float]]:
     """(index into the cluster's cells, path cost) of its goal cell, None if it has none: the nearest open
     cell ("nearest"), the cheapest cell to reach away from goals given up or visited (with ``path_costs``), else
     the cell nearest the centroid (column, row)."""
     if config.scoring == "nearest":
-        pick = _nearest_open_cell(rows, cols, geometry, robot, blacklist, config.blacklist_tolerance)
+        pick = _nearest_open_cell(rows, cols, geometry, robot, blacklist)
         return None if pick is None else (pick, np.inf)
     if path_costs is not None:
-        reach = np.where(_open_cells(rows, cols, geometry, blacklist, config.blacklist_tolerance),
-                         path_costs[rows, cols], np.inf)
+        reach = np.where(blacklist.clear_of(geometry.centers_of(rows, cols)), path_costs[rows, cols], np.inf)
         pick = int(np.argmin(reach))
         return (pick, float(reach[pick])) if np.isfinite(reach[pick]) else None
     return int(np.argmin((cols - centroid[0]) ** 2 + (rows - centroid[1]) ** 2)), np.inf
@@ -160,25 +159,14 @@ def _scored(f: Frontier, rows: np.ndarray, cols: np.ndarray, geometry: GridGeome
 
 
 def _nearest_open_cell(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, robot: Point,
-                       blacklist: Sequence[Point], tolerance: float) -> Optional[int]:
-    """Index of the cell (rows[i], cols[i]) nearest ``robot`` (m) and farther than ``tolerance`` (m) from
-    every blacklisted point, or None."""
+                       blacklist: Blacklist) -> Optional[int]:
+    """Index of the cell (rows[i], cols[i]) nearest ``robot`` (m) and clear of the blacklist, or None."""
     points = geometry.centers_of(rows, cols)
-    open_cells = _open_cells(rows, cols, geometry, blacklist, tolerance)
+    open_cells = blacklist.clear_of(points)
     if not open_cells.any():
         return None
     distance = np.where(open_cells, np.hypot(points[:, 0] - robot[0], points[:, 1] - robot[1]), np.inf)
     return int(np.argmin(distance))
-
-
-def _open_cells(rows: np.ndarray, cols: np.ndarray, geometry: GridGeometry, blacklist: Sequence[Point],
-                tolerance: float) -> np.ndarray:
-    """Which cells (rows[i], cols[i]) lie farther than ``tolerance`` (m) from every blacklisted point."""
-    points = geometry.centers_of(rows, cols)
-    open_cells = np.ones(len(rows), dtype=bool)
-    for bx, by in blacklist:
-        open_cells &= np.hypot(points[:, 0] - bx, points[:, 1] - by) > tolerance
-    return open_cells
 
 
 def frontier_cells(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry, min_pocket: float) -> np.ndarray:
