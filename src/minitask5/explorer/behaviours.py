@@ -14,6 +14,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
 from minitask5.explorer.model import ObjectInView
+from minitask5.explorer.progress import MotionClock
 from minitask5.explorer.safety import ESCAPE_SPEED
 from minitask5.explorer.targets import Target
 from minitask5.geometry import Pose, wrap_angle
@@ -363,10 +364,10 @@ class Explore(Behaviour):
         self.nothing_since: Optional[float] = None
         self.goals_sent = 0
         self.last_send = -math.inf  # sim s of the latest send of the current goal
-        self.moved_at, self.moved_length = -math.inf, 0.0  # when (s) and where (path length, m) it last moved
+        self.stall_clock = MotionClock(MIN_MOTION)  # the goal under way stalls: restarted at each send
         self.length_at_send = 0.0  # path length (m) at the latest send
         self.yaw_at_send = 0.0  # heading (rad) at the latest send
-        self.drove_at, self.drove_length = -math.inf, 0.0  # when (s) and at what path length (m) it last drove
+        self.wedge_clock = MotionClock(MIN_MOTION)  # the robot is wedged: kept through sends, stopped by a pause
         self.back_out_until, self.back_out_from = -math.inf, 0.0  # a way out of a wedge: till when (s), from (m)
 
     def wants(self, ctx: Context) -> bool:
@@ -375,7 +376,7 @@ class Explore(Behaviour):
     def act(self, ctx: Context) -> Command:
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
-        self._note_motion(ctx)
+        self.wedge_clock.note(ctx.now, ctx.path_length)
         if self.goal is not None and self.sent and ctx.goal_state == "idle":
             self.sent = False  # dropped from outside (a pause, a stale scan, another client): send it again
         if self.goal is not None and self.sent:
@@ -436,7 +437,8 @@ class Explore(Behaviour):
                 return self._give_up(None, ctx)
         self.interrupted, self.distance_at_send = False, distance
         self.goal, self.sent, self.last_send = chosen, True, ctx.now
-        self.moved_at, self.moved_length, self.length_at_send = ctx.now, ctx.path_length, ctx.path_length
+        self.stall_clock.restart(ctx.now, ctx.path_length)
+        self.length_at_send = ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0
         self.goals_sent += 1
         return Command(goal=(chosen.x, chosen.y, chosen.yaw))
@@ -470,8 +472,9 @@ class Explore(Behaviour):
         for ``wedge_time`` starts a way out (``_back_out``)."""
         if why is not None and self.goal is not None:
             self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.one_try)
-            if self.config.back_out_distance > 0.0 and ctx.now - self.drove_at >= self.config.wedge_time:
-                self.log(f"explorer: wedged ({ctx.now - self.drove_at:.0f} s without driving "
+            still_for = self.wedge_clock.still_for(ctx.now)
+            if self.config.back_out_distance > 0.0 and still_for >= self.config.wedge_time:
+                self.log(f"explorer: wedged ({still_for:.0f} s without driving "
                          f"{MIN_MOTION:.1f} m): backing out along the way it came")
                 self.back_out_from = ctx.path_length
                 self.back_out_until = ctx.now + 2.0 * self.config.back_out_distance / ESCAPE_SPEED
@@ -479,11 +482,7 @@ class Explore(Behaviour):
         return Command(cancel=True)
 
     def hold(self) -> None:
-        self.drove_at = -math.inf  # a pause is not a wedge: the clock starts again at the next act
-
-    def _note_motion(self, ctx: Context) -> None:
-        if ctx.path_length - self.drove_length >= MIN_MOTION or not math.isfinite(self.drove_at):
-            self.drove_at, self.drove_length = ctx.now, ctx.path_length
+        self.wedge_clock.hold()  # a pause is not a wedge: the clock starts again at the next act
 
     def _back_out(self, ctx: Context) -> Optional[Command]:
         """The way out of a wedge while one is under way (None: none, or it is over): where move_base's own
@@ -535,9 +534,8 @@ class Explore(Behaviour):
 
     def _stalled(self, ctx: Context) -> bool:
         """Whether the active goal has gone ``goal_stall_time`` without the robot driving 0.1 m."""
-        if ctx.path_length - self.moved_length >= MIN_MOTION:
-            self.moved_at, self.moved_length = ctx.now, ctx.path_length
-        return ctx.now - self.moved_at > self.config.goal_stall_time
+        self.stall_clock.note(ctx.now, ctx.path_length)
+        return self.stall_clock.still_for(ctx.now) > self.config.goal_stall_time
 
     def suppress(self) -> Command:
         self.interrupted = self.interrupted or self.sent

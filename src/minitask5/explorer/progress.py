@@ -1,8 +1,38 @@
-"""Whether the mission is still getting anywhere: the robot moves or finds something now and then."""
+"""Clocks of motion: how long the robot has gone without driving, and whether the mission still gets anywhere.
+
+One :class:`MotionClock` per question: since when has the robot not driven ``min_motion`` m (path length)?
+The explore behaviour keeps two (a goal stalls: restarted at each send; a robot wedged: not restarted by a
+send, stopped by a pause), the mission one more in :class:`ProgressWatch` (with finds). Times in sim s.
+"""
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Optional
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass
+class MotionClock:
+    """The time (s) the robot last drove ``min_motion`` m, and its path length (m) then."""
+
+    min_motion: float = 0.1  # m
+    at: float = -math.inf  # s; -inf: not started (the next :meth:`note` starts it)
+    length: float = 0.0  # m
+
+    def note(self, now: float, path_length: float) -> None:
+        """Feed the path length (m) driven so far at ``now``: the clock restarts once it grew ``min_motion``."""
+        if path_length - self.length >= self.min_motion or not math.isfinite(self.at):
+            self.restart(now, path_length)
+
+    def restart(self, now: float, path_length: float) -> None:
+        self.at, self.length = now, path_length
+
+    def still_for(self, now: float) -> float:
+        """Seconds since the robot last drove ``min_motion`` (inf before the clock started)."""
+        return now - self.at
+
+    def hold(self) -> None:
+        """Stop the clock (a pause is not standing still): it starts again at the next :meth:`note`."""
+        self.at = -math.inf
 
 
 @dataclass
@@ -14,16 +44,23 @@ class ProgressWatch:
 
     timeout: float
     min_motion: float = 0.1  # m
-    _since: Optional[float] = None
-    _path_length: float = 0.0
+    _clock: MotionClock = field(default_factory=MotionClock)
     _finds: int = 0
+
+    def __post_init__(self) -> None:
+        self._clock.min_motion = self.min_motion
 
     def stuck(self, now: float, path_length: float, finds: int) -> bool:
         """Feed the latest state (s, m driven so far, objects found so far); True once stuck."""
-        if (self._since is None or path_length - self._path_length >= self.min_motion or finds != self._finds):
-            self._since, self._path_length, self._finds = now, path_length, finds
+        if finds != self._finds:
+            self._clock.restart(now, path_length)
+            self._finds = finds
             return False
-        return self.timeout > 0.0 and now - self._since >= self.timeout
+        started = self._clock.at
+        self._clock.note(now, path_length)
+        if self._clock.at != started:
+            return False
+        return self.timeout > 0.0 and self._clock.still_for(now) >= self.timeout
 
     def hold(self) -> None:
-        self._since = None
+        self._clock.hold()
