@@ -56,3 +56,22 @@ def test_a_jpeg_round_trip_keeps_the_colours_the_blob_finder_needs():
     assert out.shape == image.shape and out.dtype == np.uint8
     assert np.abs(out[8:40, 4:28].astype(int) - (200, 20, 20)).max() < 25
     assert np.abs(out[8:40, 36:60].astype(int) - (20, 160, 30)).max() < 25
+
+
+def test_an_lds_laser_that_sends_zeros_maps_drives_on_and_finds_in_process(tmp_path):
+    """The LDS-01 reads "no return" as 0.0; read so (``~no_return_zero: auto``) the explorer maps the spawn
+    corridor, whose far end is beyond the laser's 3.5 m, drives on and finds objects within a minute. In process,
+    so that how many it finds in 60 s does not hang on a loaded machine's ROS timing
+    (test/launch/test_real_laser.py runs the nodes)."""
+    import yaml
+
+    config = Path(__file__).resolve().parents[2] / "config"
+    sim = yaml.safe_load((config / "sim.yaml").read_text())
+    sim.update(laser_no_return_zero=True)
+    (tmp_path / "sim.yaml").write_text(yaml.safe_dump(sim))
+    run_inprocess(open_world("comp4034_training"), tmp_path, None, seed=2, time_limit=60.0,
+                  sim_params=tmp_path / "sim.yaml")
+    report = json.loads((tmp_path / "report.json").read_text())
+    stats = json.loads((tmp_path / "stats.json").read_text())
+    assert report["finished"] == "time_limit" and report["path_length_m"] > 5.0 and len(report["objects"]) >= 2
+    assert stats["collisions"] == 0 and stats["tile_entries"] == 0
