@@ -18,10 +18,13 @@ class MotionClock:
     at: float = -math.inf  # s; -inf: not started (the next :meth:`note` starts it)
     length: float = 0.0  # m
 
-    def note(self, now: float, path_length: float) -> None:
-        """Feed the path length (m) driven so far at ``now``: the clock restarts once it grew ``min_motion``."""
+    def note(self, now: float, path_length: float) -> bool:
+        """Feed the path length (m) driven so far at ``now``: the clock restarts once it grew ``min_motion`` (or
+        when it was not started); returns whether it restarted."""
         if path_length - self.length >= self.min_motion or not math.isfinite(self.at):
             self.restart(now, path_length)
+            return True
+        return False
 
     def restart(self, now: float, path_length: float) -> None:
         self.at, self.length = now, path_length
@@ -44,11 +47,11 @@ class ProgressWatch:
 
     timeout: float
     min_motion: float = 0.1  # m
-    _clock: MotionClock = field(default_factory=MotionClock)
+    _clock: MotionClock = field(init=False)
     _finds: int = 0
 
     def __post_init__(self) -> None:
-        self._clock.min_motion = self.min_motion
+        self._clock = MotionClock(self.min_motion)
 
     def stuck(self, now: float, path_length: float, finds: int) -> bool:
         """Feed the latest state (s, m driven so far, objects found so far); True once stuck."""
@@ -56,9 +59,7 @@ class ProgressWatch:
             self._clock.restart(now, path_length)
             self._finds = finds
             return False
-        started = self._clock.at
-        self._clock.note(now, path_length)
-        if self._clock.at != started:
+        if self._clock.note(now, path_length):
             return False
         return self.timeout > 0.0 and self._clock.still_for(now) >= self.timeout
 
