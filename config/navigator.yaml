@@ -50,6 +50,10 @@ lookahead: 0.35
 safety_horizon: 1.0
 # Clearance kept around the footprint by the safety check. [m]
 safety_margin: 0.03
+# Clearance kept round the footprint while crawling through a passage too narrow for safety_margin (a 0.45 m one leaves 0.07 m a side). [m]
+squeeze_margin: 0.01
+# Top speed of that crawl (0: never crawl; stop instead). [m/s]
+squeeze_speed: 0.06
 # Whether 0.0 readings mean no return (free up to the range), as the TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), true, or false (a 0.0 is no reading). [-]
 no_return_zero: auto
 # A scan older than this is stale: the robot stops (never drives blind). [s]

@@ -6,8 +6,8 @@ rectangle (grown by ``margin``) is tested against the points at every sampled po
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Iterable, Tuple
+from dataclasses import dataclass, replace
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -22,6 +22,8 @@ class SafetyConfig:
     step: float = 0.1  # s
     margin: float = 0.03  # m added around the footprint
     min_horizon_distance: float = 0.08  # m: a slow command is still checked at least this far ahead
+    squeeze_margin: float = 0.01  # m kept round the footprint when crawling through a passage too narrow for margin
+    squeeze_speed: float = 0.06  # m/s at most while crawling with squeeze_margin (0: never crawl)
 
 
 def arc_poses(v: float, w: float, horizon: float, step: float, min_distance: float) -> np.ndarray:
@@ -60,12 +62,29 @@ def is_safe(points: np.ndarray, v: float, w: float, config: SafetyConfig = Safet
 
 def safe_command(points: np.ndarray, v: float, w: float, config: SafetyConfig = SafetyConfig()
                  ) -> Tuple[float, float, bool]:
-    """The first safe command among (v, w), slower versions of it, turning only, and stopping.
+    """The first safe command among (v, w), slower versions of it, a crawl on the same arc with the squeeze
+    margin, turning only, and stopping.
 
-    Returns (v, w, limited): ``limited`` says the command was changed to stay safe.
+    The crawl is what takes the body through a passage narrower than the footprint plus twice the margin (a
+    0.45 m one leaves 0.07 m a side): at ``squeeze_speed`` the scan is at most a centimetre old, and a wall
+    nearer than ``squeeze_margin`` still stops it. Returns (v, w, limited): ``limited`` says the command was
+    changed to stay safe.
     """
-    candidates: Iterable[Tuple[float, float]] = ((v, w), (0.5 * v, 0.5 * w), (0.25 * v, 0.25 * w), (0.0, w))
-    for cv, cw in candidates:
+    for cv, cw in ((v, w), (0.5 * v, 0.5 * w), (0.25 * v, 0.25 * w)):
         if (cv != 0.0 or cw != 0.0) and is_safe(points, cv, cw, config):
             return cv, cw, (cv, cw) != (v, w)
+    crawl = crawl_command(points, v, w, config)
+    if crawl is not None:
+        return crawl[0], crawl[1], True
+    if w != 0.0 and is_safe(points, 0.0, w, config):
+        return 0.0, w, v != 0.0
     return 0.0, 0.0, (v, w) != (0.0, 0.0)
+
+
+def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> Optional[Tuple[float, float]]:
+    """(v, w) slowed to ``squeeze_speed`` on the same arc, if that is safe with ``squeeze_margin``; else None."""
+    if v == 0.0 or config.squeeze_speed <= 0.0 or config.squeeze_margin >= config.margin:
+        return None
+    scale = min(1.0, config.squeeze_speed / abs(v))
+    tight = replace(config, margin=config.squeeze_margin)
+    return (v * scale, w * scale) if is_safe(points, v * scale, w * scale, tight) else None

@@ -48,6 +48,9 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("safety_horizon", float, 1.0, "s", "How far ahead every command is checked against the scan and tiles.",
       0.1),
     P("safety_margin", float, 0.03, "m", "Clearance kept around the footprint by the safety check.", 0.0),
+    P("squeeze_margin", float, 0.01, "m", "Clearance kept round the footprint while crawling through a passage "
+      "too narrow for safety_margin (a 0.45 m one leaves 0.07 m a side).", 0.0),
+    P("squeeze_speed", float, 0.06, "m/s", "Top speed of that crawl (0: never crawl; stop instead).", 0.0, 0.26),
     P("no_return_zero", str, "auto", "-", "Whether 0.0 readings mean no return (free up to the range), as the "
       "TurtleBot3's LDS-01 driver sends them: auto (yes for a scan that holds a 0.0, which Gazebo never sends), "
       "true, or false (a 0.0 is no reading).", choices=NO_RETURN_ZERO_MODES),
@@ -82,7 +85,8 @@ def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapCo
     controller = ControllerConfig(max_linear=values["max_vel_x"], max_angular=values["max_vel_theta"],
                                   lookahead=values["lookahead"])
     planner = PlannerConfig(allow_unknown=values["allow_unknown"], unknown_price=values["unknown_price"])
-    safety = SafetyConfig(horizon=values["safety_horizon"], margin=values["safety_margin"])
+    safety = SafetyConfig(horizon=values["safety_horizon"], margin=values["safety_margin"],
+                          squeeze_margin=values["squeeze_margin"], squeeze_speed=values["squeeze_speed"])
     nav = NavigatorConfig(xy_goal_tolerance=values["xy_goal_tolerance"],
                           yaw_goal_tolerance=values["yaw_goal_tolerance"],
                           planner_frequency=values["planner_frequency"],

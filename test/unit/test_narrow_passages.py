@@ -1,0 +1,84 @@
+"""The navigator drives the simulated waffle through passages narrower than its footprint plus twice the safety
+margin (issue 15: a straight passage of 0.45 m must be passable; the training world's green box leaves 0.41 m
+to the corridor's wall, where missions stood for up to 30 s).
+
+Closed loop without ROS: the simulator (Gazebo-like laser noise, true collisions) and the navigator core over the
+world's own map, scans at 5 Hz and control at 10 Hz as the nodes run them.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.gridgeom import GridGeometry
+from minitask5.maps import rasterize_world
+from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
+from minitask5.navigation.safety import SafetyConfig, safe_command
+from minitask5.navigation.sensing import near_points
+from minitask5.robot import WAFFLE
+from minitask5.scan import classify_scan
+from minitask5.sim.simulator import SimConfig, Simulator
+from minitask5.world import parse_world
+
+SCAN_PERIOD, CONTROL_PERIOD = 0.2, 0.1  # s
+
+
+def wall_with_a_gap(width: float, centre_y: float):
+    """A 4 m room cut in two by a 0.5 m thick wall at x = 0 with a gap ``width`` m wide centred on ``centre_y``."""
+    north, south = centre_y + width / 2.0, centre_y - width / 2.0
+    walls = [{"center": [0.0, (north + 2.0) / 2.0], "size": [0.5, 2.0 - north]},
+             {"center": [0.0, (south - 2.0) / 2.0], "size": [0.5, 2.0 + south]},
+             {"center": [0, 2.05], "size": [4.2, 0.1]}, {"center": [0, -2.05], "size": [4.2, 0.1]},
+             {"center": [2.05, 0], "size": [4.2, 0.1], "yaw": math.pi / 2},
+             {"center": [-2.05, 0], "size": [4.2, 0.1], "yaw": math.pi / 2}]
+    return parse_world({"name": "gap", "robot": {"pose": [-1.5, 0.6, 0.0]}, "walls": walls})
+
+
+def drive_through(width: float, centre_y: float, seed: int = 1, limit: float = 60.0):
+    """(status, sim time s, collisions) of one goal from (-1.5, 0.6) to (1.5, -0.6) through the gap."""
+    world = wall_with_a_gap(width, centre_y)
+    sim = Simulator(world, SimConfig(seed=seed))
+    grid = rasterize_world(world, 0.05, margin=0.3)
+    costmap = Costmap()
+    costmap.set_static(grid.data, GridGeometry(0.05, grid.origin[0], grid.origin[1], grid.width, grid.height))
+    navigator = Navigator(costmap, NavigatorConfig())
+    navigator.set_goal(1.5, -0.6, 0.0, now=0.0)
+    laser = sim.config.laser
+    scan_in_base = (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0)
+    points, clearance, status = np.zeros((0, 2)), 0.0, Status.ACTIVE
+    steps_per_scan = round(SCAN_PERIOD / sim.config.physics_dt)
+    steps_per_control = round(CONTROL_PERIOD / sim.config.physics_dt)
+    step = 0
+    while status == Status.ACTIVE and sim.time < limit:
+        pose = (sim.body.x, sim.body.y, sim.body.yaw)
+        if step % steps_per_scan == 0:
+            scan = classify_scan(sim.scan(), laser.angle_min, laser.angle_increment, laser.range_min, laser.range_max)
+            points, clearance = near_points(scan, scan_in_base, costmap, pose)
+        if step % steps_per_control == 0:
+            out = navigator.update(sim.time, pose, points, clearance)
+            sim.command(out.v, out.w)
+            status = out.status
+        sim.step()
+        step += 1
+    return status, sim.time, len(sim.collisions)
+
+
+@pytest.mark.parametrize("width, centre_y", [(0.41, 0.0), (0.43, 0.027), (0.45, 0.027)])
+def test_a_passage_narrower_than_the_footprint_and_both_margins_is_crawled_through(width, centre_y):
+    """The footprint plus 0.03 m a side is 0.366 m wide: in these gaps (whose walls fall badly on the 0.05 m grid
+    at 0.027, putting the plan 0.05 m off the middle) every goal used to end in recoveries and an abort."""
+    status, seconds, collisions = drive_through(width, centre_y)
+    assert (status, collisions) == (Status.SUCCEEDED, 0), (width, centre_y, seconds)
+    assert seconds < 40.0
+
+
+def test_the_crawl_keeps_the_squeeze_margin_and_goes_no_faster_than_squeeze_speed():
+    config = SafetyConfig()
+    side_walls = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.18, 0.18)])  # 0.36 m apart
+    v, w, limited = safe_command(side_walls, 0.24, 0.1, config)
+    assert limited and 0.0 < v <= config.squeeze_speed and math.isclose(w / v, 0.1 / 0.24)
+    touching = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.16, 0.18)])  # 0.007 m to the body
+    assert safe_command(touching, 0.24, 0.0, config)[:2] == (0.0, 0.0)
+    never = SafetyConfig(squeeze_speed=0.0)
+    assert safe_command(side_walls, 0.24, 0.0, never)[:2] == (0.0, 0.0)
