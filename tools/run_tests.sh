@@ -10,7 +10,7 @@ source "$repo/tools/env.sh"
 cd "$repo"
 failed=()
 
-say() { printf '[test] %s\n' "$*"; }
+say() { printf '[test %s] %s\n' "$(date +%T)" "$*"; }
 
 say "lint: flake8"
 if ! flake8 src test scripts/* tools/*.py; then failed+=(flake8); fi

@@ -9,7 +9,7 @@ ws="$repo/.ws"
 export PYENV_VERSION=system
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 
-say() { printf '[setup] %s\n' "$*"; }
+say() { printf '[setup %s] %s\n' "$(date +%T)" "$*"; }
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"
