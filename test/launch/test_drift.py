@@ -1,14 +1,9 @@
-"""Odometry drift, corrected by a localiser with a lag, by the explorer itself, or never corrected.
+"""Odometry drift with no localiser at all, through ROS: the explorer localises itself.
 
-Missions on the training world with odometry ten to twenty times noisier than the default.
-With the lagged localiser (map -> odom corrected every 2 s, held in between, as AMCL does) the
-explorer works in ``map`` and its objects land where they are in the world, although odometry
-alone is off by more than the match radius. With no localiser at all (no map -> odom from anyone,
-a real TurtleBot3 without a map or SLAM) the explorer matches its scans to its own map and
-publishes map -> odom itself: objects land within 0.5 m, none twice. With a map -> odom that
-never corrects anything (fixed at the spawn) the explorer cannot know where it is in the world,
-but it must still keep its promises: no collision, no tile entry (both judged from live
-sensors), and a report on disk.
+A mission on the training world with odometry ten to twenty times noisier than the default and no map -> odom
+from anyone (a real TurtleBot3 without a map or SLAM): the explorer matches its scans to its own map and
+publishes map -> odom itself; objects land within 0.5 m, none twice. The lagged localiser and a correction that
+never comes are whole missions in process (test/unit/test_drift_in_process.py).
 """
 import json
 
@@ -26,10 +21,10 @@ DRIFT = {"odom_linear_noise": 0.05, "odom_angular_noise": 0.1, "odom_yaw_drift":
          "seed": 3}
 
 
-def drift_mission(tmp_path_factory, localization: str, *args: str, curvature: float = DRIFT["odom_curvature_error"]):
+def drift_mission(tmp_path_factory, localization: str, *args: str):
     out = tmp_path_factory.mktemp(f"drift_{localization}")
     params = yaml.safe_load((REPO / "config" / "sim.yaml").read_text())
-    params.update(DRIFT, localization=localization, localization_period=2.0, odom_curvature_error=curvature)
+    params.update(DRIFT, localization=localization)
     (out / "sim.yaml").write_text(yaml.safe_dump(params))
     run_launch(out / "mission.log", "mission.launch", "seed:=3", "time_limit:=150", f"sim_params:={out / 'sim.yaml'}",
                f"report_path:={out / 'report.json'}", f"stats_path:={out / 'stats.json'}", *args, timeout=600)
@@ -39,31 +34,10 @@ def drift_mission(tmp_path_factory, localization: str, *args: str, curvature: fl
 
 
 @pytest.fixture(scope="module")
-def lagged(tmp_path_factory):
-    # a curvature error four times larger: in two clean-clone CI runs the lagged mission's odometry ended only
-    # 0.15 and 0.34 m off with 0.05 rad/m (1.8-4 m locally); 0.2 rad/m makes 2 m of driving 0.4 m of error
-    return drift_mission(tmp_path_factory, "lagged", curvature=0.2)
-
-
-@pytest.fixture(scope="module")
 def own(tmp_path_factory):
     spawn = open_world("comp4034_training").robot_pose
     return drift_mission(tmp_path_factory, "none", f"initial_pose_x:={spawn.x}", f"initial_pose_y:={spawn.y}",
                          f"initial_pose_a:={spawn.yaw}")
-
-
-@pytest.fixture(scope="module")
-def uncorrected(tmp_path_factory):
-    return drift_mission(tmp_path_factory, "odometry")
-
-
-def test_with_a_lagging_localiser_objects_are_placed_in_the_world_although_odometry_is_far_off(lagged):
-    report, stats, log = lagged
-    assert stats["max_odom_error_m"] > 0.5, stats  # odometry alone would misplace them
-    assert len(report["objects"]) >= 2, log[-2000:]
-    score = score_objects(open_world("comp4034_training"), report["objects"], match_radius=0.5)
-    assert score.false_positives == 0, (report["objects"], score.unmatched_reports)
-    assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
 
 
 def test_without_a_localiser_the_explorer_localises_itself_and_places_objects_once(own):
@@ -73,12 +47,3 @@ def test_without_a_localiser_the_explorer_localises_itself_and_places_objects_on
     score = score_objects(open_world("comp4034_training"), report["objects"], match_radius=0.5)
     assert score.false_positives == 0, (report["objects"], score.unmatched_reports)  # none misplaced, none twice
     assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
-
-
-def test_without_any_correction_there_is_no_collision_no_tile_entry_and_a_report(uncorrected):
-    report, stats, log = uncorrected
-    assert stats["max_odom_error_m"] > 0.5, stats
-    assert stats["collisions"] == 0, stats["contacts"]
-    assert stats["tile_entries"] == 0, stats["entries"]
-    assert report["finished"] in ("explored", "unreachable", "time_limit", "stuck"), log[-2000:]
-    assert log.count("Found ") == len(report["objects"])
