@@ -19,6 +19,7 @@ import yaml
 
 from minitask5.evaluation.scoring import score_objects
 from minitask5.explorer.behaviours import NO_WAY_IN
+from minitask5.navigation.escape import TURN_RADIUS
 from minitask5.world import open_world
 
 from conftest import run_mission
@@ -63,7 +64,9 @@ def retry(tmp_path_factory):
 def test_a_wedged_robot_frees_itself_and_names_the_room_it_cannot_enter(slit):
     report, stats, log, world = slit
     assert_safe_and_right(report, stats, world)
-    assert report["path_length_m"] > 0.5, log[-3000:]  # it got out of the corner
+    # free: base_footprint (0.1065 m from the wall at the start) got further from it than the turn radius
+    # (0.255 m) plus the safety margin, where it can turn on the spot
+    assert max(x for x, _ in report["path"]) > TURN_RADIUS + 0.03, log[-3000:]
     assert report["finished"] == "unreachable", log[-3000:]
     beyond = [u for u in report["unreached"] if u["x"] > 3.1]
     assert beyond and all(u["why"] == NO_WAY_IN for u in report["unreached"]), report["unreached"]

@@ -14,6 +14,9 @@ import numpy as np
 from minitask5.robot import WAFFLE
 
 
+STEER_OFFSETS = (0.15, 0.3)  # rad/s tried either side of the asked turn when driving on as asked is blocked
+
+
 @dataclass(frozen=True)
 class SafetyConfig:
     """How far ahead (s) and how closely (m) commands are checked."""
@@ -62,17 +65,21 @@ def is_safe(points: np.ndarray, v: float, w: float, config: SafetyConfig = Safet
 
 def safe_command(points: np.ndarray, v: float, w: float, config: SafetyConfig = SafetyConfig()
                  ) -> Tuple[float, float, bool]:
-    """The first safe command among (v, w), slower versions of it, a crawl on the same arc with the squeeze
-    margin, turning only, and stopping.
+    """The first safe command among (v, w), slower versions of it, half speed steered away from the nearest
+    point, a crawl with the squeeze margin (on the same arc, then steered), turning only, and stopping.
 
-    The crawl is what takes the body through a passage narrower than the footprint plus twice the margin (a
-    0.45 m one leaves 0.07 m a side): at ``squeeze_speed`` the scan is at most a centimetre old, and a wall
-    nearer than ``squeeze_margin`` still stops it. Returns (v, w, limited): ``limited`` says the command was
-    changed to stay safe.
+    Steering lets a body that drifted near a wall edge away from it instead of stopping there; the crawl takes
+    it through a passage narrower than the footprint plus twice the margin (a 0.45 m one leaves 0.07 m a side):
+    at ``squeeze_speed`` the scan is at most a centimetre old, and a wall nearer than ``squeeze_margin`` still
+    stops it. Returns (v, w, limited): ``limited`` says the command was changed to stay safe.
     """
     for cv, cw in ((v, w), (0.5 * v, 0.5 * w), (0.25 * v, 0.25 * w)):
         if (cv != 0.0 or cw != 0.0) and is_safe(points, cv, cw, config):
             return cv, cw, (cv, cw) != (v, w)
+    if v != 0.0:
+        for cw in steered(points, 0.5 * w, v):
+            if is_safe(points, 0.5 * v, cw, config):
+                return 0.5 * v, cw, True
     crawl = crawl_command(points, v, w, config)
     if crawl is not None:
         return crawl[0], crawl[1], True
@@ -81,10 +88,27 @@ def safe_command(points: np.ndarray, v: float, w: float, config: SafetyConfig = 
     return 0.0, 0.0, (v, w) != (0.0, 0.0)
 
 
+def steered(points: np.ndarray, w: float, v: float) -> Tuple[float, ...]:
+    """Turn rates (rad/s) beside ``w``, nearest first, each pair ordered to turn away from the point nearest
+    the body's centre first (for a robot driving at ``v``: backing, away means the other way)."""
+    away = 1.0
+    if points.shape[0]:
+        centre = np.array([WAFFLE.footprint_center_x, 0.0])
+        nearest = points[int(np.argmin(np.hypot(*(points - centre).T)))]
+        away = -1.0 if nearest[1] > 0.0 else 1.0
+    if v < 0.0:
+        away = -away
+    return tuple(w + away * sign * offset for offset in STEER_OFFSETS for sign in (1.0, -1.0))
+
+
 def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> Optional[Tuple[float, float]]:
-    """(v, w) slowed to ``squeeze_speed`` on the same arc, if that is safe with ``squeeze_margin``; else None."""
+    """(v, w) slowed to ``squeeze_speed`` on the same arc, else steered, if safe with ``squeeze_margin``; else
+    None."""
     if v == 0.0 or config.squeeze_speed <= 0.0 or config.squeeze_margin >= config.margin:
         return None
     scale = min(1.0, config.squeeze_speed / abs(v))
     tight = replace(config, margin=config.squeeze_margin)
-    return (v * scale, w * scale) if is_safe(points, v * scale, w * scale, tight) else None
+    for cw in (w * scale,) + steered(points, w * scale, v):
+        if is_safe(points, v * scale, cw, tight):
+            return v * scale, cw
+    return None
