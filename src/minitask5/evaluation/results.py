@@ -5,6 +5,7 @@ here runs ROS. Distances in m, times in sim seconds unless named ``wall``.
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 from pathlib import Path
@@ -25,10 +26,12 @@ PREMATURE_M2 = 1.0  # m^2: a mission that ends by itself with more reachable flo
 SELF_ENDS = ("explored", "unreachable", "stuck")  # how a mission ends by itself (not at its time limit)
 
 
+@functools.lru_cache(maxsize=16)
 def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
     """The floor the robot can cover, as a map (0 = reachable): every cell its footprint can reach from
     the spawn, its centre kept half the body's width from solids and tiles (it may not drive onto a
-    tile, but the laser sees across one)."""
+    tile, but the laser sees across one). Kept per world (a mission's result asks three times, and the
+    evaluator scores every seed of a world): its data is read-only."""
     truth = rasterize_world(world, resolution)
     tiles = rasterize_tiles(world, resolution).data == OCCUPIED
     half_width = WAFFLE.width / 2.0
@@ -39,7 +42,9 @@ def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
     _, labels = cv2.connectedComponents(centres, connectivity=8)
     rows, cols = np.nonzero(centres)
     if rows.size == 0:
-        return GridMap(np.full(truth.data.shape, UNKNOWN, dtype=np.int8), truth.resolution, truth.origin)
+        unknown = np.full(truth.data.shape, UNKNOWN, dtype=np.int8)
+        unknown.setflags(write=False)
+        return GridMap(unknown, truth.resolution, truth.origin)
     row, col = truth.cell_of(world.robot_pose.x, world.robot_pose.y)
     nearest = int(np.argmin(np.hypot(rows - row, cols - col)))  # the spawn may hug a wall
     spawn_label = labels[rows[nearest], cols[nearest]]
@@ -48,6 +53,7 @@ def reachable_floor(world: World, resolution: float = 0.05) -> GridMap:
     swept = cv2.dilate((labels == spawn_label).astype(np.uint8), body) > 0
     data = np.full(truth.data.shape, UNKNOWN, dtype=np.int8)
     data[swept & free] = FREE
+    data.setflags(write=False)
     return GridMap(data, truth.resolution, truth.origin)
 
 

@@ -70,12 +70,11 @@ class GivenUp:
 
     def kept_out(self, now: float) -> Blacklist:
         """Goals not to choose now: every visited one and each failed one still in its back-off."""
-        return Blacklist(tuple(self.visited) + tuple((f.x, f.y) for f in self.failed if now < f.retry_at),
-                         self.config.tolerance)
+        return self.visited_goals().plus(*((f.x, f.y) for f in self.failed if now < f.retry_at))
 
     def all_goals(self) -> Blacklist:
         """Every goal visited or failed, in back-off or not."""
-        return Blacklist(tuple(self.visited) + tuple((f.x, f.y) for f in self.failed), self.config.tolerance)
+        return self.visited_goals().plus(*((f.x, f.y) for f in self.failed))
 
     def visited_goals(self) -> Blacklist:
         """The goals visited (the failed ones left out)."""

@@ -68,6 +68,7 @@ class Laser:
         edges = self.segments[:, 1] - self.segments[:, 0]
         self.segment_normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / np.maximum(
             np.hypot(edges[:, 0], edges[:, 1]), 1e-12)[:, None]
+        self.open_beams = np.zeros(config.beams, dtype=bool)  # the last scan's beams with nothing within range
 
     def true_hits(self, x: float, y: float, yaw: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Noise-free distances (m) to the first hit of each beam (``inf`` where nothing is in range), the
@@ -85,10 +86,12 @@ class Laser:
         return self.true_hits(x, y, yaw)[0]
 
     def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator) -> np.ndarray:
-        """A noisy scan (float32 ranges, m) as the driver would publish it."""
+        """A noisy scan (float32 ranges, m) as the driver would publish it; :attr:`open_beams` says which beams
+        truly had nothing within range_max (a lost return is not one)."""
         cfg = self.config
         ranges, which, directions = self.true_hits(x, y, yaw)
         hit = np.isfinite(ranges)
+        self.open_beams = ~hit
         spread = np.maximum(cfg.noise_std, cfg.noise_relative * ranges[hit])
         if np.any(spread > 0):
             ranges[hit] += rng.normal(0.0, 1.0, int(hit.sum())) * spread

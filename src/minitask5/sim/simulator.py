@@ -218,13 +218,14 @@ class Simulator:
         return ranges
 
     def _mark_coverage(self, ranges: np.ndarray) -> None:
+        """Mark the floor the beams of ``ranges``, just cast from the true laser pose, crossed."""
         pose = self.sensor_pose(WAFFLE.scan_xyz)
         if not self.coverage.due(pose):
             return
         cfg = self.config.laser
         with np.errstate(invalid="ignore"):
             returned = np.isfinite(ranges) & (ranges >= cfg.range_min) & (ranges <= cfg.range_max)
-        open_beams = ~returned & ~np.isfinite(self.laser.true_ranges(*pose))  # nothing within range_max
+        open_beams = ~returned & self.laser.open_beams  # nothing within range_max (not a lost return)
         lengths = np.where(returned, np.nan_to_num(ranges), np.where(open_beams, cfg.range_max, 0.0))
         self.coverage.add(pose, self.laser.beam_angles, lengths)
 
