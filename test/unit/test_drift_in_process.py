@@ -27,7 +27,7 @@ def drift_mission(folder: Path, localization: str, curvature: float = DRIFT["odo
     params = yaml.safe_load((CONFIG / "sim.yaml").read_text())
     params.update(DRIFT, localization=localization, localization_period=2.0, odom_curvature_error=curvature)
     (folder / "sim.yaml").write_text(yaml.safe_dump(params))
-    run_inprocess(open_world("comp4034_training"), folder / "mission", None, seed=3, time_limit=150.0,
+    run_inprocess(open_world("comp4034_training"), folder / "mission", None, seed=3, time_limit=100.0,
                   sim_params=folder / "sim.yaml")
     return (json.loads((folder / "mission" / "report.json").read_text()),
             json.loads((folder / "mission" / "stats.json").read_text()))
