@@ -220,7 +220,7 @@ def test_tile_entries_count_each_time_the_footprint_starts_to_overlap():
     assert len(sim.tile_entries) == 1 and sim.tile_entries[0].what == "tile 0"
     entry_x = sim.tile_entries[0].x + WAFFLE.footprint_center_x + WAFFLE.length / 2
     assert entry_x == pytest.approx(0.75, abs=0.01)
-    assert not sim._tiles_touched(sim.body.x, sim.body.y, sim.body.yaw).any()
+    assert not sim.contacts.tiles_touched(sim.body.x, sim.body.y, sim.body.yaw).any()
     drive(sim, -0.26, 0.0, 3.0)  # back over it: a second entry
     assert len(sim.tile_entries) == 2
     assert not sim.collisions

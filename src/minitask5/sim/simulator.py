@@ -16,16 +16,13 @@ from minitask5.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 from minitask5.scan import compose
 from minitask5.sim.camera import Camera, CameraConfig
-from minitask5.sim.collision import OrientedBoxes, rectangle_overlaps_boxes, rectangle_overlaps_circles
+from minitask5.sim.contacts import CONTACT_MARGIN, BodyContacts
 from minitask5.sim.coverage import LaserCoverage, world_geometry
 from minitask5.sim.drive import BodyState, DriveLimits, integrate_pose, ramp_velocities
 from minitask5.sim.faults import FaultConfig, Faults
 from minitask5.sim.laser import Laser, LaserConfig
 from minitask5.sim.scene import build_scene
 from minitask5.world import World
-
-CONTACT_MARGIN = 0.002  # m: a footprint this close to a solid is touching it
-CONTACT_SEARCH_STEPS = 10  # bisections: a step of at most 2.6 mm is resolved to 3 um
 
 
 @dataclass(frozen=True)
@@ -75,9 +72,7 @@ class Simulator:
         self.world = world
         self.config = config
         self.scene = build_scene(world)
-        self._solid_boxes = OrientedBoxes.from_corners(self.scene.box_corners)
-        self._tile_boxes = OrientedBoxes.from_corners(self.scene.tile_corners)
-        self._half = np.array([WAFFLE.length / 2.0, WAFFLE.width / 2.0])
+        self.contacts = BodyContacts(self.scene)
         self.laser = Laser(self.scene, config.laser)
         self.camera = Camera(self.scene, config.camera)
         self.coverage = LaserCoverage(world_geometry(world))
@@ -95,8 +90,8 @@ class Simulator:
         self._command = (0.0, 0.0)
         self._command_time = -math.inf
         self._in_contact = False
-        self._inside_tiles = self._tiles_touched(spawn.x, spawn.y, spawn.yaw)
-        blocked = self._solid_touched(spawn.x, spawn.y, spawn.yaw, 0.0)
+        self._inside_tiles = self.contacts.tiles_touched(spawn.x, spawn.y, spawn.yaw)
+        blocked = self.contacts.solid_touched(spawn.x, spawn.y, spawn.yaw, 0.0)
         if blocked is not None:
             raise ValueError(f"{world.source}: robot: field 'pose': the waffle at the spawn overlaps {blocked}")
 
@@ -118,7 +113,7 @@ class Simulator:
         ramp_velocities(self.body, cmd_v, cmd_w, dt, limits)
         start = (self.body.x, self.body.y, self.body.yaw)
         slip = self.faults.motion_factor(self.time)  # < 1: the wheels turn in full, the body lags
-        fraction, hit, near = self._free_fraction(start, self.body.v * slip, self.body.w * slip, dt)
+        fraction, hit, near = self.contacts.free_fraction(start, self.body.v * slip, self.body.w * slip, dt)
         x, y, yaw = integrate_pose(*start, self.body.v * slip, self.body.w * slip, fraction * dt)
         self.path_length += math.hypot(x - start[0], y - start[1])
         self._integrate_odometry(self.body.v * fraction, self.body.w * fraction, dt)
@@ -130,54 +125,16 @@ class Simulator:
         self._update_contacts(hit, near)
         self._update_tiles()
 
-    def _free_fraction(self, start: Tuple[float, float, float], v: float, w: float,
-                       dt: float) -> Tuple[float, Optional[str], bool]:
-        """How much of the step (0..1) can be driven before touching a solid, what it touches, and
-        whether the end pose is within the contact margin of a solid."""
-        end = integrate_pose(*start, v, w, dt)
-        if self._solid_touched(*end, CONTACT_MARGIN) is None:
-            return 1.0, None, False
-        hit = self._solid_touched(*end, 0.0)
-        if hit is None:
-            return 1.0, None, True
-        low, high = 0.0, 1.0
-        for _ in range(CONTACT_SEARCH_STEPS):
-            mid = 0.5 * (low + high)
-            if self._solid_touched(*integrate_pose(*start, v, w, mid * dt), 0.0) is None:
-                low = mid
-            else:
-                high = mid
-        return low, hit, True
-
-    def _footprint_center(self, x: float, y: float, yaw: float) -> np.ndarray:
-        return np.array([x + WAFFLE.footprint_center_x * math.cos(yaw),
-                         y + WAFFLE.footprint_center_x * math.sin(yaw)])
-
-    def _solid_touched(self, x: float, y: float, yaw: float, margin: float) -> Optional[str]:
-        """Name of a solid that the footprint at (x, y, yaw) overlaps (grown by ``margin`` m), else None."""
-        center = self._footprint_center(x, y, yaw)
-        boxes = rectangle_overlaps_boxes(center, self._half, yaw, self._solid_boxes, margin)
-        if boxes.any():
-            return self.scene.box_names[int(np.argmax(boxes))]
-        circles = rectangle_overlaps_circles(center, self._half, yaw, self.scene.circles, margin)
-        if circles.any():
-            return self.scene.circle_names[int(np.argmax(circles))]
-        return None
-
-    def _tiles_touched(self, x: float, y: float, yaw: float) -> np.ndarray:
-        center = self._footprint_center(x, y, yaw)
-        return rectangle_overlaps_boxes(center, self._half, yaw, self._tile_boxes)
-
     def _update_contacts(self, hit: Optional[str], near: bool) -> None:
         touching = hit
         if touching is None and near:
-            touching = self._solid_touched(self.body.x, self.body.y, self.body.yaw, CONTACT_MARGIN)
+            touching = self.contacts.solid_touched(self.body.x, self.body.y, self.body.yaw, CONTACT_MARGIN)
         if touching and not self._in_contact:
             self.collisions.append(Event(self.time, self.body.x, self.body.y, touching))
         self._in_contact = touching is not None
 
     def _update_tiles(self) -> None:
-        inside = self._tiles_touched(self.body.x, self.body.y, self.body.yaw)
+        inside = self.contacts.tiles_touched(self.body.x, self.body.y, self.body.yaw)
         for index in np.flatnonzero(inside & ~self._inside_tiles):
             self.tile_entries.append(Event(self.time, self.body.x, self.body.y, f"tile {int(index)}"))
         self._inside_tiles = inside
