@@ -22,18 +22,15 @@ from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence
 import numpy as np
 
 from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
+from minitask5.explorer.camera_watch import CameraWatch
 from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
 from minitask5.explorer.report import report_data, write_report
 from minitask5.explorer.settings import behaviour_config, blob_config, model_config
 from minitask5.geometry import Pose
 from minitask5.perception.camera_model import CameraPose, Intrinsics
-from minitask5.perception.frames import DARK, FRESH, FROZEN, FrameCheck, FrameCheckConfig
 from minitask5.perception.objects import TrackedObject
 from minitask5.scan import ScanPoints, classify_scan, sectors, zero_means_no_return
-
-CAMERA_PRESENT_FRAMES = 10  # usable images before a camera counts as present (a stray frame does not)
-BLIND_REANCHOR_S = 3.0  # s without a usable image after which a repeated picture is taken as seen from here
 
 
 class Log(Protocol):
@@ -116,9 +113,7 @@ class Mission:
         self.model = WorldModel(model_config(p), on_found=self._found)
         self.arbiter = Arbiter(default_behaviours(behaviour_config(p), log.info))
         self.progress = ProgressWatch(p["stuck_timeout"])
-        self.frame_check = FrameCheck(FrameCheckConfig(min_brightness=p["camera_min_brightness"]))
-        self.image_ok_at: Optional[float] = None  # s of the latest usable image (None: none yet)
-        self.images_ok = 0  # usable images so far: a camera counts as present after CAMERA_PRESENT_FRAMES
+        self.camera = CameraWatch(p, log, names.camera)
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
         self.start_pose: Optional[Pose] = None
@@ -143,9 +138,10 @@ class Mission:
         self.model.add_pose(inp.pose)
         if inp.placed is not None:
             self.model.add_scan(inp.placed.laser_pose, inp.placed.points, inp.placed.stamp, inp.placed.grid_points)
-        if inp.image is not None:
-            self._use_image(inp.image, inp.now)
-        if self._camera_blind(inp.now) or self.paused:
+        image = inp.image
+        if image is not None and self.camera.fresh(image.pixels, image.camera, inp.now):
+            self.model.add_image(image.pixels, image.intrinsics, image.camera, inp.now)
+        if self.camera.blind(inp.now) or self.paused:
             return self._hold_still()
         command, behaviour = self.arbiter.step(self._context(inp))
         out = CycleOutput(self._safe(command, inp.pose), behaviour.name)
@@ -211,30 +207,6 @@ class Mission:
             return None
         return classify_scan(ranges, angle_min, angle_increment, range_min, range_max, beams=self.p["map_beams"],
                              zero_no_return=zero_means_no_return(ranges, self.p["no_return_zero"]))
-
-    # ----------------------------------------------------------------- the camera
-
-    def _use_image(self, image: ImageInput, now: float) -> None:
-        verdict = self.frame_check.check(image.pixels, image.camera)
-        if verdict in (FROZEN, DARK):
-            self.log.warn(f"explorer: {self.names.camera}: {verdict} image ignored", every=5.0)
-            if self.image_ok_at is not None and now - self.image_ok_at > BLIND_REANCHOR_S:
-                self.frame_check.reanchor(image.camera)  # stopped this long: a plain view must not hold it for ever
-            return
-        self.image_ok_at = now
-        self.images_ok += 1
-        if verdict == FRESH:  # a repeat holds nothing new
-            self.model.add_image(image.pixels, image.intrinsics, image.camera, now)
-
-    def _camera_blind(self, now: float) -> bool:
-        """Whether images came once and none usable has come for ~camera_timeout (warned, throttled)."""
-        timeout = self.p["camera_timeout"]
-        if self.image_ok_at is None or self.images_ok < CAMERA_PRESENT_FRAMES or timeout <= 0 or \
-                now - self.image_ok_at <= timeout:
-            return False
-        self.log.warn(f"explorer: no usable image on {self.names.camera} for {now - self.image_ok_at:.1f} s: "
-                      f"stopped until one comes (tiles are seen only by the camera)", every=5.0)
-        return True
 
     # ----------------------------------------------------------------- lifecycle
 
