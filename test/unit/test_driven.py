@@ -7,7 +7,7 @@ from minitask5.explorer.model import ModelConfig, WorldModel
 from minitask5.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles
 from minitask5.mapping.occupancy import GridConfig
-from minitask5.navigation.costmap import BAND_COST, BAND_EDGE_COST, INSCRIBED, LETHAL
+from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL
 from minitask5.navigation.planner import plan_path
 from minitask5.robot import INSCRIBED_RADIUS
 
@@ -42,7 +42,7 @@ def test_a_gap_of_0_45_m_between_a_wall_and_a_tile_is_passable_at_a_price_and_ha
     costmap.set_keepout(tiles.data, tile_geometry)
     cost = costmap.costs()
     across = [int(cost[geometry.cell_of(0.0, y)]) for y in np.arange(1.0, 1.45, RES)]
-    assert min(across) >= BAND_EDGE_COST  # nearer the tile than the swept radius: dear
+    assert BAND_COST in across and min(across) >= BAND_COST  # nearer the tile than the swept radius: dear
     assert cost[geometry.cell_of(0.0, 1.45 - TILE_CLEARANCE + 0.03)] >= INSCRIBED  # nearer than the limit: closed
     plan = plan_path(cost, geometry, (1.0, GAP_Y), (-1.0, GAP_Y))
     assert plan.path is not None

@@ -6,20 +6,21 @@ Closed loop without ROS: the simulator (Gazebo-like laser noise, true collisions
 world's own map, scans at 5 Hz and control at 10 Hz as the nodes run them.
 """
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from minitask5.gridgeom import GridGeometry
-from minitask5.maps import rasterize_world
+from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
-from minitask5.navigation.safety import SafetyConfig, safe_command
+from minitask5.navigation.safety import SafetyConfig, arc_poses, footprint_clearance, safe_command
 from minitask5.navigation.sensing import near_points
 from minitask5.robot import WAFFLE
 from minitask5.scan import classify_scan
 from minitask5.sim.simulator import SimConfig, Simulator
-from minitask5.world import parse_world
+from minitask5.world import open_world, parse_world
 
 SCAN_PERIOD, CONTROL_PERIOD = 0.2, 0.1  # s
 
@@ -37,13 +38,19 @@ def wall_with_a_gap(width: float, centre_y: float):
 
 def drive_through(width: float, centre_y: float, seed: int = 1, limit: float = 60.0):
     """(status, sim time s, collisions) of one goal from (-1.5, 0.6) to (1.5, -0.6) through the gap."""
-    world = wall_with_a_gap(width, centre_y)
+    return drive(wall_with_a_gap(width, centre_y), (1.5, -0.6), seed, limit)
+
+
+def drive(world, goal, seed: int = 1, limit: float = 60.0):
+    """(status, sim time s, collisions) of the navigator driving from the world's spawn to ``goal`` (x, y m)
+    over the world's own map and tiles."""
     sim = Simulator(world, SimConfig(seed=seed))
-    grid = rasterize_world(world, 0.05, margin=0.3)
+    grid, tiles = rasterize_world(world, 0.05, margin=0.3), rasterize_tiles(world, 0.05, margin=0.3)
     costmap = Costmap()
     costmap.set_static(grid.data, GridGeometry(0.05, grid.origin[0], grid.origin[1], grid.width, grid.height))
+    costmap.set_keepout(tiles.data, GridGeometry(0.05, tiles.origin[0], tiles.origin[1], tiles.width, tiles.height))
     navigator = Navigator(costmap, NavigatorConfig())
-    navigator.set_goal(1.5, -0.6, 0.0, now=0.0)
+    navigator.set_goal(goal[0], goal[1], 0.0, now=0.0)
     laser = sim.config.laser
     scan_in_base = (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0)
     points, clearance, status = np.zeros((0, 2)), 0.0, Status.ACTIVE
@@ -61,7 +68,7 @@ def drive_through(width: float, centre_y: float, seed: int = 1, limit: float = 6
             status = out.status
         sim.step()
         step += 1
-    return status, sim.time, len(sim.collisions)
+    return status, sim.time, len(sim.collisions) + len(sim.tile_entries)
 
 
 @pytest.mark.parametrize("width, centre_y", [(0.41, 0.0), (0.43, 0.027), (0.45, 0.027)])
@@ -73,12 +80,35 @@ def test_a_passage_narrower_than_the_footprint_and_both_margins_is_crawled_throu
     assert seconds < 40.0
 
 
+def test_a_robot_turned_in_beside_a_walls_end_slides_out_instead_of_standing_there():
+    """Training world: the way into the strip between the tile at (0.32, 0.63) and the top room's south wall,
+    from the corridor to its north-west. A mission stood here 40 s, its front-left corner 0.01 m under the wall's
+    end, nothing in the margins' sense safe but standing still (every goal aborted, the spot closed to plans)."""
+    world = open_world("comp4034_training")
+    world = replace(world, robot_pose=replace(world.robot_pose, x=0.164, y=1.272, yaw=math.radians(-17.4)))
+    status, seconds, touches = drive(world, (1.2, 1.15))
+    assert (status, touches) == (Status.SUCCEEDED, 0), seconds
+    assert seconds < 20.0
+
+
 def test_the_crawl_keeps_the_squeeze_margin_and_goes_no_faster_than_squeeze_speed():
     config = SafetyConfig()
     side_walls = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.18, 0.18)])  # 0.36 m apart
     v, w, limited = safe_command(side_walls, 0.24, 0.1, config)
     assert limited and 0.0 < v <= config.squeeze_speed and math.isclose(w / v, 0.1 / 0.24)
-    touching = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.16, 0.18)])  # 0.007 m to the body
-    assert safe_command(touching, 0.24, 0.0, config)[:2] == (0.0, 0.0)
     never = SafetyConfig(squeeze_speed=0.0)
     assert safe_command(side_walls, 0.24, 0.0, never)[:2] == (0.0, 0.0)
+
+
+def test_a_body_already_inside_the_margins_slides_on_no_nearer_to_anything_and_never_into_a_wall():
+    """Turned in beside a wall's end, 0.007 m off it: stopping there wedged missions for good (training world,
+    (0.16, 1.27)); a slow move that takes it no nearer to anything is let through, one toward the wall is not."""
+    config = SafetyConfig()
+    touching = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.16, 0.18)])
+    assert footprint_clearance(touching, np.zeros((1, 3)))[0] < config.squeeze_margin
+    v, w, limited = safe_command(touching, 0.24, 0.0, config)
+    assert limited and 0.0 < v <= config.squeeze_speed
+    along = footprint_clearance(touching, arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance))
+    assert np.all(along >= along[0] - 0.001)
+    ahead = np.concatenate([touching, [[0.09, y] for y in np.linspace(-0.1, 0.1, 9)]])  # a wall 0.01 m ahead
+    assert safe_command(ahead, 0.24, 0.0, config)[0] == 0.0

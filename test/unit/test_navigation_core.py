@@ -8,8 +8,7 @@ from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.gridgraph import cost_wave, path_to
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.controller import follow
-from minitask5.navigation.costmap import (BAND_COST, BAND_EDGE_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap,
-                                          CostmapConfig)
+from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.planner import PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import is_safe, safe_command
@@ -98,9 +97,7 @@ def test_keepout_is_lethal_closed_to_half_a_body_and_dear_to_the_swept_radius():
     cost = costmap.costs()
     assert cost[geometry.cell_of(1.0, 0.0)] == LETHAL
     assert cost[geometry.cell_of(0.75 - 0.175, 0.0)] == INSCRIBED  # 0.175 m from the tile: closed
-    within, beyond = (int(cost[geometry.cell_of(0.75 - d, 0.0)]) for d in (0.25, 0.3))
-    assert BAND_COST > within >= BAND_EDGE_COST  # 0.25 m: within the swept radius, dear (less so further off,
-    assert within > beyond  # so that a strip's middle is cheapest)
+    assert cost[geometry.cell_of(0.75 - 0.25, 0.0)] == BAND_COST  # 0.25 m: within the swept radius, dear
     assert cost[geometry.cell_of(0.75 - 0.4, 0.0)] < BAND_COST
 
 

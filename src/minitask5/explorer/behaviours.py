@@ -334,6 +334,38 @@ class LookAround(Behaviour):
         return Command(drive=(0.0, 0.0))
 
 
+class BackOut:
+    """The way out of a wedge: where move_base's own recoveries cannot move the body (a 0.5 m slot beside a box:
+    DWA finds no command, the rotate recovery sees a collision), every goal fails from the same spot until the
+    robot backs out. A goal that fails after ``wedge_time`` s without the robot driving MIN_MOTION starts a drive
+    of ``back_out_distance`` m along the way it came (the mission's escape command)."""
+
+    def __init__(self, config: BehaviourConfig, log: Callable[[str], None]):
+        self.config = config
+        self.log = log
+        self.clock = MotionClock(MIN_MOTION)  # the robot is wedged: kept through sends, stopped by a pause
+        self.until, self.start = -math.inf, 0.0  # under way till when (s), from which path length (m)
+
+    def after_failure(self, ctx: Context) -> None:
+        """A goal failed: start the way out if the robot has been wedged long enough."""
+        still_for = self.clock.still_for(ctx.now)
+        if self.config.back_out_distance > 0.0 and still_for >= self.config.wedge_time:
+            self.log(f"explorer: wedged ({still_for:.0f} s without driving "
+                     f"{MIN_MOTION:.1f} m): backing out along the way it came")
+            self.start = ctx.path_length
+            self.until = ctx.now + 2.0 * self.config.back_out_distance / ESCAPE_SPEED
+
+    def command(self, ctx: Context) -> Optional[Command]:
+        """The drive of the way out while one is under way (None: none, or it is over)."""
+        if ctx.now >= self.until:
+            return None
+        way_out = ctx.escape() if ctx.path_length - self.start < self.config.back_out_distance else None
+        if way_out is None:
+            self.until = -math.inf
+            return None
+        return Command(drive=way_out, cancel=True, escaping=True)
+
+
 class Explore(Behaviour):
     """Send the best target to move_base; keep it until reached, failed, or no longer useful.
 
@@ -367,8 +399,7 @@ class Explore(Behaviour):
         self.stall_clock = MotionClock(MIN_MOTION)  # the goal under way stalls: restarted at each send
         self.length_at_send = 0.0  # path length (m) at the latest send
         self.yaw_at_send = 0.0  # heading (rad) at the latest send
-        self.wedge_clock = MotionClock(MIN_MOTION)  # the robot is wedged: kept through sends, stopped by a pause
-        self.back_out_until, self.back_out_from = -math.inf, 0.0  # a way out of a wedge: till when (s), from (m)
+        self.back_out = BackOut(config, log)
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -376,14 +407,14 @@ class Explore(Behaviour):
     def act(self, ctx: Context) -> Command:
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
-        self.wedge_clock.note(ctx.now, ctx.path_length)
+        self.back_out.clock.note(ctx.now, ctx.path_length)
         if self.goal is not None and self.sent and ctx.goal_state == "idle":
             self.sent = False  # dropped from outside (a pause, a stale scan, another client): send it again
         if self.goal is not None and self.sent:
             verdict = self._check_goal(ctx)
             if verdict is not None:
                 return verdict
-        backing = self._back_out(ctx)
+        backing = self.back_out.command(ctx)
         if backing is not None:
             return backing
         self.checked_at = ctx.now
@@ -469,32 +500,15 @@ class Explore(Behaviour):
     def _give_up(self, why: Optional[str], ctx: Context) -> Command:
         """Drop the goal under way (counted as a failure with ``why``, unless None; a ``one_try`` target, a sliver
         of the end sweep, is given up for good at once) and cancel it; a failure of a robot that has not driven
-        for ``wedge_time`` starts a way out (``_back_out``)."""
+        for ``wedge_time`` starts a way out (:class:`BackOut`)."""
         if why is not None and self.goal is not None:
             self._fail(self.goal.x, self.goal.y, why, ctx, for_good=self.goal.one_try)
-            still_for = self.wedge_clock.still_for(ctx.now)
-            if self.config.back_out_distance > 0.0 and still_for >= self.config.wedge_time:
-                self.log(f"explorer: wedged ({still_for:.0f} s without driving "
-                         f"{MIN_MOTION:.1f} m): backing out along the way it came")
-                self.back_out_from = ctx.path_length
-                self.back_out_until = ctx.now + 2.0 * self.config.back_out_distance / ESCAPE_SPEED
+            self.back_out.after_failure(ctx)
         self.goal, self.sent = None, False
         return Command(cancel=True)
 
     def hold(self) -> None:
-        self.wedge_clock.hold()  # a pause is not a wedge: the clock starts again at the next act
-
-    def _back_out(self, ctx: Context) -> Optional[Command]:
-        """The way out of a wedge while one is under way (None: none, or it is over): where move_base's own
-        recoveries cannot move the body (a 0.5 m slot beside a box: DWA finds no command, the rotate
-        recovery sees a collision), every goal fails from the same spot until the robot backs out."""
-        if ctx.now >= self.back_out_until:
-            return None
-        way_out = ctx.escape() if ctx.path_length - self.back_out_from < self.config.back_out_distance else None
-        if way_out is None:
-            self.back_out_until = -math.inf
-            return None
-        return Command(drive=way_out, cancel=True, escaping=True)
+        self.back_out.clock.hold()  # a pause is not a wedge: the clock starts again at the next act
 
     @property
     def blacklist(self) -> Blacklist:

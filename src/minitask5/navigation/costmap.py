@@ -4,13 +4,10 @@ Values follow costmap_2d: 0 free, 1..252 inflated (cost decays with distance fro
 obstacle), 253 inscribed (the robot's centre may not be here), 254 lethal, 255 unknown.
 Keepout cells (blue tiles) are lethal, and the centre keeps ``tile_clearance`` off them (half the
 body's width plus 0.05 m: passing straight by, the footprint stays off) as a hard limit; out to
-``keepout_radius`` (where the body can turn on the spot) the band is passable at a dear cost falling
-from the dearest (252) to BAND_EDGE_COST, and beyond it the cost decays as inflation does. The fall
-lets a plan through a strip between a tile and a wall keep to its middle: with a flat band the only
-cheaper cells were the wall's, and plans hugged the wall a few centimetres off the body. On cells
-the robot's centre has driven over, the hard limit yields further, down to half the body's width
-plus 0.02 m (minitask5.driven): where it drove in, it can drive out. Distances in metres, positions
-in the costmap's frame.
+``keepout_radius`` (where the body can turn on the spot) the band is passable at the dearest cost,
+and beyond it the cost decays as inflation does. On cells the robot's centre has driven over, the
+hard limit yields further, down to half the body's width plus 0.02 m (minitask5.driven): where it
+drove in, it can drive out. Distances in metres, positions in the costmap's frame.
 """
 from __future__ import annotations
 
@@ -25,8 +22,7 @@ from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.robot import INSCRIBED_RADIUS
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
-BAND_COST = 252  # a cell of a tile's band at the hard limit: the dearest passable
-BAND_EDGE_COST = 200  # a cell of a tile's band at keepout_radius; in between the cost falls linearly
+BAND_COST = 252  # a cell in a tile's band (nearer than keepout_radius, clear of the hard limit): the dearest passable
 TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
 
 
@@ -180,27 +176,17 @@ class Costmap:
             # to an obstacle cell's edge; to a tile cell's centre, since the tile layer marks every cell a
             # tile point fell in and so is wider than the tile by half a cell on average
             distance = np.maximum(distance * res - (res / 2.0 if mask is lethal else 0.0), 0.0)
-            edge = 252.0 if mask is lethal else BAND_EDGE_COST
             inflated = np.where(distance <= radius, INSCRIBED,
-                                edge * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
+                                252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
             inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
             if mask is keepout:
                 driven = driven_mask(self.geometry, self.driven)  # all False when it has driven nowhere
-                band = (distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)
-                inflated[band] = self._band_costs(distance[band])
+                inflated[(distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)] = BAND_COST
             inflated = inflated.astype(np.uint8)
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
         return cost.astype(np.uint8)
-
-    def _band_costs(self, distance: np.ndarray) -> np.ndarray:
-        """Costs of band cells ``distance`` m from a tile: BAND_COST at tile_clearance (or nearer, on driven
-        cells) falling linearly to BAND_EDGE_COST at keepout_radius."""
-        cfg = self.config
-        span = max(cfg.keepout_radius - cfg.tile_clearance, 1e-6)
-        share = np.clip((distance - cfg.tile_clearance) / span, 0.0, 1.0)
-        return BAND_COST - share * (BAND_COST - BAND_EDGE_COST)
 
     def _close_disc(self, cost: np.ndarray, x: float, y: float, radius: float) -> None:
         """Raise the cells whose centres lie within ``radius`` (m) of (x, y) to inscribed cost, in place."""

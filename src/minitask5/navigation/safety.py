@@ -2,7 +2,9 @@
 
 Obstacle points are in the robot's base_footprint frame (m). A command (v, w) is rolled
 forward as an arc over ``horizon`` seconds, sampled every ``step`` seconds, and the waffle
-rectangle (grown by ``margin``) is tested against the points at every sampled pose.
+rectangle (grown by ``margin``) is tested against the points at every sampled pose. A body that is
+already nearer something than the margins (turned in beside a wall's end) may still make a slow move
+that takes it no nearer to anything: stopping there would leave it wedged for good.
 """
 from __future__ import annotations
 
@@ -15,6 +17,8 @@ from minitask5.robot import WAFFLE
 
 
 STEER_OFFSETS = (0.15, 0.3)  # rad/s tried either side of the asked turn when driving on as asked is blocked
+EASE_TURN = 0.4  # rad/s of a turn on the spot that takes a body inside the margins no nearer to anything
+EASE_TOLERANCE = 0.001  # m a move that eases may lose of the clearance it starts with (float and arc sampling)
 
 
 @dataclass(frozen=True)
@@ -57,6 +61,27 @@ def footprint_hits(points: np.ndarray, poses: np.ndarray, margin: float) -> bool
     return bool(np.any((np.abs(u) <= half_x) & (np.abs(v) <= half_y)))
 
 
+def footprint_clearance(points: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """For each of ``poses`` (K, 3), the largest margin (m) the footprint could be grown by, as a rectangle,
+    with none of ``points`` (N, 2) inside it (negative: a point is inside the bare footprint; inf: no points)."""
+    if points.shape[0] == 0:
+        return np.full(len(poses), np.inf)
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    dx = points[None, :, 0] - (poses[:, 0] + WAFFLE.footprint_center_x * c)[:, None]
+    dy = points[None, :, 1] - (poses[:, 1] + WAFFLE.footprint_center_x * s)[:, None]
+    u = np.abs(c[:, None] * dx + s[:, None] * dy) - WAFFLE.length / 2.0
+    v = np.abs(-s[:, None] * dx + c[:, None] * dy) - WAFFLE.width / 2.0
+    return np.min(np.maximum(u, v), axis=1)
+
+
+def eases(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> bool:
+    """Whether (v, w) held for the horizon never takes the footprint nearer to the nearest point than it is now,
+    and never onto one."""
+    clearance = footprint_clearance(points, arc_poses(v, w, config.horizon, config.step,
+                                                      config.min_horizon_distance))
+    return bool(clearance[0] > 0.0 and np.min(clearance[1:]) >= clearance[0] - EASE_TOLERANCE)
+
+
 def is_safe(points: np.ndarray, v: float, w: float, config: SafetyConfig = SafetyConfig()) -> bool:
     """Whether driving (v, w) for the horizon keeps the footprint off every point."""
     poses = arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance)
@@ -85,20 +110,43 @@ def safe_command(points: np.ndarray, v: float, w: float, config: SafetyConfig = 
         return crawl[0], crawl[1], True
     if w != 0.0 and is_safe(points, 0.0, w, config):
         return 0.0, w, v != 0.0
+    easing = easing_command(points, v, w, config)
+    if easing is not None:
+        return easing[0], easing[1], True
     return 0.0, 0.0, (v, w) != (0.0, 0.0)
+
+
+def easing_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> Optional[Tuple[float, float]]:
+    """For a body already inside the margins: the crawl (as asked, then steered) or, failing that, a turn on the
+    spot (away from the nearest point first) that takes it no nearer to anything; None when there is none."""
+    if config.squeeze_speed <= 0.0 or (v == 0.0 and w == 0.0) or \
+            footprint_clearance(points, np.zeros((1, 3)))[0] >= config.margin:
+        return None  # outside the margins, the checks above decide alone
+    candidates = []
+    if v != 0.0:
+        scale = min(1.0, config.squeeze_speed / abs(v))
+        candidates += [(v * scale, cw) for cw in (w * scale,) + steered(points, w * scale, v)]
+    away = turn_away(points, 0.0)
+    candidates += [(0.0, EASE_TURN * away), (0.0, -EASE_TURN * away)]
+    return next(((cv, cw) for cv, cw in candidates if eases(points, cv, cw, config)), None)
 
 
 def steered(points: np.ndarray, w: float, v: float) -> Tuple[float, ...]:
     """Turn rates (rad/s) beside ``w``, nearest first, each pair ordered to turn away from the point nearest
-    the body's centre first (for a robot driving at ``v``: backing, away means the other way)."""
+    the body's centre first, for a robot driving at ``v``."""
+    away = turn_away(points, v)
+    return tuple(w + away * sign * offset for offset in STEER_OFFSETS for sign in (1.0, -1.0))
+
+
+def turn_away(points: np.ndarray, v: float) -> float:
+    """+1 (left) or -1 (right): the turn that takes a robot driving at ``v`` (backing: v < 0; on the spot: 0,
+    as forward) away from the point nearest the body's centre (left when there is none)."""
     away = 1.0
     if points.shape[0]:
         centre = np.array([WAFFLE.footprint_center_x, 0.0])
         nearest = points[int(np.argmin(np.hypot(*(points - centre).T)))]
         away = -1.0 if nearest[1] > 0.0 else 1.0
-    if v < 0.0:
-        away = -away
-    return tuple(w + away * sign * offset for offset in STEER_OFFSETS for sign in (1.0, -1.0))
+    return -away if v < 0.0 else away
 
 
 def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> Optional[Tuple[float, float]]:
