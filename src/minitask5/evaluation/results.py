@@ -9,7 +9,7 @@ import functools
 import json
 import math
 from pathlib import Path
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -125,27 +125,8 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
     ``time_limit_s`` (sim s) is the mission's bound, kept so that summaries can count a mission that
     did not find every object at the limit.
     """
-    report, stats, problem = _read(folder / "report.json"), _read(folder / "stats.json"), error
-    if report is None and problem is None:
-        problem = f"no readable report in {folder}"
-    if stats is None and problem is None:
-        problem = f"no readable simulator statistics in {folder}"
-    report, stats = report or {}, stats or {}
-    try:
-        explored: Optional[GridMap] = load_map(folder / "report_map.yaml")
-    except (MapFileError, OSError):
-        explored = None
-    reported = report.get("objects", [])
-    score = score_objects(world, reported, MATCH_RADIUS)
-    found_times = [reported[r]["found_at_s"] for r, _, _ in score.matches]
-    all_found = score.all_found and bool(found_times)
-    time_to_all = max(found_times) if all_found else None
-    map_unseen, camera_unseen = round(unseen_floor_m2(world, explored), 2), camera_unseen_m2(report)
-    try:
-        looked_unseen = laser_unseen_m2(world, stats)
-    except ValueError as err:
-        looked_unseen, problem = None, problem or f"{folder / 'stats.json'}: {err}"
-    laser_unseen = map_unseen if looked_unseen is None else round(looked_unseen, 2)
+    report, stats, explored, problem = _mission_files(folder, error)
+    floor, problem = _floor_fields(world, report, stats, explored, folder, problem)
     finished = "error" if problem else report.get("finished")
     return {
         "world": world.name, "policy": policy, "seed": seed,
@@ -153,20 +134,59 @@ def mission_result(world: World, policy: str, seed: int, folder: Path, wall_s: f
         "sim_time_s": report.get("elapsed_s"), "wall_time_s": round(wall_s, 1), "time_limit_s": time_limit_s,
         "path_length_m": report.get("path_length_m"),
         "collisions": stats.get("collisions"), "tile_entries": stats.get("tile_entries"),
-        "coverage": round(laser_coverage(world, explored), 4),
-        "camera_coverage": report.get("camera_coverage"),
-        "unseen_laser_m2": laser_unseen, "unseen_map_m2": map_unseen, "unseen_camera_m2": camera_unseen,
-        "premature": premature(finished, laser_unseen, camera_unseen),
+        **floor,
+        "premature": premature(finished, floor["unseen_laser_m2"], floor["unseen_camera_m2"]),
         "unreached": report.get("unreached", []),
-        "objects_total": score.objects_total, "objects_found": score.objects_found,
-        "false_positives": score.false_positives, "repeats": score.repeats,
-        "localisation_errors_m": [round(e, 3) for e in score.localisation_errors],
-        "max_localisation_error_m": None if not score.localisation_errors else round(score.max_error, 3),
-        "time_to_all_objects_s": time_to_all,
+        **_object_fields(world, report),
         "oracle_time_s": None if oracle_s is None else round(oracle_s, 1),
         "errors": {"explorer": (report.get("errors") or {}).get("count", 0),
                    "sim": (stats.get("errors") or {}).get("count", 0),
                    "last": (report.get("errors") or {}).get("last") or (stats.get("errors") or {}).get("last")},
+    }
+
+
+def _mission_files(folder: Path, error: Optional[str]
+                   ) -> Tuple[Dict[str, Any], Dict[str, Any], Optional[GridMap], Optional[str]]:
+    """The report, the simulator's statistics and the explored map in ``folder``, and the first problem
+    (``error``, else a missing or unreadable report or statistics; a missing map is no problem)."""
+    report, stats, problem = _read(folder / "report.json"), _read(folder / "stats.json"), error
+    if report is None and problem is None:
+        problem = f"no readable report in {folder}"
+    if stats is None and problem is None:
+        problem = f"no readable simulator statistics in {folder}"
+    try:
+        explored: Optional[GridMap] = load_map(folder / "report_map.yaml")
+    except (MapFileError, OSError):
+        explored = None
+    return report or {}, stats or {}, explored, problem
+
+
+def _floor_fields(world: World, report: Dict[str, Any], stats: Dict[str, Any], explored: Optional[GridMap],
+                  folder: Path, problem: Optional[str]) -> Tuple[Dict[str, Any], Optional[str]]:
+    """How much of the reachable floor the laser and the camera covered (result fields), and the problem
+    (a malformed ``laser_seen`` becomes one when there is none yet)."""
+    map_unseen, camera_unseen = round(unseen_floor_m2(world, explored), 2), camera_unseen_m2(report)
+    try:
+        looked_unseen = laser_unseen_m2(world, stats)
+    except ValueError as err:
+        looked_unseen, problem = None, problem or f"{folder / 'stats.json'}: {err}"
+    laser_unseen = map_unseen if looked_unseen is None else round(looked_unseen, 2)
+    return {"coverage": round(laser_coverage(world, explored), 4), "camera_coverage": report.get("camera_coverage"),
+            "unseen_laser_m2": laser_unseen, "unseen_map_m2": map_unseen, "unseen_camera_m2": camera_unseen}, problem
+
+
+def _object_fields(world: World, report: Dict[str, Any]) -> Dict[str, Any]:
+    """The reported objects scored against the world's (result fields)."""
+    reported = report.get("objects", [])
+    score = score_objects(world, reported, MATCH_RADIUS)
+    found_times = [reported[r]["found_at_s"] for r, _, _ in score.matches]
+    all_found = score.all_found and bool(found_times)
+    return {
+        "objects_total": score.objects_total, "objects_found": score.objects_found,
+        "false_positives": score.false_positives, "repeats": score.repeats,
+        "localisation_errors_m": [round(e, 3) for e in score.localisation_errors],
+        "max_localisation_error_m": None if not score.localisation_errors else round(score.max_error, 3),
+        "time_to_all_objects_s": max(found_times) if all_found else None,
     }
 
 
