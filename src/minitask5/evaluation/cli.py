@@ -31,6 +31,19 @@ from minitask5.world import WorldError, open_world, resolve_world_path
 def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="evaluate", description=__doc__.splitlines()[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    _world_arguments(parser)
+    _mission_arguments(parser)
+    parser.add_argument("--out", default="out/evaluation", help="output folder")
+    parser.add_argument("--resume", action="store_true",
+                        help="missions whose folder in --out already holds their result.json are not run again; "
+                             "their results are read and summarised with the new ones")
+    args = parser.parse_args(argv)
+    _check(parser, args)
+    return args
+
+
+def _world_arguments(parser: argparse.ArgumentParser) -> None:
+    """Which worlds: named ones and generated ones."""
     parser.add_argument("--world", action="append", default=[], help="world name or path (repeatable)")
     parser.add_argument("--random", type=int, default=0, metavar="N", help="also N generated worlds")
     parser.add_argument("--random-seed", type=int, default=1, metavar="S", help="seed of the first generated world")
@@ -38,6 +51,10 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
                         help="generated worlds: default, passages (a tile beside a jamb of one or two doors, "
                              "leaving 0.5-0.6 m) or hard (doors 0.5-0.9 m, tiles beside jambs and in the corridor "
                              "leaving 0.45-0.6 m, objects in corners, solvable for the body alone); named STYLE_SEED")
+
+
+def _mission_arguments(parser: argparse.ArgumentParser) -> None:
+    """How each mission runs: seeds, policies, limits, the simulated robot, the engine."""
     parser.add_argument("--seeds", type=int, default=1, metavar="K", help="missions per world and policy (seeds 1..K)")
     parser.add_argument("--policy", action="append", default=[],
                         help="default, original, explore_lite or an explorer parameter YAML (repeatable)")
@@ -62,11 +79,10 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
                         help="ros: each mission through roscore and the nodes (the reference); inprocess: the "
                              "simulator, the mission and the navigator cores stepped in one process on sim time "
                              "(deterministic, no roscore; --speed 0)")
-    parser.add_argument("--out", default="out/evaluation", help="output folder")
-    parser.add_argument("--resume", action="store_true",
-                        help="missions whose folder in --out already holds their result.json are not run again; "
-                             "their results are read and summarised with the new ones")
-    args = parser.parse_args(argv)
+
+
+def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Defaults that depend on other arguments, and the combinations that make no sense (parser.error)."""
     if not args.world and not args.random:
         args.world = ["comp4034_training"]
     args.policy = args.policy or ["default"]
@@ -82,7 +98,6 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
         parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:
         parser.error("--seeds and --jobs must be at least 1, --random at least 0")
-    return args
 
 
 def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:
