@@ -151,36 +151,55 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"evaluate: {err}", file=sys.stderr)
         return 2
     oracles = {name: oracle_time(world) for name, (world, _) in worlds.items()}
-    sim_params = Path(args.sim_params) if args.sim_params else None
-    navigator_params = Path(args.navigator_params) if args.navigator_params else None
-    specs = [MissionSpec(world, path, policy, seed,
-                         out / name / policy_name(policy, args.profile, args.prebuilt_map) / str(seed),
-                         args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile,
-                         args.prebuilt_map, args.engine)
-             for name, (world, path) in worlds.items() for policy in args.policy
-             for seed in range(1, args.seeds + 1)]
+    specs = mission_specs(args, worlds, out)
     results: List[dict] = [r for r in map(earlier_result, specs) if r is not None] if args.resume else []
     if results:
         print(f"evaluate: {len(results)} missions already in {out}: not run again", file=sys.stderr)
     done = {(r["world"], r["policy"], r["seed"]) for r in results}
-    to_run = [s for s in specs if (s.world.name, s.name, s.seed) not in done]
+    _run_all([s for s in specs if (s.world.name, s.name, s.seed) not in done], oracles, results, len(specs),
+             args.jobs)
+    if not results:
+        return 130
+    _write_summary(results, specs, argv, out)
+    print(f"evaluate: {len(results)} missions; results in {out}")
+    return 0
+
+
+def mission_specs(args: argparse.Namespace, worlds: Dict[str, tuple], out: Path) -> List[MissionSpec]:
+    """Every mission to run: world x policy x seed, each in its folder under ``out``."""
+    sim_params = Path(args.sim_params) if args.sim_params else None
+    navigator_params = Path(args.navigator_params) if args.navigator_params else None
+    return [MissionSpec(world, path, policy, seed,
+                        out / name / policy_name(policy, args.profile, args.prebuilt_map) / str(seed),
+                        args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile,
+                        args.prebuilt_map, args.engine)
+            for name, (world, path) in worlds.items() for policy in args.policy
+            for seed in range(1, args.seeds + 1)]
+
+
+def _run_all(to_run: List[MissionSpec], oracles: Dict[str, float], results: List[dict], total: int,
+             jobs: int) -> None:
+    """Run ``to_run`` ``jobs`` at a time, appending each result to ``results`` as it comes (a progress line of
+    ``total``); Ctrl-C or SIGTERM ends the running missions and keeps what finished."""
     started = time.monotonic()
-    _progress(len(results), len(specs), results, started)
-    pool = ThreadPoolExecutor(max_workers=args.jobs)
+    _progress(len(results), total, results, started)
+    pool = ThreadPoolExecutor(max_workers=jobs)
     futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in to_run]
     try:
         for future in as_completed(futures):
             results.append(future.result())
-            _progress(len(results), len(specs), results, started)
-    except KeyboardInterrupt:  # Ctrl-C: end the running missions now, keep what finished
+            _progress(len(results), total, results, started)
+    except KeyboardInterrupt:
         for future in futures:
             future.cancel()
         print(f"\nevaluate: interrupted; ended {end_all_running()} running missions", file=sys.stderr)
         results += [f.result() for f in futures if f.done() and not f.cancelled()
                     and not f.result().get("interrupted") and f.result() not in results]
     pool.shutdown(wait=True)
-    if not results:
-        return 130
+
+
+def _write_summary(results: List[dict], specs: List[MissionSpec], argv: Optional[List[str]], out: Path) -> None:
+    """Sort ``results`` as ``specs`` are and write summary.json and summary.md into ``out`` (and print it)."""
     order = {(s.world.name, s.name, s.seed): i for i, s in enumerate(specs)}
     results.sort(key=lambda r: order[(r["world"], r["policy"], r["seed"])])
     summary = summarise(results)
@@ -189,5 +208,3 @@ def main(argv: Optional[List[str]] = None) -> int:
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_atomic(out / "summary.md", markdown(summary, summary["command"]) + "\n")
     print(markdown(summary, summary["command"]))
-    print(f"evaluate: {len(results)} missions; results in {out}")
-    return 0
