@@ -195,15 +195,7 @@ def _corridor_tiles(rng: np.random.Generator, width: float, corridor_width: floa
 
 
 def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Optional[Dict[str, Any]]:
-    width, depth = round(_between(rng, config.width), 2), round(_between(rng, config.depth), 2)
-    columns, rows = _count(rng, config.room_columns), _count(rng, config.room_rows)
-    corridor = rows > 1 and rng.random() < config.corridor_chance
-    x_splits = [width * i / columns for i in range(columns + 1)]
-    if corridor:  # a corridor along the south wall, rooms above it
-        y_splits = [0.0] + [config.corridor_width + (depth - config.corridor_width) * j / (rows - 1)
-                            for j in range(rows)]
-    else:
-        y_splits = [depth * j / rows for j in range(rows + 1)]
+    width, x_splits, y_splits, corridor = _rooms(rng, config)
     walls, doors = _walls(rng, width, x_splits, y_splits, corridor, config.door_width)
     placer = _Placer(rng, x_splits, y_splits, doors, config.clearance)
     door_tiles = _door_tiles(rng, doors, _count(rng, config.door_tiles), config.door_tile_gap) \
@@ -217,7 +209,29 @@ def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Opti
     if corridor:
         data["tiles"] += _corridor_tiles(rng, width, config.corridor_width, _count(rng, config.corridor_tiles),
                                          config.door_tile_gap, placer)
+    if not _place_objects(rng, config, placer, data) or not _place_distractors(rng, config, placer, data):
+        return None
+    return data
 
+
+def _rooms(rng: np.random.Generator, config: WorldGenConfig) -> Tuple[float, List[float], List[float], bool]:
+    """The arena's width (m), the x and y of its room walls (m) and whether a corridor runs along the south wall
+    (rooms above it)."""
+    width, depth = round(_between(rng, config.width), 2), round(_between(rng, config.depth), 2)
+    columns, rows = _count(rng, config.room_columns), _count(rng, config.room_rows)
+    corridor = bool(rows > 1 and rng.random() < config.corridor_chance)
+    x_splits = [width * i / columns for i in range(columns + 1)]
+    if corridor:
+        y_splits = [0.0] + [config.corridor_width + (depth - config.corridor_width) * j / (rows - 1)
+                            for j in range(rows)]
+    else:
+        y_splits = [depth * j / rows for j in range(rows + 1)]
+    return width, x_splits, y_splits, corridor
+
+
+def _place_objects(rng: np.random.Generator, config: WorldGenConfig, placer: "_Placer",
+                   data: Dict[str, Any]) -> bool:
+    """Add the red hydrants, the green boxes and the tiles to ``data``; False when one finds no room."""
     def target_spot(radius: float) -> Optional[Tuple[float, float]]:
         if config.corner_objects > 0.0 and rng.random() < config.corner_objects:
             return placer.corner(radius)
@@ -226,34 +240,40 @@ def _layout(rng: np.random.Generator, name: str, config: WorldGenConfig) -> Opti
     for i in range(_count(rng, config.reds)):
         at = target_spot(0.15)
         if at is None:
-            return None
+            return False
         data["objects"].append({"id": f"hydrant_{i}", "kind": "red", "shape": "cylinder", "center": list(at),
                                 "radius": 0.15, "height": 0.7})
     for i in range(_count(rng, config.greens)):
         at = target_spot(0.36)
         if at is None:
-            return None
+            return False
         data["objects"].append({"id": f"green_box_{i}", "kind": "green", "shape": "box", "center": list(at),
                                 "size": [0.5, 0.5], "yaw": float(rng.uniform(0, math.pi / 2)), "height": 1.0})
     for i in range(_count(rng, config.tiles)):
         at = placer.spot(0.36)
         if at is None:
-            return None
+            return False
         data["tiles"].append({"center": list(at), "size": [0.5, 0.5], "yaw": 0.0})
+    return True
+
+
+def _place_distractors(rng: np.random.Generator, config: WorldGenConfig, placer: "_Placer",
+                       data: Dict[str, Any]) -> bool:
+    """Add the postbox, the brick pillar and the crates to ``data``; False when one finds no room."""
     distractors = [("postbox", "box", (0.1, 0.2, 0.6), 0.45), ("brick_pillar", "box", BRICK, 0.4)]
     distractors += [(f"crate_{i}", "box" if rng.random() < 0.5 else "cylinder", (0.5, 0.5, 0.5), 0.3)
                     for i in range(_count(rng, config.obstacles))]
     for ident, shape, color, size in distractors:
         at = placer.spot(size / math.sqrt(2) + 0.05)
         if at is None:
-            return None
+            return False
         entry: Dict[str, Any] = {"id": ident, "shape": shape, "center": list(at), "height": 1.0, "color": list(color)}
         if shape == "box":
             entry.update(size=[size, size], yaw=float(rng.uniform(0, math.pi / 2)))
         else:
             entry["radius"] = size / 2
         data["obstacles"].append(entry)
-    return data
+    return True
 
 
 def generate_world(seed: int, name: Optional[str] = None, config: WorldGenConfig = WorldGenConfig()
