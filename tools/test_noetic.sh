@@ -50,4 +50,5 @@ if ! "$venv/bin/vermin" -q -t=3.8- --no-tips --violations src scripts tools/*.py
   exit 1
 fi
 say "unit tier under Python 3.8 (tests that need ROS modules are skipped)"
-MINITASK5_WITHOUT_ROS=1 "$venv/bin/python" -m pytest -q -p no:randomly -p no:cacheprovider -rs test/unit "$@"
+MINITASK5_WITHOUT_ROS=1 "$venv/bin/python" -m pytest -q -p no:randomly -p no:cacheprovider -rs -n 2 --dist loadfile \
+  test/unit "$@"
