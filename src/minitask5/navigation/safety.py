@@ -9,7 +9,7 @@ that takes it no nearer to anything: stopping there would leave it wedged for go
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Optional, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 
@@ -122,10 +122,7 @@ def easing_command(points: np.ndarray, v: float, w: float, config: SafetyConfig)
     if config.squeeze_speed <= 0.0 or (v == 0.0 and w == 0.0) or \
             footprint_clearance(points, np.zeros((1, 3)))[0] >= config.margin:
         return None  # outside the margins, the checks above decide alone
-    candidates = []
-    if v != 0.0:
-        scale = min(1.0, config.squeeze_speed / abs(v))
-        candidates += [(v * scale, cw) for cw in (w * scale,) + steered(points, w * scale, v)]
+    candidates = crawls(points, v, w, config) if v != 0.0 else []
     away = turn_away(points, 0.0)
     candidates += [(0.0, EASE_TURN * away), (0.0, -EASE_TURN * away)]
     return next(((cv, cw) for cv, cw in candidates if eases(points, cv, cw, config)), None)
@@ -154,9 +151,12 @@ def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) 
     None."""
     if v == 0.0 or config.squeeze_speed <= 0.0 or config.squeeze_margin >= config.margin:
         return None
-    scale = min(1.0, config.squeeze_speed / abs(v))
     tight = replace(config, margin=config.squeeze_margin)
-    for cw in (w * scale,) + steered(points, w * scale, v):
-        if is_safe(points, v * scale, cw, tight):
-            return v * scale, cw
-    return None
+    return next(((cv, cw) for cv, cw in crawls(points, v, w, config) if is_safe(points, cv, cw, tight)), None)
+
+
+def crawls(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> List[Tuple[float, float]]:
+    """(v, w) (v != 0) slowed to ``squeeze_speed`` on the same arc, then the same speed steered (see
+    :func:`steered`): the crawls to try, in order."""
+    scale = min(1.0, config.squeeze_speed / abs(v))
+    return [(v * scale, cw) for cw in (w * scale,) + steered(points, w * scale, v)]
