@@ -805,6 +805,36 @@ def test_a_room_glimpsed_through_a_slit_from_afar_is_named_closed():
     assert closed and all(t.x > 3.1 for t in closed), [(t.x, t.y) for t in closed]
 
 
+def test_before_a_room_behind_a_slit_is_named_the_robot_looks_at_it_once_from_as_near_as_it_can_get():
+    """scenario_pocket through ROS (ci23): the robot looked into the L from its corner, the L's north wall seen
+    only at grazing angles stayed half mapped, and the mission ended `unreachable` naming the sliver beside
+    it as a room. Now the search's last target is one look from the reachable cell nearest each such region."""
+    from pathlib import Path
+
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import open_world
+
+    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
+    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
+    model = WorldModel(ModelConfig(min_unseen_area=1e9, sweep_min_area=0.0))  # laser targets only
+    cfg = laser.config
+    pose = (0.6, 1.0, 0.0)  # the slit (x 3.05, y 1.375-1.625) 2.4 m east
+    model.add_pose(pose)
+    for _ in range(3):
+        model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                           cfg.range_max))
+    visited, looks = Blacklist(tolerance=0.4), []
+    for _ in range(12):  # visit every target offered, as Explore does, until none is left
+        offered = model.targets(pose, visited)
+        looks += [t for t in offered if t.kind == "look"]
+        visited = visited.plus(*[(t.x, t.y) for t in offered])
+    assert len(looks) == 1, [(t.x, t.y) for t in looks]  # one look, not one from each cell further off
+    look = looks[0]
+    assert look.one_try and abs(look.yaw) < 0.5 and math.hypot(look.x - 3.05, look.y - 1.5) < 0.5, look
+    assert model.closed_regions(pose)  # still named at the end if the look shows no way in
+
+
 def test_every_goal_is_a_cell_the_robot_can_stand_on_even_where_a_wall_is_half_mapped():
     """scenario_pocket: a frontier in a wall the laser had not mapped whole, all of whose drivable cells were
     near visited goals, was sent as the wall cell itself; the navigator refused it three times ('the goal lies

@@ -532,6 +532,8 @@ class Explore(Behaviour):
         found = self._targets(ctx, self.given_up.visited_goals())
         unreached = []
         for target in found:
+            if target.kind == "look":
+                continue  # its region is named below, with the reason that counts
             why = next((f.why for f in self.given_up.for_good()
                         if math.hypot(f.x - target.x, f.y - target.y) <= self.config.blacklist_tolerance), None)
             if why is not None:
@@ -572,7 +574,8 @@ def _distance_to(target: Target, ctx: Context) -> float:
     return math.hypot(target.x - ctx.pose[0], target.y - ctx.pose[1])
 
 
-TARGET_WORDS = {"frontier": "frontier", "sliver": "sliver the camera has not seen"}
+TARGET_WORDS = {"frontier": "frontier", "sliver": "sliver the camera has not seen",
+                "look": "look from near at a region no path reaches"}
 
 
 def describe(target: Target) -> str:

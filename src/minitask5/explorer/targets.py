@@ -40,12 +40,12 @@ class Target:
     x: float
     y: float
     yaw: float
-    kind: str  # "frontier" (laser), "unseen" (camera) or "sliver" (camera, the end sweep: one try only)
+    kind: str  # "frontier" (laser), "unseen" (camera), "sliver" (camera, the end sweep) or "look" (at a closed region)
     score: float
     path_m: float = math.inf  # path length from the robot on the explorer's grid (m)
     gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
     look_at: Optional[Tuple[float, float]] = None  # m: the middle of the unseen area a camera target's goal views
-    one_try: bool = False  # given up for good at its first failure (the end sweep's slivers: not worth a retry)
+    one_try: bool = False  # given up for good at its first failure (slivers, looks: not worth a retry)
 
 
 class TargetSearch:
@@ -65,6 +65,11 @@ class TargetSearch:
         if reached is None:
             return []
         costs, drivable, _ = reached
+        return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
+                for f in self._closed_frontiers(pose, costs, drivable, min_gain)]
+
+    def _closed_frontiers(self, pose: Pose, costs: np.ndarray, drivable: np.ndarray, min_gain: float) -> List:
+        """The frontiers of :meth:`closed_regions`, given the path ``costs`` (m) and ``drivable`` mask."""
         grid = self.model.grid
         free, unknown, occupied = grid.frontier_free(), grid.unknown(), grid.occupied()
         reach = self._reach(costs, drivable)
@@ -78,9 +83,46 @@ class TargetSearch:
         count, labels, stats, _ = cv2.connectedComponentsWithStats(
             (drivable & ~np.isfinite(costs)).astype(np.uint8), connectivity=8)
         big = np.zeros(count, dtype=bool)
-        big[1:] = stats[1:, cv2.CC_STAT_AREA] * self.model.grid.geometry.resolution ** 2 >= CLOSED_FLOOR
-        return [Target(f.centroid[0], f.centroid[1], 0.0, "closed", f.score, math.inf, f.gain)
-                for f in closed if self._near(big[labels], f.goal_cell)]
+        big[1:] = stats[1:, cv2.CC_STAT_AREA] * grid.geometry.resolution ** 2 >= CLOSED_FLOOR
+        return [f for f in closed if self._near(big[labels], f.goal_cell)]
+
+    def _looks_at_closed(self, pose: Pose, costs: np.ndarray, drivable: np.ndarray, goal_costs: np.ndarray,
+                         blacklist: Blacklist) -> List[Target]:
+        """One look at each closed region before the search ends: a goal on the reachable cell nearest the
+        frontier's middle (within ``VIEW_DISTANCE``; a roomy one where there is one), facing the frontier, one
+        try only. A wall seen only at grazing angles from afar leaves gaps that look like a way into a room;
+        seen from near, they close (or the way in opens). The goal is chosen as if nothing were on
+        ``blacklist``, and dropped when it is on it: one look, not one from each cell further off."""
+        looks: List[Target] = []
+        for f in self._closed_frontiers(pose, costs, drivable, min_gain=1.0):
+            goal = self._nearest_reachable(f.goal_cell, goal_costs, costs)
+            if goal is None or goal[:2] in blacklist:
+                continue
+            gx, gy, path = goal
+            yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx)
+            looks.append(Target(gx, gy, yaw, "look", path, path, f.gain, f.centroid, one_try=True))
+        return looks
+
+    def _nearest_reachable(self, cell: Tuple[int, int], goal_costs: np.ndarray, costs: np.ndarray
+                           ) -> Optional[Tuple[float, float, float]]:
+        """(x, y, path cost) of the reachable cell nearest ``cell`` within ``VIEW_DISTANCE``, a roomy one
+        (``goal_costs`` finite) where there is one; None if none."""
+        geometry = self.model.grid.geometry
+        reach = int(np.ceil(VIEW_DISTANCE / geometry.resolution))
+        r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
+        c0, c1 = max(0, cell[1] - reach), min(geometry.width, cell[1] + reach + 1)
+        window = goal_costs[r0:r1, c0:c1]
+        if not np.isfinite(window).any():
+            window = costs[r0:r1, c0:c1]
+        rows, cols = np.nonzero(np.isfinite(window))
+        if rows.size == 0:
+            return None
+        distance = np.hypot(rows + r0 - cell[0], cols + c0 - cell[1]) * geometry.resolution
+        pick = int(np.argmin(distance))
+        if distance[pick] > VIEW_DISTANCE:
+            return None
+        row, col = r0 + int(rows[pick]), c0 + int(cols[pick])
+        return (*geometry.center_of(row, col), float(costs[row, col]))
 
     def _near(self, mask: np.ndarray, cell: Tuple[int, int], radius: float = NEAR_FLOOR) -> bool:
         """Whether ``mask`` holds a cell within the square of half-side ``radius`` m round ``cell``."""
@@ -125,6 +167,8 @@ class TargetSearch:
             # nothing larger left: the slivers (behind boxes, at wall feet), looked at from views
             found = self._unseen_targets(unseen, checked, costs, goal_costs, blacklist,
                                          self.model.config.sweep_min_area, views_only=True)
+        if not found:  # the last: a look from near at each region no path reaches
+            found = self._looks_at_closed(pose, costs, drivable, goal_costs, blacklist)
         found.sort(key=lambda t: t.score)
         self.model.last_targets = found
         return found
