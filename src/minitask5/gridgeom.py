@@ -7,7 +7,7 @@ as in nav_msgs/OccupancyGrid. No ROS imports.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Tuple
+from typing import List, Tuple
 
 import numpy as np
 
@@ -94,3 +94,13 @@ def resample_nearest(data: np.ndarray, source: GridGeometry, target: GridGeometr
     mask = row_ok[:, None] & col_ok[None, :]
     out[mask] = sub[mask]
     return out
+
+
+def cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:
+    """(rows, cols) of the cells of each label 0..count-1 of a label grid, each in row-major order, from one
+    sort of the grid."""
+    flat = labels.ravel()
+    order = np.argsort(flat, kind="stable")
+    bounds = np.searchsorted(flat[order], np.arange(count + 1))
+    width = labels.shape[1]
+    return [(order[bounds[k]:bounds[k + 1]] // width, order[bounds[k]:bounds[k + 1]] % width) for k in range(count)]

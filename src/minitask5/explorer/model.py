@@ -10,11 +10,9 @@ import math
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
-import cv2
 import numpy as np
 
 from minitask5.geometry import Pose
-from minitask5.gridgraph import cost_wave
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig
@@ -26,7 +24,8 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_fl
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
 from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
-from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
+from minitask5.driven import TILE_CLEARANCE, driven_mask
+from minitask5.explorer.reach import Reachability
 from minitask5.explorer.safety import MotionSafety
 from minitask5.explorer.targets import Target, TargetSearch
 from minitask5.robot import INSCRIBED_RADIUS, WAFFLE
@@ -94,6 +93,7 @@ class WorldModel:
         self._tile_cells_version = -1  # the targets found by the latest call to targets()
         self._grid_stamp: Optional[float] = None  # s: when the grid last took a scan
         self.near_floor = 0.0  # m ahead of the camera to the nearest floor its images show (latest image)
+        self.reach = Reachability(self)  # where the body can go: explorer/reach.py
         self.search = TargetSearch(self)  # where to go next: explorer/targets.py
 
     # ----------------------------------------------------------------- inputs
@@ -213,63 +213,12 @@ class WorldModel:
         return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
 
     def _drivable(self) -> np.ndarray:
-        """Free cells the planner would accept for the robot's centre: off obstacles by robot_radius, off
-        tiles by tile_clearance, or less where the robot has driven (bool grid)."""
-        return self._clear_of_obstacles((self.config.robot_radius, self.config.tile_clearance))[0]
-
-    def _clear_of_obstacles(self, *radii: Tuple[float, float]) -> List[np.ndarray]:
-        """For each (obstacle, tile) radius pair (m): free cells at least that far from obstacles and from
-        tiles (DRIVEN_TILE_CLEARANCE from tiles on cells the robot's centre has been on).
-
-        The two distance transforms (obstacles, tiles) are computed once for all the radii.
-        """
-        res = self.grid.geometry.resolution
-        free = self.grid.free()
-        masks = [free.copy() for _ in radii]
-        tiles = self.keepout.mask()
-        if tiles.any():
-            tile_distance = cv2.distanceTransform((~tiles).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-            tile_distance = tile_distance * res  # to tile cell centres, as the navigator's costmap
-            driven = driven_mask(self.grid.geometry, self.path)  # where it drove in, it can drive out
-            masks = [mask & clear_of_tiles(tile_distance, driven, tile_radius)
-                     for mask, (_, tile_radius) in zip(masks, radii)]
-        occupied = self.grid.occupied()
-        if not occupied.any():
-            return masks
-        distance = cv2.distanceTransform((~occupied).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-        clearance = distance * res - res / 2.0
-        return [mask & (clearance > radius) for mask, (radius, _) in zip(masks, radii)]
+        """Free cells the planner would accept for the robot's centre (see explorer/reach.py)."""
+        return self.reach.drivable()
 
     def _path_costs(self, pose: Pose) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        """(costs, drivable, roomy): path cost (m) from ``pose`` to each cell over the drivable cells (inf:
-        no way), and the drivable and roomy masks; None when ``pose`` is off the grid."""
-        geometry = self.grid.geometry
-        cfg = self.config
-        drivable, roomy = self._clear_of_obstacles((cfg.robot_radius, cfg.tile_clearance),
-                                                   (cfg.turn_clearance, cfg.keepout_radius))
-        start = geometry.cell_of(pose[0], pose[1])
-        if not geometry.inside(np.array(start[0]), np.array(start[1])):
-            return None
-        price = np.where(drivable, 1.0, np.inf)
-        self._open_escape(price, start)
-        costs, _ = cost_wave(price, geometry.resolution, start)
-        return costs, drivable, roomy
-
-    def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.3) -> None:
-        """Let the wave leave the robot's surroundings when the robot stands in the planner's margin
-        (next to a wall or a tile): free cells within ``radius`` open at a high price. The radius is the
-        navigator's escape radius: a wider one would call a strip just beyond it passable, which the
-        navigator then cannot plan through."""
-        geometry = self.grid.geometry
-        reach = int(np.ceil(radius / geometry.resolution))
-        r0, r1 = max(0, start[0] - reach), min(geometry.height, start[0] + reach + 1)
-        c0, c1 = max(0, start[1] - reach), min(geometry.width, start[1] + reach + 1)
-        rows, cols = np.mgrid[r0:r1, c0:c1]
-        near = np.hypot(rows - start[0], cols - start[1]) * geometry.resolution <= radius
-        passable = near & (self.grid.free() | ~self.grid.observed)[r0:r1, c0:c1] & ~self.keepout.mask()[r0:r1, c0:c1]
-        window = price[r0:r1, c0:c1]
-        window[passable & ~np.isfinite(window)] = 20.0
-        price[start] = 1.0
+        """(costs, drivable, roomy) from ``pose`` (see explorer/reach.py)."""
+        return self.reach.path_costs(pose)
 
     def floor_checked(self) -> np.ndarray:
         """Cells (bool grid) whose floor holds no unnoticed tile: seen by the camera, or covered by the body

@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 
 from minitask5.explorer.target import Target
+from minitask5.gridgeom import cells_by_label
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 from minitask5.navigation.escape import TURN_RADIUS
@@ -48,7 +49,7 @@ class CameraTargets:
         allowed = ~blacklist.mask(geometry)
         min_cells = min_area / res ** 2
         viewable = np.where(allowed & self._turn_safe(checked), goal_costs, np.inf)
-        cells_of = _cells_by_label(labels, count)
+        cells_of = cells_by_label(labels, count)
         out: List[Target] = []
         for label in range(1, count):
             rows, cols = cells_of[label]
@@ -175,12 +176,3 @@ class CameraTargets:
         disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1))
         count, labels = cv2.connectedComponents(cv2.dilate(unseen.astype(np.uint8), disc), connectivity=8)
         return count, np.where(unseen, labels, 0).astype(labels.dtype)
-
-
-def _cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:
-    """(rows, cols) of the cells of each label 0..count-1, from one sort of the grid."""
-    flat = labels.ravel()
-    order = np.argsort(flat, kind="stable")
-    bounds = np.searchsorted(flat[order], np.arange(count + 1))
-    width = labels.shape[1]
-    return [(order[bounds[k]:bounds[k + 1]] // width, order[bounds[k]:bounds[k + 1]] % width) for k in range(count)]

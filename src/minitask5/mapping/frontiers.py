@@ -24,12 +24,12 @@ the grid counts as unbounded.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple
 
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.gridgeom import GridGeometry, cells_by_label
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 
@@ -91,22 +91,12 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         return []
     min_cells = config.min_size / geometry.resolution
     res = geometry.resolution
-    rows, cols = np.nonzero(mask)
-    cluster_of = labels[rows, cols]
-    order = np.argsort(cluster_of, kind="stable")
-    rows, cols, cluster_of = rows[order], cols[order], cluster_of[order]
-    bounds = np.searchsorted(cluster_of, np.arange(1, count + 1))
-    gain_map = _unknown_area_map(unknown, geometry, config.gain_radius) \
-        if config.scoring == "path_gain" and occupied is None else None
-    # a one-cell diagonal wall has corner gaps a ray slips through: close them for the line of sight
-    blocking = cv2.dilate(occupied.astype(np.uint8), np.ones((2, 2), np.uint8)).astype(bool) \
-        if config.scoring == "path_gain" and occupied is not None else None
+    gain_of = _gain_rule(unknown, occupied, geometry, config)
     frontiers = []
-    for label in range(1, count):
+    for label, (r, c) in enumerate(cells_by_label(labels, count)):
         cells = stats[label, cv2.CC_STAT_AREA]
-        if cells < min_cells:
+        if label == 0 or cells < min_cells:
             continue
-        r, c = rows[bounds[label - 1]:bounds[label]], cols[bounds[label - 1]:bounds[label]]
         picked = _goal_cell(r, c, centroids[label], geometry, robot, config, path_costs, blacklist)
         if picked is None:
             continue
@@ -114,18 +104,27 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, geometry: GridGeometry
         goal = geometry.center_of(int(r[pick]), int(c[pick]))
         if goal in blacklist:
             continue
-        if config.scoring != "path_gain":
-            gain = 0.0
-        elif blocking is not None:
-            gain = visible_unknown_area(unknown, blocking, geometry, (int(r[pick]), int(c[pick])), config.gain_radius)
-        else:
-            gain = float(gain_map[r[pick], c[pick]])
         centroid = (geometry.origin_x + (centroids[label][0] + 0.5) * res,
                     geometry.origin_y + (centroids[label][1] + 0.5) * res)
-        frontier = Frontier(cells * res, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost, gain)
+        frontier = Frontier(cells * res, centroid, goal, (int(r[pick]), int(c[pick])), int(cells), path_cost,
+                            gain_of(int(r[pick]), int(c[pick])))
         frontiers.append(_scored(frontier, r, c, geometry, robot, config))
     frontiers.sort(key=lambda f: f.score)
     return frontiers
+
+
+def _gain_rule(unknown: np.ndarray, occupied: Optional[np.ndarray], geometry: GridGeometry,
+               config: FrontierConfig) -> Callable[[int, int], float]:
+    """The gain (m^2) of a frontier whose goal is the cell (row, col): path_gain's unknown area in line of sight
+    (with ``occupied``) or in the square of half-side ``gain_radius``; 0 for the other scorings."""
+    if config.scoring != "path_gain":
+        return lambda row, col: 0.0
+    if occupied is None:
+        gain_map = _unknown_area_map(unknown, geometry, config.gain_radius)
+        return lambda row, col: float(gain_map[row, col])
+    # a one-cell diagonal wall has corner gaps a ray slips through: close them for the line of sight
+    blocking = cv2.dilate(occupied.astype(np.uint8), np.ones((2, 2), np.uint8)).astype(bool)
+    return lambda row, col: visible_unknown_area(unknown, blocking, geometry, (row, col), config.gain_radius)
 
 
 def _goal_cell(rows: np.ndarray, cols: np.ndarray, centroid: np.ndarray, geometry: GridGeometry, robot: Point,

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from enum import Enum
 from typing import Callable, List, Optional, Tuple
 
 import numpy as np
@@ -25,20 +24,16 @@ from minitask5.geometry import Pose, wrap_angle
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
                                              path_heading_error, turn_to)
 from minitask5.navigation.costmap import Costmap
-from minitask5.navigation.escape import EscapeConfig, EscapeMove, best_escape, drive_poses, turn_room
+from minitask5.navigation.escape import EscapeConfig, EscapeMove
+from minitask5.navigation.outcome import Output, Status
+from minitask5.navigation.recovery import Recovery
 from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
-from minitask5.navigation.safety import SafetyConfig, footprint_hits, is_safe, safe_command
+from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
+
+__all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
 
 RESEND_WINDOW = 5.0  # s: a goal sent again this soon after its cancel continues where it stopped
 RESEND_TOLERANCE = 0.3  # m: and this near the cancelled one
-MAX_ESCAPE_STEPS = 4  # back-off drives in one recovery, each chosen from where the last one ended
-
-
-class Status(Enum):
-    IDLE = "idle"
-    ACTIVE = "active"
-    SUCCEEDED = "succeeded"
-    ABORTED = "aborted"
 
 
 @dataclass(frozen=True)
@@ -57,18 +52,6 @@ class NavigatorConfig:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
-
-
-@dataclass
-class Output:
-    """A control cycle's result: command (m/s, rad/s), status, a message when it ends or changes."""
-
-    v: float
-    w: float
-    status: Status
-    message: str = ""
-    new_plan: bool = False
-    limited: bool = False
 
 
 @dataclass
@@ -111,6 +94,7 @@ class Navigator:
         self.goal: Optional[_Goal] = None
         self.last_plan: Optional[Plan] = None
         self._cancelled: Optional[Tuple[_Goal, float]] = None  # the goal last cancelled, and when (s)
+        self.recovery = Recovery(costmap, config, log)  # navigation/recovery.py
 
     def set_goal(self, x: float, y: float, yaw: float, now: float) -> None:
         """Start driving to (x, y, yaw) in the costmap frame; replaces any current goal.
@@ -119,13 +103,8 @@ class Navigator:
         obstacle avoidance does) goes on where it stopped: its stall clock and the recoveries already tried
         carry over, so that a robot wedged on the way escalates to backing off and to an abort instead of
         rotating again at each resend."""
-        goal = _Goal(x, y, yaw, started=now, progress_at=now)
-        last, self._cancelled = self._cancelled, None
-        if last is not None and now - last[1] <= RESEND_WINDOW and \
-                math.hypot(last[0].x - x, last[0].y - y) <= RESEND_TOLERANCE:
-            goal.progress_at, goal.best_remaining = last[0].progress_at, last[0].best_remaining
-            goal.recoveries_done = list(last[0].recoveries_done)
-        self.goal = goal
+        self.goal = _continued(_Goal(x, y, yaw, started=now, progress_at=now), self._cancelled, now)
+        self._cancelled = None
 
     def cancel(self, now: float = math.nan) -> None:
         """Drop the goal (``now``, s: when; a resend of it soon after continues it)."""
@@ -146,7 +125,7 @@ class Navigator:
         if pose is None:
             return Output(0.0, 0.0, Status.ACTIVE, "waiting for the robot's pose")
         if goal.recovery is not None:
-            return self._recover(goal, now, pose, points)
+            return self.recovery.step(goal, now, pose, points)
         if math.hypot(goal.x - pose[0], goal.y - pose[1]) <= self.config.xy_goal_tolerance:
             return self._at_goal(goal, now, pose, points)
         return self._follow_plan(goal, now, pose, points, clearance)
@@ -163,8 +142,8 @@ class Navigator:
             goal.turning_since = goal.turning_since if goal.turning_since is not None else now
             goal.best_yaw_error, goal.yaw_progress_at = min(error, goal.best_yaw_error), now
         if now - goal.yaw_progress_at > cfg.progress_timeout / 4.0 and "backoff" not in goal.recoveries_done:
-            self._start_recovery(goal, now, pose, ("backoff",), points, goal.yaw_progress_at)  # room to turn
-            return self._recover(goal, now, pose, points)
+            self.recovery.start(goal, now, pose, ("backoff",), points, goal.yaw_progress_at)  # room to turn
+            return self.recovery.step(goal, now, pose, points)
         if now - goal.yaw_progress_at > cfg.progress_timeout / 2.0:
             return self._abort(f"at the goal but cannot turn to its heading (blocked for "
                                f"{now - goal.yaw_progress_at:.0f} s)")
@@ -196,8 +175,8 @@ class Navigator:
                                f"{', '.join(goal.recoveries_done) or 'none possible'})")
         if stalled > cfg.progress_timeout / 2.0:
             order = ("rotate", "backoff") if is_safe(points, 0.0, 1.0, cfg.safety) else ("backoff", "rotate")
-            if self._start_recovery(goal, now, pose, order, points, goal.progress_at):
-                return self._recover(goal, now, pose, points)
+            if self.recovery.start(goal, now, pose, order, points, goal.progress_at):
+                return self.recovery.step(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
         turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
         if v == 0.0 and w != 0.0 and not self._turn_clear(points, w, turn):
@@ -296,77 +275,19 @@ class Navigator:
         self.goal = None
         return Output(0.0, 0.0, Status.ABORTED, message)
 
-    # ----------------------------------------------------------------- recovery
-
-    def _start_recovery(self, goal: _Goal, now: float, pose: Pose, order: Tuple[str, ...],
-                        points: np.ndarray, progress_at: float) -> bool:
-        for name in order:
-            if name not in goal.recoveries_done:
-                goal.recoveries_done.append(name)
-                goal.recovery, goal.recovery_started = name, now
-                goal.recovery_start_pose, goal.recovery_turned, goal.last_yaw = pose, 0.0, pose[2]
-                if name == "rotate":
-                    self.costmap.clear_obstacles(np.array(pose[:2]), keep_radius=1.0)
-                else:
-                    goal.escape, goal.escape_steps = best_escape(points, self.config.escape), 0
-                self.log(f"navigator: no progress for {now - progress_at:.0f} s; recovery: {name}")
-                return True
-        return False
-
-    def _recover(self, goal: _Goal, now: float, pose: Pose, points: np.ndarray) -> Output:
-        cfg = self.config
-        assert goal.recovery_start_pose is not None and goal.last_yaw is not None
-        elapsed = now - goal.recovery_started
-        if goal.recovery == "rotate":
-            goal.recovery_turned += abs(wrap_angle(pose[2] - goal.last_yaw))
-            goal.last_yaw = pose[2]
-            if goal.recovery_turned < 2.0 * math.pi and elapsed < cfg.recovery_rotate_timeout:
-                if is_safe(points, 0.0, 1.0, cfg.safety):
-                    return Output(0.0, 1.0, Status.ACTIVE, "recovery: rotating")
-        elif goal.escape is not None:
-            out = self._escape_step(goal, now, pose, points)
-            if out is not None:
-                return out
-            goal.yaw_progress_at = max(goal.yaw_progress_at, now)  # a new chance to turn to the goal's heading
-        goal.recovery, goal.escape = None, None
-        goal.plan = None  # plan afresh after a recovery
-        # the recovery's own time does not count: follow the new plan a quarter timeout before the next
-        goal.progress_at = max(goal.progress_at, now - cfg.progress_timeout / 4.0)
-        return Output(0.0, 0.0, Status.ACTIVE, "recovery done")
-
-    def _escape_step(self, goal: _Goal, now: float, pose: Pose, points: np.ndarray) -> Optional[Output]:
-        """The command of the back-off drive under way; when it is done (or blocked), the next drive
-        of at most ``MAX_ESCAPE_STEPS`` while turning is still not possible; None when finished."""
-        move = goal.escape
-        assert move is not None and goal.recovery_start_pose is not None
-        rest = self._escape_rest(goal, pose, now)
-        if rest > 0.0 and not footprint_hits(points, drive_poses(move.v, move.w, rest, 4), self.config.escape.margin):
-            what = "turning" if move.v == 0.0 else "backing off" if move.v < 0 else "creeping forward"
-            return Output(move.v, move.w, Status.ACTIVE, f"recovery: {what}")
-        goal.escape_steps += 1
-        here = float(turn_room(points, np.zeros((1, 3)))[0]) if len(points) else math.inf
-        following = best_escape(points, self.config.escape) if here < 0.0 else None
-        if following is None or goal.escape_steps >= MAX_ESCAPE_STEPS:
-            return None
-        goal.escape, goal.recovery_start_pose, goal.recovery_started = following, pose, now
-        return self._escape_step(goal, now, pose, points)
-
-    @staticmethod
-    def _escape_rest(goal: _Goal, pose: Pose, now: float) -> float:
-        """Seconds of the back-off drive still to go, from how far the robot has got (0: done or overdue)."""
-        move, start = goal.escape, goal.recovery_start_pose
-        assert move is not None and start is not None
-        if now - goal.recovery_started > 2.0 * move.duration:
-            return 0.0
-        if move.v != 0.0:
-            done = math.hypot(pose[0] - start[0], pose[1] - start[1]) / (abs(move.v) * move.duration)
-        else:
-            done = abs(wrap_angle(pose[2] - start[2])) / (abs(move.w) * move.duration)
-        return max(0.0, (1.0 - done) * move.duration)
-
     # ----------------------------------------------------------------- safety
 
     def _guarded(self, points: np.ndarray, v: float, w: float) -> Output:
         safe_v, safe_w, limited = safe_command(points, v, w, self.config.safety)
         return Output(safe_v, safe_w, Status.ACTIVE, "slowed or stopped by the safety check" if limited else "",
                       limited=limited)
+
+
+def _continued(goal: _Goal, cancelled: Optional[Tuple[_Goal, float]], now: float) -> _Goal:
+    """``goal`` (new at ``now``, s), with the stall clock and recoveries of the goal ``cancelled`` (with when)
+    if that is the same goal sent again within ``RESEND_WINDOW``."""
+    if cancelled is not None and now - cancelled[1] <= RESEND_WINDOW and \
+            math.hypot(cancelled[0].x - goal.x, cancelled[0].y - goal.y) <= RESEND_TOLERANCE:
+        goal.progress_at, goal.best_remaining = cancelled[0].progress_at, cancelled[0].best_remaining
+        goal.recoveries_done = list(cancelled[0].recoveries_done)
+    return goal
