@@ -54,7 +54,7 @@ from minitask5.sim.simulator import Simulator
 from minitask5.world import World, WorldError, open_world
 
 CONFIG_DIR = package_path("config")
-MAP_PERIOD = 1.0  # s between the explorer's ~map publications (explorer_node._publish)
+MAP_PERIOD = 1.0  # s between the explorer's ~map publications (explorer_outputs.MAP_PERIOD)
 LOG = logging.getLogger("minitask5.inprocess")
 
 
@@ -101,7 +101,7 @@ class GoalLink:
         self.status = "succeeded" if status == Status.SUCCEEDED else "aborted"
 
     def state(self) -> str:
-        """As explorer_node._goal_state: idle, active, or the result once (then idle)."""
+        """As explorer_outputs.Commands.goal_state: idle, active, or the result once (then idle)."""
         if not self.active:
             return "idle"
         if self.status != "active":
