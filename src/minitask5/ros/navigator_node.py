@@ -18,26 +18,24 @@ from typing import Optional, Tuple
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import PoseStamped, Twist
-from move_base_msgs.msg import MoveBaseFeedback, MoveBaseResult
-from nav_msgs.msg import OccupancyGrid, Path
+from geometry_msgs.msg import PoseStamped
+from move_base_msgs.msg import MoveBaseResult
+from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import LaserScan
 
 from minitask5.gridgeom import GridGeometry
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.navigation.costmap import Costmap
-from minitask5.navigation.navigator import Navigator, Status
-from minitask5.navigation.sensing import mark_scan, near_points
+from minitask5.navigation.navigator import Navigator, Output, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
 from minitask5.params import ParamError, read_params
-from minitask5.ros.conversions import (occupancy_grid_problem, occupancy_msg, pose_problem,
-                                       private_names, store_latest)
+from minitask5.ros.conversions import occupancy_grid_problem, pose_problem, private_names, store_latest
 from minitask5.ros.goal_server import GoalServer
 from minitask5.ros.heartbeat import Heartbeat
-from minitask5.ros.scans import LatestGoodScan
+from minitask5.ros.navigator_io import NavOutputs, ScanIntake
 from minitask5.ros.subscriptions import WatchedSubscriber, WatchedSubscribers
-from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of, quaternion_of
+from minitask5.ros.tf_utils import Pose2, lookup_pose2, pose2_of
 from minitask5.scan import compose
 
 
@@ -51,6 +49,9 @@ def grid_data(msg: OccupancyGrid) -> np.ndarray:
 
 
 class NavigatorNode:
+    """Wiring only: grids, scans, tf and goals into the :class:`Navigator` core each control cycle; its commands
+    and the goal's results out (ros/navigator_io.py)."""
+
     def __init__(self, values: dict):
         self.p = values
         nav_config, costmap_config = navigator_config(values)
@@ -58,22 +59,32 @@ class NavigatorNode:
         self.core = Navigator(self.costmap, nav_config, log=rospy.loginfo)
         self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self._active = False
+        self._goal_id: Optional[str] = None  # the action goal being driven to; None for a simple goal
+        self.intake = ScanIntake(self.costmap, self.tf, values)
+        self.heartbeat = Heartbeat()
+        self._subscribe(values)
+        self.server = GoalServer("move_base")
+        self.outputs = NavOutputs(self.costmap, self.server, values)
+        self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
+                                exited_before=bool(rospy.get_param("~fault_exited", False)))
+        self.exit_code = 0
+        self._serving = self._held_back = False
+        self._start_server(rospy.Time.now())
+        self.guard = CycleGuard("navigator", rospy.logerr, on_error=lambda: self.outputs.command(0.0, 0.0),
+                                ending=rospy.is_shutdown)
+        self.injected_errors = InjectedErrors(values["fault_error_every"])
+        self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]),
+                                 lambda event: self.guard.run(self._cycle, event))
+        self.heartbeat.start()
+
+    def _subscribe(self, values: dict) -> None:
+        """The map, the keepout grid, the scan (each stores the latest) and move_base_simple/goal."""
         self._lock = threading.Lock()
         self._map: Optional[OccupancyGrid] = None
         self._keepout: Optional[OccupancyGrid] = None
         self._scan: Optional[LaserScan] = None
         self._pending_simple: Optional[PoseStamped] = None
-        self._active = False
-        self._goal_id: Optional[str] = None  # the action goal being driven to; None for a simple goal
-        self._was_moving = False
-        self._last_costmap_pub = rospy.Time(0)
-        self._scan_used: Optional[rospy.Time] = None
-        self.scans = LatestGoodScan(values["no_return_zero"])
-        self._scan_in_base: Optional[Tuple[float, float, float]] = None
-        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
-        self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
-        self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1, latch=True)
-        self.heartbeat = Heartbeat()
         self.watched_subscribers = WatchedSubscribers([
             WatchedSubscriber(values["map_topic"], OccupancyGrid, store_latest(self, self._lock, "_map"),
                               queue_size=1),
@@ -81,18 +92,6 @@ class NavigatorNode:
                               queue_size=1),
             WatchedSubscriber("scan", LaserScan, store_latest(self, self._lock, "_scan"), queue_size=1)])
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
-        self.server = GoalServer("move_base")
-        self.faults = NavFaults(nav_fault_config(values), np.random.default_rng(values["fault_seed"]),
-                                exited_before=bool(rospy.get_param("~fault_exited", False)))
-        self.exit_code = 0
-        self._serving = self._held_back = False
-        self._start_server(rospy.Time.now())
-        self.guard = CycleGuard("navigator", rospy.logerr, on_error=lambda: self._publish_command(0.0, 0.0),
-                                ending=rospy.is_shutdown)
-        self.injected_errors = InjectedErrors(values["fault_error_every"])
-        self.timer = rospy.Timer(rospy.Duration(1.0 / values["controller_frequency"]),
-                                 lambda event: self.guard.run(self._cycle, event))
-        self.heartbeat.start()
 
     def _start_server(self, now: rospy.Time) -> None:
         if self._serving:
@@ -116,7 +115,7 @@ class NavigatorNode:
         if self.faults.exit_due(t):
             rospy.set_param("~fault_exited", True)
             rospy.logerr(f"navigator: injected fault: exiting at {t:.1f} s")
-            self._publish_command(0.0, 0.0)
+            self.outputs.command(0.0, 0.0)
             self.exit_code = 1
             rospy.signal_shutdown("injected fault")
             return False
@@ -137,20 +136,36 @@ class NavigatorNode:
         self.heartbeat.beat(now)  # first: a cycle that fails further on has still run
         self.injected_errors.check(now.to_sec())
         self.watched_subscribers.check()
+        scan, simple = self._take_latest()
+        self.guard.working_on = "the goal"
+        pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        self._take_goals(now, simple)
+        self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
+        points, clearance, scan_ok = self.intake.use(scan, now, pose)
+        self.guard.working_on = "following the plan"
+        if self._active and pose is None:
+            rospy.logwarn_throttle(5.0, f"navigator: waiting for the robot's pose: {why}")
+        self._drive(now, pose, self.core.update(now.to_sec(), pose, points, clearance), scan_ok)
+        self.outputs.costmap_if_due(now)
+
+    def _take_latest(self) -> Tuple[Optional[LaserScan], Optional[PoseStamped]]:
+        """The latest scan and simple goal; a new map or keepout grid goes into the costmap on the way."""
         with self._lock:
             map_msg, self._map = self._map, None
             keepout_msg, self._keepout = self._keepout, None
             scan = self._scan
             simple, self._pending_simple = self._pending_simple, None
-        pending = self.server.take_new_goal()
         if map_msg is not None and self._usable_grid(map_msg, self.p["map_topic"]):
             self.guard.working_on = f"the map on {rospy.resolve_name(self.p['map_topic'])}"
             self.costmap.set_static(grid_data(map_msg), geometry_of(map_msg))
         if keepout_msg is not None and self._usable_grid(keepout_msg, self.p["keepout_topic"]):
             self.guard.working_on = f"the keepout grid on {rospy.resolve_name(self.p['keepout_topic'])}"
             self.costmap.set_keepout(grid_data(keepout_msg), geometry_of(keepout_msg))
-        self.guard.working_on = "the goal"
-        pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
+        return scan, simple
+
+    def _take_goals(self, now: rospy.Time, simple: Optional[PoseStamped]) -> None:
+        """A new simple goal (preempting the action's), a new action goal, a cancel request."""
+        pending = self.server.take_new_goal()
         if simple is not None:
             self.server.set_preempted(self._goal_id, MoveBaseResult(), "replaced by a goal on move_base_simple/goal")
             self._start_goal(simple, now, None)
@@ -159,25 +174,22 @@ class NavigatorNode:
         if self._active and self.server.cancel_requested(self._goal_id):
             self.core.cancel(now.to_sec())
             self._finish(Status.IDLE, "preempted")
-        self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
-        points, clearance, scan_ok = self._use_scan(scan, now, pose)
-        self.guard.working_on = "following the plan"
-        if self._active and pose is None:
-            rospy.logwarn_throttle(5.0, f"navigator: waiting for the robot's pose: {why}")
-        out = self.core.update(now.to_sec(), pose, points, clearance)
+
+    def _drive(self, now: rospy.Time, pose: Optional[Pose2], out: Output, scan_ok: bool) -> None:
+        """The core's command out (a stop without a fresh scan), the plan, feedback, and the goal's end."""
         if self._active and not scan_ok:
             out.v, out.w = 0.0, 0.0
             rospy.logwarn_throttle(5.0, f"navigator: no scan newer than {self.p['scan_timeout']} s on "
                                         f"{rospy.resolve_name('scan')}: stopped (never driving blind)")
-        if self._active:
-            self._publish_command(out.v, out.w)
-            if out.new_plan:
-                self._publish_plan(now)
-            if pose is not None:
-                self._feedback(pose, now)
-            if out.status in (Status.SUCCEEDED, Status.ABORTED):
-                self._finish(out.status, out.message)
-        self._maybe_publish_costmap(now)
+        if not self._active:
+            return
+        self.outputs.command(out.v, out.w)
+        if out.new_plan and self.core.goal is not None:
+            self.outputs.plan(self.core.goal.plan, now)
+        if pose is not None:
+            self.outputs.feedback(self._goal_id, pose, now)
+        if out.status in (Status.SUCCEEDED, Status.ABORTED):
+            self._finish(out.status, out.message)
 
     @staticmethod
     def _usable_grid(msg: OccupancyGrid, topic: str) -> bool:
@@ -210,7 +222,7 @@ class NavigatorNode:
         rospy.loginfo(f"navigator: new goal ({goal[0]:.2f}, {goal[1]:.2f}, {goal[2]:.2f}) in {self.p['global_frame']}")
 
     def _finish(self, status: Status, message: str) -> None:
-        self._publish_command(0.0, 0.0)
+        self.outputs.command(0.0, 0.0)
         self._active = False
         self.faults.goal_ended()
         if status == Status.ABORTED:
@@ -223,80 +235,6 @@ class NavigatorNode:
             self.server.set_aborted(self._goal_id, MoveBaseResult(), message)
         else:
             self.server.set_preempted(self._goal_id, MoveBaseResult(), message)
-
-    # ----------------------------------------------------------------- scan handling
-
-    def _use_scan(self, scan: Optional[LaserScan], now: rospy.Time, pose: Optional[Pose2]
-                  ) -> Tuple[np.ndarray, float, bool]:
-        """Mark the costmap with a new scan; obstacle and tile points near the robot (base frame)."""
-        empty = np.zeros((0, 2))
-        if scan is None:
-            return empty, 0.0, False
-        self.scans.update(scan, now.to_sec())
-        scan, classified, problem = self.scans.scan, self.scans.points, self.scans.problem
-        if problem is not None:
-            rospy.logerr_throttle(5.0, f"navigator: {rospy.resolve_name('scan')}: unusable scan ({problem}); "
-                                       + ("dropped" if scan is not None else "stopped until a good one"))
-        if scan is None or classified is None:
-            return empty, 0.0, False
-        fresh = (now - scan.header.stamp).to_sec() <= self.p["scan_timeout"]
-        if self._scan_in_base is None:
-            self._scan_in_base, _ = lookup_pose2(self.tf, self.p["robot_base_frame"], scan.header.frame_id)
-        if self._scan_in_base is None:
-            rospy.logwarn_throttle(5.0, f"navigator: no transform {self.p['robot_base_frame']} -> "
-                                        f"{scan.header.frame_id}")
-            return empty, 0.0, False
-        if self._scan_used != scan.header.stamp:
-            self._scan_used = scan.header.stamp
-            laser_pose, _ = lookup_pose2(self.tf, self.p["global_frame"], scan.header.frame_id, scan.header.stamp)
-            if laser_pose is not None:
-                mark_scan(self.costmap, laser_pose, classified, self.p["raytrace_range"])
-        points, clearance = near_points(classified, self._scan_in_base, self.costmap, pose)
-        return points, clearance, fresh
-
-    # ----------------------------------------------------------------- outputs
-
-    def _publish_command(self, v: float, w: float) -> None:
-        moving = v != 0.0 or w != 0.0
-        if moving or self._was_moving:
-            cmd = Twist()
-            cmd.linear.x, cmd.angular.z = v, w
-            self.cmd_pub.publish(cmd)
-        self._was_moving = moving
-
-    def _feedback(self, pose: Pose2, now: rospy.Time) -> None:
-        feedback = MoveBaseFeedback()
-        feedback.base_position.header.stamp = now
-        feedback.base_position.header.frame_id = self.p["global_frame"]
-        feedback.base_position.pose.position.x, feedback.base_position.pose.position.y = pose[0], pose[1]
-        feedback.base_position.pose.orientation = quaternion_of(pose[2])
-        self.server.publish_feedback(self._goal_id, feedback)
-
-    def _publish_plan(self, now: rospy.Time) -> None:
-        goal = self.core.goal
-        if goal is None or goal.plan is None:
-            return
-        msg = Path()
-        msg.header.stamp = now
-        msg.header.frame_id = self.p["global_frame"]
-        for x, y in goal.plan:
-            pose = PoseStamped()
-            pose.header = msg.header
-            pose.pose.position.x, pose.pose.position.y = float(x), float(y)
-            pose.pose.orientation.w = 1.0
-            msg.poses.append(pose)
-        self.plan_pub.publish(msg)
-
-    def _maybe_publish_costmap(self, now: rospy.Time) -> None:
-        rate = self.p["costmap_publish_frequency"]
-        geometry = self.costmap.geometry
-        if rate <= 0 or geometry is None or (now - self._last_costmap_pub).to_sec() < 1.0 / rate:
-            return
-        if self.costmap_pub.get_num_connections() == 0:
-            return
-        self._last_costmap_pub = now
-        msg = occupancy_msg(self.costmap.as_occupancy(), geometry, self.p["global_frame"], now)
-        self.costmap_pub.publish(msg)
 
 
 def main() -> None:

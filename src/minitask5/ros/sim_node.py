@@ -16,11 +16,11 @@ import math
 import sys
 import threading
 import time
-from typing import List, Optional, Tuple
+from typing import Optional, Tuple
 
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Quaternion, TransformStamped, Twist
+from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan
@@ -30,9 +30,9 @@ from tf2_msgs.msg import TFMessage
 from minitask5.files import write_atomic
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.params import ParamError, read_params
-from minitask5.robot import WAFFLE
 from minitask5.ros.conversions import private_names
-from minitask5.sim.camera import encode_jpeg
+from minitask5.ros.sim_messages import (camera_info, compressed_image, laser_scan, odometry, raw_image,
+                                        static_transforms, transform, yaw_quaternion)
 from minitask5.sim.localiser import LocaliserModel
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
@@ -41,37 +41,6 @@ from minitask5.world import WorldError, open_world
 
 Pose3 = Tuple[float, float, float]
 CLOCK_REPEAT_WALL_S = 0.05  # while held by a heartbeat, /clock is repeated this often (wall s)
-
-
-def yaw_quaternion(yaw: float) -> Quaternion:
-    return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-
-
-def transform(parent: str, child: str, xyz: Tuple[float, float, float], quat: Quaternion,
-              stamp: rospy.Time) -> TransformStamped:
-    msg = TransformStamped()
-    msg.header.stamp = stamp
-    msg.header.frame_id = parent
-    msg.child_frame_id = child
-    msg.transform.translation.x, msg.transform.translation.y, msg.transform.translation.z = xyz
-    msg.transform.rotation = quat
-    return msg
-
-
-def static_transforms() -> List[TransformStamped]:
-    """The waffle's fixed frames, as robot_state_publisher gives them for turtlebot3_description."""
-    zero = rospy.Time(0)
-    identity = Quaternion(0.0, 0.0, 0.0, 1.0)
-    optical = Quaternion(-0.5, 0.5, -0.5, 0.5)  # rpy (-pi/2, 0, -pi/2): z forward, x right, y down
-    camera_link = (0.064, -0.065, 0.094)
-    rgb_in_link = tuple(WAFFLE.camera_xyz[i] - camera_link[i] for i in range(3))
-    return [
-        transform("base_footprint", "base_link", (0.0, 0.0, WAFFLE.base_link_z), identity, zero),
-        transform("base_link", "base_scan", WAFFLE.scan_xyz, identity, zero),
-        transform("base_link", "camera_link", camera_link, identity, zero),
-        transform("camera_link", "camera_rgb_frame", rgb_in_link, identity, zero),
-        transform("camera_rgb_frame", "camera_rgb_optical_frame", (0.0, 0.0, 0.0), optical, zero),
-    ]
 
 
 class SimNode:
@@ -104,7 +73,7 @@ class SimNode:
         for topic in settings.sync_topics:
             self.pacer.expect(topic, sim.time, time.monotonic())
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
-        self.camera_info = self._camera_info()
+        self.camera_info = camera_info(sim.config.camera)
         self._stats_written = False
         self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0),
                                 ending=rospy.is_shutdown)
@@ -187,47 +156,21 @@ class SimNode:
 
     def _publish_odometry(self) -> None:
         stamp = self._stamp()
-        odom = self.sim.odom
-        msg = Odometry()
-        msg.header.stamp = stamp
-        msg.header.frame_id = "odom"
-        msg.child_frame_id = "base_footprint"
-        msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x, odom.y
-        msg.pose.pose.orientation = yaw_quaternion(odom.yaw)
-        msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.v, odom.w
-        msg.pose.covariance[0] = msg.pose.covariance[7] = 1e-3
-        msg.pose.covariance[35] = 1e-3
-        msg.twist.covariance[0] = msg.twist.covariance[35] = 1e-3
-        self.odom_pub.publish(msg)
+        odom, body = self.sim.odom, self.sim.body
+        self.odom_pub.publish(odometry("odom", "base_footprint", (odom.x, odom.y, odom.yaw), (odom.v, odom.w), stamp,
+                                       covariance=1e-3))
         transforms = [transform("odom", "base_footprint", (odom.x, odom.y, 0.0), yaw_quaternion(odom.yaw), stamp)]
         if self.settings.localization != "none":
             mx, my, myaw = self._map_to_odom()
             transforms.append(transform("map", "odom", (mx, my, 0.0), yaw_quaternion(myaw), stamp))
         self.tf_pub.publish(TFMessage(transforms))
-        truth = Odometry()
-        truth.header.stamp = stamp
-        truth.header.frame_id = "map"
-        truth.child_frame_id = "base_footprint"
-        body = self.sim.body
-        truth.pose.pose.position.x, truth.pose.pose.position.y = body.x, body.y
-        truth.pose.pose.orientation = yaw_quaternion(body.yaw)
-        truth.twist.twist.linear.x, truth.twist.twist.angular.z = body.v, body.w
-        self.truth_pub.publish(truth)
+        self.truth_pub.publish(odometry("map", "base_footprint", (body.x, body.y, body.yaw), (body.v, body.w), stamp))
 
     def _publish_scan(self) -> None:
-        cfg = self.sim.config.laser
-        msg = LaserScan()
-        msg.header.stamp = self._stamp()
-        msg.header.frame_id = "base_scan"
-        msg.angle_min, msg.angle_max, msg.angle_increment = cfg.angle_min, cfg.angle_max, cfg.angle_increment
-        msg.time_increment = 0.0
-        msg.scan_time = 1.0 / self.settings.laser_rate
-        msg.range_min, msg.range_max = cfg.range_min, cfg.range_max
         ranges = self.sim.published_scan()
         if ranges is None:
             return  # a dropped scan or a blackout (fault injection)
-        msg.ranges = ranges.tolist()
-        self.scan_pub.publish(msg)
+        self.scan_pub.publish(laser_scan(self.sim.config.laser, ranges, self.settings.laser_rate, self._stamp()))
 
     def _publish_camera(self) -> None:
         if self.image_pub.get_num_connections() == 0 and self.info_pub.get_num_connections() == 0:
@@ -236,39 +179,13 @@ class SimNode:
         if pixels is None:
             return  # a dropped frame (fault injection)
         stamp = self._stamp()
-        msg = self._compressed(pixels) if self.settings.camera_transport == "compressed" else self._raw(pixels)
+        msg = compressed_image(pixels, self.settings.camera_jpeg_quality) \
+            if self.settings.camera_transport == "compressed" else raw_image(pixels)
         msg.header.stamp = stamp
         msg.header.frame_id = "camera_rgb_optical_frame"
         self.image_pub.publish(msg)
         self.camera_info.header.stamp = stamp
         self.info_pub.publish(self.camera_info)
-
-    @staticmethod
-    def _raw(pixels) -> Image:
-        msg = Image()
-        msg.height, msg.width = pixels.shape[0], pixels.shape[1]
-        msg.encoding = "rgb8"
-        msg.is_bigendian = 0
-        msg.step = msg.width * 3
-        msg.data = pixels.tobytes()
-        return msg
-
-    def _compressed(self, pixels) -> CompressedImage:
-        """A JPEG as image_transport's compressed publisher makes it (raspicam_node's format says "jpeg")."""
-        return CompressedImage(format="rgb8; jpeg compressed bgr8",
-                               data=encode_jpeg(pixels, self.settings.camera_jpeg_quality))
-
-    def _camera_info(self) -> CameraInfo:
-        cfg = self.sim.config.camera
-        info = CameraInfo()
-        info.header.frame_id = "camera_rgb_optical_frame"
-        info.width, info.height = cfg.width, cfg.height
-        info.distortion_model = "plumb_bob"
-        info.D = [0.0] * 5
-        info.K = [cfg.fx, 0.0, cfg.cx, 0.0, cfg.fx, cfg.cy, 0.0, 0.0, 1.0]
-        info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        info.P = [cfg.fx, 0.0, cfg.cx, 0.0, 0.0, cfg.fx, cfg.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
-        return info
 
     def _stats(self) -> dict:
         return {**self.sim.stats(), "errors": self.guard.summary()}
