@@ -835,6 +835,34 @@ def test_before_a_room_behind_a_slit_is_named_the_robot_looks_at_it_once_from_as
     assert model.closed_regions(pose)  # still named at the end if the look shows no way in
 
 
+def test_floor_beyond_a_solid_wall_is_no_closed_room():
+    """tb3_real table at 725e17e: 11 of 33 missions ended `unreachable` naming "rooms" outside the arena: floor
+    cleared behind walls by beams with no return (the LDS-01's zeros off dark or shiny walls) before the wall
+    was mapped. The room behind the slit is joined to the robot's floor through the slit; wall the slit up,
+    and what lies behind is no room."""
+    from pathlib import Path
+
+    from minitask5.sim.laser import Laser, LaserConfig
+    from minitask5.sim.scene import build_scene
+    from minitask5.world import open_world
+
+    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
+    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
+    model = WorldModel(ModelConfig())
+    cfg = laser.config
+    pose = (0.6, 1.0, 0.0)
+    model.add_pose(pose)
+    for _ in range(3):
+        model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
+                                           cfg.range_max))
+    assert model.closed_regions(pose)  # seen through the slit (x 3.05, y 1.375-1.625)
+    g = model.grid.geometry
+    xs, ys = g.centers_of(*np.indices(g.shape).reshape(2, -1)).T
+    slit = ((np.abs(xs - 3.05) <= 0.06) & (np.abs(ys - 1.5) <= 0.2)).reshape(g.shape)
+    model.grid.log_odds[slit], model.grid.observed[slit] = 5.0, True  # the slit mapped as wall
+    assert model.closed_regions(pose) == []
+
+
 def test_every_goal_is_a_cell_the_robot_can_stand_on_even_where_a_wall_is_half_mapped():
     """scenario_pocket: a frontier in a wall the laser had not mapped whole, all of whose drivable cells were
     near visited goals, was sent as the wall cell itself; the navigator refused it three times ('the goal lies

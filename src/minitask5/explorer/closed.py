@@ -33,8 +33,9 @@ class ClosedRegions:
         reaches (a room seen through a gap narrower than the body): kind "closed", at the frontier's centroid. Only
         those beside open floor that no path reaches either count: a piece of at least ``CLOSED_FLOOR`` m^2 of
         cells the body's centre could stand on, not connected to the robot, within ``NEAR_FLOOR`` m of the
-        frontier's middle. A frontier along a wall the laser has not fully mapped, next to the floor the robot
-        drives on, is no room; nor is the sliver between a box and the wall behind it."""
+        frontier's middle, joined to the robot's floor by free cells. A frontier along a wall the laser has not
+        fully mapped, next to the floor the robot drives on, is no room; nor is the sliver between a box and the
+        wall behind it, nor floor beyond a solid wall."""
         reached = self.model._path_costs(pose)
         if reached is None:
             return []
@@ -58,7 +59,21 @@ class ClosedRegions:
             (drivable & ~np.isfinite(costs)).astype(np.uint8), connectivity=8)
         big = np.zeros(count, dtype=bool)
         big[1:] = stats[1:, cv2.CC_STAT_AREA] * grid.geometry.resolution ** 2 >= CLOSED_FLOOR
+        big &= self._joined_by_free_floor(labels, count, costs)
         return [f for f in closed if self._near(big[labels], f.goal_cell)]
+
+    def _joined_by_free_floor(self, labels: np.ndarray, count: int, costs: np.ndarray) -> np.ndarray:
+        """For each piece of ``labels`` (``count`` labels, 0 none): whether free cells, 4-connected, join it to the
+        floor a path reaches (``costs`` finite). A room behind a slit is joined through the slit; floor behind a
+        solid wall is not: it was cleared by beams with no return (a dark or shiny wall, the LDS-01's zeros)
+        that passed where the wall was not mapped yet, and there is no room there."""
+        free = self.model.grid.free()
+        _, floor = cv2.connectedComponents(free.astype(np.uint8), connectivity=4)
+        reached = np.unique(floor[np.isfinite(costs) & free])
+        pieces = labels > 0
+        joined = np.zeros(count, dtype=bool)
+        joined[np.unique(labels[pieces][np.isin(floor[pieces], reached[reached > 0])])] = True
+        return joined
 
     def looks(self, pose: Pose, costs: np.ndarray, drivable: np.ndarray, goal_costs: np.ndarray,
               blacklist: Blacklist) -> List[Target]:
