@@ -2,6 +2,7 @@
   <!-- The explorer alone: for a TurtleBot3 (or Gazebo) with a move_base action server (the ROS
        navigation stack, or this package's navigator). Topics follow TurtleBot3 and can be changed. -->
   <arg name="params" default="$(find minitask5)/config/explorer.yaml" doc="explorer parameter file"/>
+  <arg name="planner_params" default="" doc="parameters for the planner behind move_base, loaded on top of params (config/explorer_move_base.yaml for the real move_base with config/move_base/)"/>
   <arg name="overrides" default="" doc="a second parameter file loaded on top (e.g. config/original_design.yaml)"/>
   <arg name="scan_topic" default="scan"/>
   <arg name="camera_topic" default="camera/rgb/image_raw" doc="camera/color/image_raw on a real TurtleBot3"/>
@@ -17,6 +18,7 @@
   <arg name="prebuilt_map_topic" default="" doc="start the grid from this map topic (e.g. /map); '' = from scratch"/>
   <node pkg="minitask5" type="explorer" name="explorer" output="screen" required="true">
     <rosparam file="$(arg params)" command="load"/>
+    <rosparam file="$(arg planner_params)" command="load" if="$(eval arg('planner_params') != '')"/>
     <rosparam file="$(arg overrides)" command="load" if="$(eval arg('overrides') != '')"/>
     <param name="camera_topic" value="$(arg camera_topic)"/>
     <param name="camera_info_topic" value="$(arg camera_info_topic)"/>

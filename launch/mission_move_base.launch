@@ -27,6 +27,7 @@
   <include file="$(find minitask5)/launch/explorer.launch">
     <arg name="time_limit" value="$(arg time_limit)"/>
     <arg name="report_path" value="$(arg report_path)"/>
+    <arg name="planner_params" value="$(find minitask5)/config/explorer_move_base.yaml"/>
     <arg name="overrides" value="$(arg explorer_overrides)"/>
   </include>
 </launch>

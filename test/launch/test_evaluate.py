@@ -27,7 +27,7 @@ def test_evaluate_runs_scores_and_summarises_missions(tmp_path):
     out = tmp_path / "evaluation"
     done = subprocess.run(["rosrun", "minitask5", "evaluate", "--world", str(ROOM), "--random", "1",
                            "--random-seed", "2", "--policy", "default", "--policy", "original", "--jobs", "2",
-                           "--time-limit", "60", "--out", str(out)], capture_output=True, text=True, timeout=900)
+                           "--time-limit", "40", "--out", str(out)], capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "4/4 missions" in done.stderr
     summary = json.loads((out / "summary.json").read_text())
@@ -46,7 +46,7 @@ def test_evaluate_runs_scores_and_summarises_missions(tmp_path):
     (rerun / "result.json").unlink()
     done = subprocess.run(["rosrun", "minitask5", "evaluate", "--world", str(ROOM), "--random", "1",
                            "--random-seed", "2", "--policy", "default", "--policy", "original", "--jobs", "2",
-                           "--time-limit", "60", "--out", str(out), "--resume"], capture_output=True, text=True,
+                           "--time-limit", "40", "--out", str(out), "--resume"], capture_output=True, text=True,
                           timeout=900)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "3 missions already in" in done.stderr and "4/4 missions" in done.stderr

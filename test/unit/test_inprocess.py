@@ -5,6 +5,7 @@ from pathlib import Path
 
 from minitask5.evaluation.inprocess import main, run_inprocess
 from minitask5.evaluation.results import mission_result
+from minitask5.evaluation.scoring import score_objects
 from minitask5.world import open_world
 
 ROOM = Path(__file__).resolve().parents[1] / "data" / "worlds" / "room_red_ahead.yaml"
@@ -21,6 +22,18 @@ def test_a_whole_mission_runs_in_process_finds_the_object_and_ends_by_itself(tmp
     assert (tmp_path / "report.png").exists() and (tmp_path / "report_map.yaml").exists()
     result = mission_result(world, "default", 1, tmp_path, 1.0, None, None, 120.0)
     assert result["objects_found"] == 1 and result["error"] is None
+
+
+def test_a_training_world_mission_in_process_finds_every_object_without_touching_a_wall_or_a_tile(tmp_path):
+    # the ROS-free mission loop, simulator and navigator cores on the COMP4034 arena: seed 3 found the last
+    # of its four objects at 48 s in the evaluation tables; 90 s of sim time, about 40 s of wall time
+    world = open_world("comp4034_training")
+    run_inprocess(world, tmp_path, None, seed=3, time_limit=90.0)
+    report = json.loads((tmp_path / "report.json").read_text())
+    stats = json.loads((tmp_path / "stats.json").read_text())
+    score = score_objects(world, report["objects"], match_radius=0.5)
+    assert score.all_found and score.false_positives == 0 and score.repeats == 0, report["objects"]
+    assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
 
 
 def test_the_same_seed_gives_the_same_mission_byte_for_byte(tmp_path):
