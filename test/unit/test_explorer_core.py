@@ -783,9 +783,9 @@ def test_without_the_reachability_rule_a_frontier_behind_a_closed_gap_is_still_a
     assert closed and all(t.x > 1.5 and t.kind == "closed" for t in closed) and max(t.gain_m2 for t in closed) >= 1.0
 
 
-def test_a_room_glimpsed_through_a_slit_from_afar_is_named_closed():
-    """scenario_slit: the robot saw all of its own room from near its start and ended `explored`: the frontier
-    through the slit had cells at the slit's mouth within reach, so the room beyond was not named."""
+def slit_room_model(config: ModelConfig = ModelConfig()):
+    """A model of scenario_slit scanned three times from (0.6, 1.0), facing east: its own room mapped, and the
+    room behind the slit (x 3.05, y 1.375-1.625, 2.4 m east) glimpsed through it. Returns (model, pose)."""
     from pathlib import Path
 
     from minitask5.sim.laser import Laser, LaserConfig
@@ -794,13 +794,20 @@ def test_a_room_glimpsed_through_a_slit_from_afar_is_named_closed():
 
     world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
     laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
-    model = WorldModel(ModelConfig())
+    model = WorldModel(config)
     cfg = laser.config
     pose = (0.6, 1.0, 0.0)
     model.add_pose(pose)
     for _ in range(3):
         model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
                                            cfg.range_max))
+    return model, pose
+
+
+def test_a_room_glimpsed_through_a_slit_from_afar_is_named_closed():
+    """scenario_slit: the robot saw all of its own room from near its start and ended `explored`: the frontier
+    through the slit had cells at the slit's mouth within reach, so the room beyond was not named."""
+    model, pose = slit_room_model()
     closed = model.closed_regions(pose)
     assert closed and all(t.x > 3.1 for t in closed), [(t.x, t.y) for t in closed]
 
@@ -809,21 +816,7 @@ def test_before_a_room_behind_a_slit_is_named_the_robot_looks_at_it_once_from_as
     """scenario_pocket through ROS (ci23): the robot looked into the L from its corner, the L's north wall seen
     only at grazing angles stayed half mapped, and the mission ended `unreachable` naming the sliver beside
     it as a room. Now the search's last target is one look from the reachable cell nearest each such region."""
-    from pathlib import Path
-
-    from minitask5.sim.laser import Laser, LaserConfig
-    from minitask5.sim.scene import build_scene
-    from minitask5.world import open_world
-
-    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
-    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
-    model = WorldModel(ModelConfig(min_unseen_area=1e9, sweep_min_area=0.0))  # laser targets only
-    cfg = laser.config
-    pose = (0.6, 1.0, 0.0)  # the slit (x 3.05, y 1.375-1.625) 2.4 m east
-    model.add_pose(pose)
-    for _ in range(3):
-        model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
-                                           cfg.range_max))
+    model, pose = slit_room_model(ModelConfig(min_unseen_area=1e9, sweep_min_area=0.0))  # laser targets only
     visited, looks = Blacklist(tolerance=0.4), []
     for _ in range(12):  # visit every target offered, as Explore does, until none is left
         offered = model.targets(pose, visited)
@@ -840,21 +833,7 @@ def test_floor_beyond_a_solid_wall_is_no_closed_room():
     cleared behind walls by beams with no return (the LDS-01's zeros off dark or shiny walls) before the wall
     was mapped. The room behind the slit is joined to the robot's floor through the slit; wall the slit up,
     and what lies behind is no room."""
-    from pathlib import Path
-
-    from minitask5.sim.laser import Laser, LaserConfig
-    from minitask5.sim.scene import build_scene
-    from minitask5.world import open_world
-
-    world = open_world(str(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_slit.yaml"))
-    laser, rng = Laser(build_scene(world), LaserConfig()), np.random.default_rng(1)
-    model = WorldModel(ModelConfig())
-    cfg = laser.config
-    pose = (0.6, 1.0, 0.0)
-    model.add_pose(pose)
-    for _ in range(3):
-        model.add_scan(pose, classify_scan(laser.scan(*pose, rng), cfg.angle_min, cfg.angle_increment, cfg.range_min,
-                                           cfg.range_max))
+    model, pose = slit_room_model()
     assert model.closed_regions(pose)  # seen through the slit (x 3.05, y 1.375-1.625)
     g = model.grid.geometry
     xs, ys = g.centers_of(*np.indices(g.shape).reshape(2, -1)).T
