@@ -106,10 +106,6 @@ min_frontier_size: 0.3
 gain_weight: 1.5
 # path_gain scoring: radius around a frontier goal within which the unknown area in line of sight (not behind mapped walls) counts as its gain. [m]
 gain_radius: 1.5
-# path_gain scoring: metres of path added to a target outside the room the robot is in while a target is left inside it (finish a room before crossing a door; 0: off). [m]
-room_switch_penalty: 0.0
-# Floor at least this far from any mapped obstacle is inside a room; narrower passages (doors, corridors) divide rooms (see room_switch_penalty). [m]
-door_clearance: 0.55
 # Frontiers that border only enclosed pockets of unknown smaller than this (specks the laser missed, ringed by mapped cells) are ignored. [m^2]
 min_unknown_pocket: 0.25
 # Smaller areas not yet seen by the camera are ignored. [m^2]

@@ -212,7 +212,10 @@ def test_a_mission_ended_by_the_evaluators_ctrl_c_is_no_result_and_resume_runs_i
     out = {}
     worker = threading.Thread(target=lambda: out.update(run_mission(spec, None)))
     worker.start()
-    clock.sleep(4.0)
+    deadline = clock.monotonic() + 60.0
+    while not runner._running and clock.monotonic() < deadline:  # under load the process starts late
+        clock.sleep(0.05)
+    clock.sleep(1.0)  # under way (its imports alone take longer), far from its end (17 s of sim time)
     assert end_all_running() == 1
     worker.join(60)
     assert not runner._ended  # only that mission was marked: the next one runs as usual

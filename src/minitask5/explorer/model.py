@@ -17,7 +17,6 @@ from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
-from minitask5.mapping.rooms import RoomConfig
 from minitask5.maps import GridMap
 from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs, to_hsv
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
@@ -58,8 +57,6 @@ class ModelConfig:
     known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
     reachable_targets_only: bool = True  # False: frontiers need no way on this grid (the planner finds one or fails)
     map_update_period: float = 0.0  # s between grid updates (0: every scan given)
-    room_switch_penalty: float = 0.0  # m added to targets outside the robot's room while one is left inside
-    rooms: RoomConfig = field(default_factory=RoomConfig)
 
 
 @dataclass

@@ -10,7 +10,6 @@ from minitask5.explorer.model import ModelConfig
 from minitask5.mapping.coverage import CoverageConfig
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig
-from minitask5.mapping.rooms import RoomConfig
 from minitask5.params import ParamSpec
 from minitask5.robot import INSCRIBED_RADIUS
 from minitask5.scan import NO_RETURN_ZERO_MODES
@@ -113,10 +112,6 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "may reveal is worth (unknown area near a frontier, unseen area of a camera target).", 0.0),
     P("gain_radius", float, 1.5, "m", "path_gain scoring: radius around a frontier goal within which the unknown "
       "area in line of sight (not behind mapped walls) counts as its gain.", 0.1),
-    P("room_switch_penalty", float, 0.0, "m", "path_gain scoring: metres of path added to a target outside the room "
-      "the robot is in while a target is left inside it (finish a room before crossing a door; 0: off).", 0.0),
-    P("door_clearance", float, 0.55, "m", "Floor at least this far from any mapped obstacle is inside a room; "
-      "narrower passages (doors, corridors) divide rooms (see room_switch_penalty).", 0.1),
     P("min_unknown_pocket", float, 0.25, "m^2", "Frontiers that border only enclosed pockets of unknown smaller than "
       "this (specks the laser missed, ringed by mapped cells) are ignored.", 0.0),
     P("min_unseen_area", float, 0.3, "m^2", "Smaller areas not yet seen by the camera are ignored.", 0.0),
@@ -213,8 +208,7 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"],
         known_object_rule=p["known_object_rule"],
         turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
-        map_update_period=p["map_update_period"], room_switch_penalty=p["room_switch_penalty"],
-        rooms=RoomConfig(door_clearance=p["door_clearance"]))
+        map_update_period=p["map_update_period"])
 
 
 def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:

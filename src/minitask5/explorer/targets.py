@@ -10,7 +10,6 @@ headings in radians.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import TYPE_CHECKING, List, Optional, Tuple
 
 import numpy as np
@@ -21,7 +20,6 @@ from minitask5.explorer.views import CameraTargets
 from minitask5.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.frontiers import find_frontiers
-from minitask5.mapping.rooms import room_labels
 
 if TYPE_CHECKING:
     from minitask5.explorer.model import WorldModel
@@ -61,7 +59,6 @@ class TargetSearch:
                                        self.model.config.sweep_min_area, views_only=True)
         if not found:  # the last: a look from near at each region no path reaches
             found = self.closed.looks(pose, costs, drivable, goal_costs, blacklist)
-        found = self._own_room_first(found, pose)
         found.sort(key=lambda t: t.score)
         self.model.last_targets = found
         return found
@@ -91,24 +88,6 @@ class TargetSearch:
                 else math.atan2(gy - pose[1], gx - pose[0])
             found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
         return found
-
-    def _own_room_first(self, found: List[Target], pose: Pose) -> List[Target]:
-        """``found`` with ``room_switch_penalty`` m added to the score of each target outside the robot's room
-        while a target is left inside it (mapping/rooms.py): a room left half searched costs a drive back. A
-        camera target is in the room of the area it looks at (a view through a door is of the next room)."""
-        penalty = self.model.config.room_switch_penalty
-        if penalty <= 0.0 or len(found) < 2:
-            return found
-        geometry = self.model.grid.geometry
-        rooms = room_labels(self.model.grid.occupied(), geometry.resolution, self.model.config.rooms)
-        here = rooms[geometry.cell_of(pose[0], pose[1])]
-        if here == 0:
-            return found  # in a door or a corridor: no room to finish
-        room_of = [rooms[geometry.cell_of(*(t.look_at or (t.x, t.y)))] for t in found]  # where it looks
-        if here not in room_of:
-            return found
-        # a target in no room (a nook between boxes, a corridor) may be this room's: no penalty
-        return [t if room in (0, here) else replace(t, score=t.score + penalty) for t, room in zip(found, room_of)]
 
     def _sweep_due(self, unseen: np.ndarray) -> bool:
         """Whether the slivers are to be swept: more than ``sweep_until`` m^2 of the floor a path reaches is
