@@ -97,10 +97,11 @@ def resample_nearest(data: np.ndarray, source: GridGeometry, target: GridGeometr
 
 
 def cells_by_label(labels: np.ndarray, count: int) -> List[Tuple[np.ndarray, np.ndarray]]:
-    """(rows, cols) of the cells of each label 0..count-1 of a label grid, each in row-major order, from one
-    sort of the grid."""
-    flat = labels.ravel()
-    order = np.argsort(flat, kind="stable")
-    bounds = np.searchsorted(flat[order], np.arange(count + 1))
-    width = labels.shape[1]
-    return [(order[bounds[k]:bounds[k + 1]] // width, order[bounds[k]:bounds[k + 1]] % width) for k in range(count)]
+    """(rows, cols) of the cells of each label 1..count-1 of a label grid, each in row-major order, from one
+    sort of the labelled cells; label 0 (no label) gets none."""
+    rows, cols = np.nonzero(labels)
+    of = labels[rows, cols]
+    order = np.argsort(of, kind="stable")
+    rows, cols = rows[order], cols[order]
+    bounds = np.searchsorted(of[order], np.arange(count + 1))
+    return [(rows[bounds[k]:bounds[k + 1]], cols[bounds[k]:bounds[k + 1]]) for k in range(count)]

@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from minitask5.explorer.target import Target, reach_costs
+from minitask5.explorer.reach import reach_costs, reachable_window
+from minitask5.explorer.target import Target
 from minitask5.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.frontiers import Frontier, find_frontiers
@@ -36,7 +37,7 @@ class ClosedRegions:
         frontier's middle, joined to the robot's floor by free cells. A frontier along a wall the laser has not
         fully mapped, next to the floor the robot drives on, is no room; nor is the sliver between a box and the
         wall behind it, nor floor beyond a solid wall."""
-        reached = self.model._path_costs(pose)
+        reached = self.model.reach.path_costs(pose)
         if reached is None:
             return []
         costs, drivable, _ = reached
@@ -97,15 +98,11 @@ class ClosedRegions:
         """(x, y, path cost) of the reachable cell nearest ``cell`` within ``LOOK_REACH``, a roomy one
         (``goal_costs`` finite) where there is one; None if none."""
         geometry = self.model.grid.geometry
-        reach = int(np.ceil(LOOK_REACH / geometry.resolution))
-        r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
-        c0, c1 = max(0, cell[1] - reach), min(geometry.width, cell[1] + reach + 1)
-        window = goal_costs[r0:r1, c0:c1]
-        if not np.isfinite(window).any():
-            window = costs[r0:r1, c0:c1]
-        rows, cols = np.nonzero(np.isfinite(window))
-        if rows.size == 0:
+        found = reachable_window(cell, int(np.ceil(LOOK_REACH / geometry.resolution)), goal_costs, costs)
+        if found is None:
             return None
+        window, r0, c0 = found
+        rows, cols = np.nonzero(np.isfinite(window))
         distance = np.hypot(rows + r0 - cell[0], cols + c0 - cell[1]) * geometry.resolution
         pick = int(np.argmin(distance))
         if distance[pick] > LOOK_REACH:

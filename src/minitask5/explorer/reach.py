@@ -81,3 +81,30 @@ class Reachability:
         window = price[r0:r1, c0:c1]
         window[passable & ~np.isfinite(window)] = 20.0
         price[start] = 1.0
+
+
+def reach_costs(costs: np.ndarray, drivable: np.ndarray, robot_radius: float, resolution: float) -> np.ndarray:
+    """Path cost (m) to each cell: cells next to walls, where a frontier lies, take the cost of the cheapest
+    drivable cell within ``robot_radius`` (m) of them; ``resolution`` in m per cell."""
+    reach = costs.copy()
+    finite = np.isfinite(costs)
+    if finite.any():
+        big = np.where(finite, costs, 1e9).astype(np.float32)
+        side = 2 * int(round(robot_radius / resolution)) + 1
+        reach = cv2.erode(big, np.ones((side, side), np.uint8)).astype(float)
+        reach[reach >= 1e9] = np.inf
+    return reach
+
+
+def reachable_window(cell: Tuple[int, int], reach: int, goal_costs: np.ndarray, costs: np.ndarray
+                     ) -> Optional[Tuple[np.ndarray, int, int]]:
+    """(window, first row, first col) of the square of half-side ``reach`` cells round ``cell``: of
+    ``goal_costs`` (the roomy cells' path costs) where one of them is reachable, else of ``costs``; None if no
+    cell there is reachable."""
+    r0, r1 = max(0, cell[0] - reach), min(costs.shape[0], cell[0] + reach + 1)
+    c0, c1 = max(0, cell[1] - reach), min(costs.shape[1], cell[1] + reach + 1)
+    for grid in (goal_costs, costs):
+        window = grid[r0:r1, c0:c1]
+        if np.isfinite(window).any():
+            return window, r0, c0
+    return None

@@ -6,9 +6,6 @@ import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
-import cv2
-import numpy as np
-
 
 @dataclass(frozen=True)
 class Target:
@@ -23,16 +20,3 @@ class Target:
     gain_m2: float = 0.0  # what a visit may reveal: unknown area near a frontier, unseen area of a camera target
     look_at: Optional[Tuple[float, float]] = None  # m: the middle of the unseen area a camera target's goal views
     one_try: bool = False  # given up for good at its first failure (slivers, looks: not worth a retry)
-
-
-def reach_costs(costs: np.ndarray, drivable: np.ndarray, robot_radius: float, resolution: float) -> np.ndarray:
-    """Path cost (m) to each cell: cells next to walls, where a frontier lies, take the cost of the cheapest
-    drivable cell within ``robot_radius`` (m) of them; ``resolution`` in m per cell."""
-    reach = costs.copy()
-    finite = np.isfinite(costs)
-    if finite.any():
-        big = np.where(finite, costs, 1e9).astype(np.float32)
-        side = 2 * int(round(robot_radius / resolution)) + 1
-        reach = cv2.erode(big, np.ones((side, side), np.uint8)).astype(float)
-        reach[reach >= 1e9] = np.inf
-    return reach

@@ -3,7 +3,7 @@ regions no path reaches.
 
 Kept apart from what the robot knows (explorer/model.py), as explore_lite keeps its frontier search apart
 from the move_base client. :class:`TargetSearch` reads the model's grid, coverage, keepout layer and
-path, and the reachability it computes (``_path_costs``); the camera's targets are in explorer/views.py,
+path, and the reachability explorer/reach.py computes; the camera's targets are in explorer/views.py,
 the closed regions and the looks at them in explorer/closed.py. Positions in metres in the global frame,
 headings in radians.
 """
@@ -15,7 +15,8 @@ from typing import TYPE_CHECKING, List, Optional, Tuple
 import numpy as np
 
 from minitask5.explorer.closed import ClosedRegions
-from minitask5.explorer.target import Target, reach_costs
+from minitask5.explorer.reach import reach_costs, reachable_window
+from minitask5.explorer.target import Target
 from minitask5.explorer.views import CameraTargets
 from minitask5.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
@@ -43,7 +44,7 @@ class TargetSearch:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first; none whose
         goal is on ``blacklist``. When none is left: the slivers the camera has not seen, then one look at
         each closed region."""
-        reached = self.model._path_costs(pose)
+        reached = self.model.reach.path_costs(pose)
         if reached is None:
             return []
         costs, drivable, roomy = reached
@@ -103,13 +104,10 @@ class TargetSearch:
         (``goal_costs`` finite) if there is one, else any; None if no cell there is reachable (``cell`` itself
         may lie in a wall the laser has not mapped whole: no goal for the planner)."""
         geometry = self.model.grid.geometry
-        reach = int(np.ceil(self.model.config.turn_clearance / geometry.resolution)) + 1
-        r0, r1 = max(0, cell[0] - reach), min(geometry.height, cell[0] + reach + 1)
-        c0, c1 = max(0, cell[1] - reach), min(geometry.width, cell[1] + reach + 1)
-        window = goal_costs[r0:r1, c0:c1]
-        if not np.isfinite(window).any():
-            window = costs[r0:r1, c0:c1]
-        if not np.isfinite(window).any():
+        found = reachable_window(cell, int(np.ceil(self.model.config.turn_clearance / geometry.resolution)) + 1,
+                                 goal_costs, costs)
+        if found is None:
             return None
+        window, r0, c0 = found
         row, col = np.unravel_index(int(np.argmin(window)), window.shape)
         return geometry.center_of(r0 + int(row), c0 + int(col))
