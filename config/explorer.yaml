@@ -64,7 +64,7 @@ map_update_period: 0.0
 camera_range: 2.5
 # Clearance the planner keeps from obstacles (keep equal to move_base's inscribed radius). [m]
 robot_radius: 0.163
-# Clearance from tiles that goals keep (the body turns there) and the planner prefers (keep equal to the navigator's). [m]
+# Clearance from tiles that goals keep (the body can turn on the spot there). [m]
 keepout_radius: 0.27
 # Closest the planner's paths come to a tile: half the body's width plus 0.05 m (keep equal to the navigator's). [m]
 tile_clearance: 0.203

@@ -28,9 +28,7 @@ allow_unknown: true
 unknown_price: 2.0
 # Closest the robot's centre may come to an obstacle's edge (the waffle's half width + 0.01 m, as move_base's inscribed radius). [m]
 robot_radius: 0.163
-# Distance from a tile the robot's centre prefers (the swept radius: it can turn there); nearer costs the most a passable cell can. [m]
-keepout_radius: 0.27
-# Closest the robot's centre may come to a tile (half the body's width plus 0.05 m, so that a 0.45 m strip between a tile and a wall is passable; cells it drove on yield to 0.173 m). [m]
+# Closest the robot's centre may come to a tile (half the body's width plus 0.05 m, so that a 0.45 m strip between a tile and a wall is passable; cells it drove on yield to 0.173 m); beyond it the cost decays as it does beyond robot_radius. [m]
 tile_clearance: 0.203
 # Distance beyond which obstacles add no cost. [m]
 inflation_radius: 0.55

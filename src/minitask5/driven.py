@@ -1,8 +1,8 @@
 """Where the robot has driven: cells its centre occupied, which stay open to plans beside tiles.
 
 Round a blue tile the robot's centre keeps ``TILE_CLEARANCE`` (half the body's width plus
-``TILE_MARGIN``: the footprint passing straight by stays 0.05 m off) as a hard limit, and prefers
-~keepout_radius (the waffle's swept radius, where it can turn on the spot) at a price. A robot that
+``TILE_MARGIN``: the footprint passing straight by stays 0.05 m off) as a hard limit, and nearer
+cells beyond it cost more (the navigator's costmap inflates a tile as an obstacle). A robot that
 drove along a tile before the camera placed it would still find its way back closed where it passed
 nearer than that: so on the cells the centre has been on the limit yields further, down to
 ``DRIVEN_TILE_CLEARANCE`` (the body still keeps off the tile); the tile itself never yields. Positions

@@ -1,4 +1,4 @@
-"""Passing tiles: the body's half width plus 0.05 m is the hard limit, the swept radius costs, and where the
+"""Passing tiles: the body's half width plus 0.05 m is the hard limit, nearness beyond it costs, and where the
 robot drove in it can drive out (minitask5.driven)."""
 import numpy as np
 
@@ -42,7 +42,7 @@ def test_a_gap_of_0_45_m_between_a_wall_and_a_tile_is_passable_at_a_price_and_ha
     costmap.set_keepout(tiles.data, tile_geometry)
     cost = costmap.costs()
     across = [int(cost[geometry.cell_of(0.0, y)]) for y in np.arange(1.0, 1.45, RES)]
-    assert BAND_COST in across and min(across) >= BAND_COST  # nearer the tile than the swept radius: dear
+    assert 150 < min(across) < INSCRIBED  # open, and dear: near the tile's limit and the wall's
     assert cost[geometry.cell_of(0.0, 1.45 - TILE_CLEARANCE + 0.03)] >= INSCRIBED  # nearer than the limit: closed
     plan = plan_path(cost, geometry, (1.0, GAP_Y), (-1.0, GAP_Y))
     assert plan.path is not None

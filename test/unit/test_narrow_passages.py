@@ -112,3 +112,39 @@ def test_a_body_already_inside_the_margins_slides_on_no_nearer_to_anything_and_n
     assert np.all(along >= along[0] - 0.001)
     ahead = np.concatenate([touching, [[0.09, y] for y in np.linspace(-0.1, 0.1, 9)]])  # a wall 0.01 m ahead
     assert safe_command(ahead, 0.24, 0.0, config)[0] == 0.0
+
+
+def corridor_below_a_door():
+    """hard_18 of the hard set: a corridor 1.45 m wide entered from the room above through a door at x 1.6-2.4;
+    two tiles on its south wall leave 0.495 m and 0.58 m to its north wall."""
+    walls = [{"center": [4.915, 0.0], "size": [9.98, 0.15]}, {"center": [4.915, 3.0], "size": [9.98, 0.15]},
+             {"center": [0.0, 1.5], "size": [3.0, 0.15], "yaw": math.pi / 2},
+             {"center": [9.83, 1.5], "size": [3.0, 0.15], "yaw": math.pi / 2},
+             {"center": [0.795, 1.6], "size": [1.589, 0.15]}, {"center": [6.123, 1.6], "size": [7.425, 0.15]}]
+    tiles = [{"center": [3.63, 0.563], "size": [0.5, 0.935]}, {"center": [5.183, 0.52], "size": [0.5, 0.85]}]
+    return parse_world({"name": "strip", "robot": {"pose": [2.0, 1.9, -math.pi / 2]}, "walls": walls, "tiles": tiles})
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_strip_between_a_tile_and_a_wall_is_driven_in_its_middle_and_left_again(seed):
+    """The plan kept to the strip's wall side (a tile's flat dearest band left the wall's cells the cheapest), the
+    body came out of it 0.02 m off the wall, laser noise then hid every turn away from it, and the safety check's
+    steer toward the wall, taken cycle after cycle, pressed it on: five hard worlds ended `stuck` this way."""
+    status, seconds, touches = drive(corridor_below_a_door(), (6.0, 1.2), seed=seed)
+    assert (status, touches) == (Status.SUCCEEDED, 0), seconds
+    assert seconds < 40.0
+
+
+def test_a_body_beside_a_wall_asked_to_turn_away_from_it_never_steers_toward_it():
+    """Close beside a wall on its left (0.02 m, laser noise on it), asked to turn right: the rear swings toward the
+    wall, so the asked turn is unsafe; a gentler right turn or straight on may be taken, a left steer never."""
+    config, crawled = SafetyConfig(), 0
+    for wall_y in (0.18, 0.185, 0.19):  # m from the centre line: the body's side is at 0.153
+        for seed in range(3):
+            rng = np.random.default_rng(seed)
+            wall = np.array([[x, wall_y + rng.normal(0.0, 0.01)] for x in np.linspace(-0.6, 0.6, 61)])
+            for w in (-0.2, -0.42, -0.8):
+                v_safe, w_safe, limited = safe_command(wall, 0.19, w, config)
+                assert limited and w_safe <= 0.0, (wall_y, seed, w, v_safe, w_safe)
+                crawled += v_safe > 0.0
+    assert crawled >= 18  # of 27: mostly it crawls on, turning away gently or going straight

@@ -86,7 +86,7 @@ def test_costmap_inflates_walls_marks_and_clears_laser_obstacles():
     assert costmap.costs()[geometry.cell_of(1.5, 0.0)] == cost[geometry.cell_of(1.5, 0.0)] < INSCRIBED
 
 
-def test_keepout_is_lethal_closed_to_half_a_body_and_dear_to_the_swept_radius():
+def test_keepout_is_lethal_closed_to_half_a_body_and_inflated_beyond_like_an_obstacle():
     _, grid, geometry = room()
     costmap = costmap_of(grid, geometry)
     keepout = np.zeros(geometry.shape, dtype=np.int8)
@@ -97,8 +97,11 @@ def test_keepout_is_lethal_closed_to_half_a_body_and_dear_to_the_swept_radius():
     cost = costmap.costs()
     assert cost[geometry.cell_of(1.0, 0.0)] == LETHAL
     assert cost[geometry.cell_of(0.75 - 0.175, 0.0)] == INSCRIBED  # 0.175 m from the tile: closed
-    assert cost[geometry.cell_of(0.75 - 0.25, 0.0)] == BAND_COST  # 0.25 m: within the swept radius, dear
-    assert cost[geometry.cell_of(0.75 - 0.4, 0.0)] < BAND_COST
+    edge_x = geometry.center_of(r0, c0)[0]  # the tile's westmost cells' centre
+    beyond = [int(cost[geometry.cell_of(edge_x - d, 0.0)]) for d in (0.25, 0.3, 0.35, 0.4)]  # to cell centres
+    assert BAND_COST > beyond[0] > beyond[1] > beyond[2] > beyond[3] > 0  # dear next to the limit, then cheaper
+    config = costmap.config  # as an obstacle's inflation beyond robot_radius, from tile_clearance
+    assert beyond[0] == int(252 * math.exp(-config.cost_scaling_factor * (0.25 - config.tile_clearance)))
 
 
 # ----------------------------------------------------------------------------- planner

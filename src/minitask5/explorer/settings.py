@@ -74,8 +74,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("camera_range", float, 2.5, "m", "Range within which camera coverage counts a cell as searched.", 0.5),
     P("robot_radius", float, INSCRIBED_RADIUS, "m", "Clearance the planner keeps from obstacles (keep equal to "
       "move_base's inscribed radius).", 0.05),
-    P("keepout_radius", float, 0.27, "m", "Clearance from tiles that goals keep (the body turns there) and the "
-      "planner prefers (keep equal to the navigator's).", 0.05),
+    P("keepout_radius", float, 0.27, "m", "Clearance from tiles that goals keep (the body can turn on the spot "
+      "there).", 0.05),
     P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
       "Closest the planner's paths come to a tile: half the body's width plus "
       "0.05 m (keep equal to the navigator's).", 0.16),

@@ -3,11 +3,15 @@
 Values follow costmap_2d: 0 free, 1..252 inflated (cost decays with distance from the nearest
 obstacle), 253 inscribed (the robot's centre may not be here), 254 lethal, 255 unknown.
 Keepout cells (blue tiles) are lethal, and the centre keeps ``tile_clearance`` off them (half the
-body's width plus 0.05 m: passing straight by, the footprint stays off) as a hard limit; out to
-``keepout_radius`` (where the body can turn on the spot) the band is passable at the dearest cost,
-and beyond it the cost decays as inflation does. On cells the robot's centre has driven over, the
-hard limit yields further, down to half the body's width plus 0.02 m (minitask5.driven): where it
-drove in, it can drive out. Distances in metres, positions in the costmap's frame.
+body's width plus 0.05 m: passing straight by, the footprint stays off) as a hard limit; beyond it
+the cost decays from the dearest passable (252) as an obstacle's does beyond the inscribed radius: a
+tile is inflated like an obstacle whose inscribed radius is ``tile_clearance``. So a plan through a
+strip between a tile and a wall keeps to its middle (a flat dearest band out to the swept radius left
+the wall's side as the strip's only cheaper cells, and plans hugged the wall a couple of centimetres
+off the body, where laser noise then hid every turn away from it). On cells the robot's centre has
+driven over, the hard limit yields further, down to half the body's width plus 0.02 m
+(minitask5.driven): where it drove in, it can drive out. Distances in metres, positions in the
+costmap's frame.
 """
 from __future__ import annotations
 
@@ -22,7 +26,7 @@ from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.robot import INSCRIBED_RADIUS
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
-BAND_COST = 252  # a cell in a tile's band (nearer than keepout_radius, clear of the hard limit): the dearest passable
+BAND_COST = 252  # a tile's hard limit where it yields on a driven cell: the dearest passable
 TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
 
 
@@ -33,7 +37,6 @@ class CostmapConfig:
     robot_radius: float = INSCRIBED_RADIUS  # m: the centre never comes closer than this to an obstacle's edge
     inflation_radius: float = 0.55  # m: beyond this an obstacle adds no cost
     cost_scaling_factor: float = 8.0  # 1/m: how fast inflated cost decays (costmap_2d's formula)
-    keepout_radius: float = 0.27  # m: the centre prefers this far from tiles (the waffle's swept radius)
     tile_clearance: float = TILE_CLEARANCE  # m: the centre never comes nearer a tile (except where it drove)
     lethal_threshold: int = 65  # map occupancy (0..100) at or above which a cell is an obstacle
     obstacle_range: float = 2.5  # m: laser hits nearer than this mark obstacles
@@ -169,7 +172,7 @@ class Costmap:
         keepout = self.keepout_mask()
         cost = np.zeros(self.geometry.shape, dtype=np.uint8)
         cost[self.static < 0] = NO_INFORMATION
-        for mask, radius in ((lethal, cfg.robot_radius), (keepout, cfg.keepout_radius)):
+        for mask, radius in ((lethal, cfg.robot_radius), (keepout, cfg.tile_clearance)):
             if not mask.any():
                 continue
             distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)

@@ -17,6 +17,7 @@ from minitask5.robot import WAFFLE
 
 
 STEER_OFFSETS = (0.15, 0.3)  # rad/s tried either side of the asked turn when driving on as asked is blocked
+CRAWL_TURN_SHARES = (0.5, 0.25, 0.0)  # shares of the asked turn tried in the crawl, after the asked one
 EASE_TURN = 0.4  # rad/s of a turn on the spot that takes a body inside the margins no nearer to anything
 EASE_TOLERANCE = 0.001  # m a move that eases may lose of the clearance it starts with (float and arc sampling)
 
@@ -130,9 +131,14 @@ def easing_command(points: np.ndarray, v: float, w: float, config: SafetyConfig)
 
 def steered(points: np.ndarray, w: float, v: float) -> Tuple[float, ...]:
     """Turn rates (rad/s) beside ``w``, nearest first, each pair ordered to turn away from the point nearest
-    the body's centre first, for a robot driving at ``v``."""
+    the body's centre first, for a robot driving at ``v``. When ``w`` itself turns away from that point, none
+    of them turns toward it: beside a wall, whose nearness forbids turning away (the rear swings in), a steer
+    toward it was the only safe one, and taken cycle after cycle it ratcheted the body onto the wall."""
     away = turn_away(points, v)
-    return tuple(w + away * sign * offset for offset in STEER_OFFSETS for sign in (1.0, -1.0))
+    rates = tuple(w + away * sign * offset for offset in STEER_OFFSETS for sign in (1.0, -1.0))
+    if w * away > 0.0:
+        rates = tuple(rate for rate in rates if rate * away >= 0.0)
+    return rates
 
 
 def turn_away(points: np.ndarray, v: float) -> float:
@@ -156,7 +162,10 @@ def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) 
 
 
 def crawls(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> List[Tuple[float, float]]:
-    """(v, w) (v != 0) slowed to ``squeeze_speed`` on the same arc, then the same speed steered (see
-    :func:`steered`): the crawls to try, in order."""
+    """(v, w) (v != 0) slowed to ``squeeze_speed`` on the same arc, then on gentler arcs the same way round down
+    to straight on, then the same speed steered (see :func:`steered`): the crawls to try, in order. A gentle arc
+    is how a body close beside a wall turns away from it: its rear, behind the axle, swings toward the wall by
+    about the turn times 0.2 m, and on an arc of radius R it has moved off again after 0.2 m of travel."""
     scale = min(1.0, config.squeeze_speed / abs(v))
-    return [(v * scale, cw) for cw in (w * scale,) + steered(points, w * scale, v)]
+    gentler = tuple(w * scale * share for share in CRAWL_TURN_SHARES) if w != 0.0 else ()
+    return [(v * scale, cw) for cw in (w * scale,) + gentler + steered(points, w * scale, v)]

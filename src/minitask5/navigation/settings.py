@@ -32,12 +32,10 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("unknown_price", float, 2.0, "-", "Path price per metre through unknown cells (free floor is 1).", 1.0),
     P("robot_radius", float, INSCRIBED_RADIUS, "m", "Closest the robot's centre may come to an obstacle's edge (the "
       "waffle's half width + 0.01 m, as move_base's inscribed radius).", 0.05),
-    P("keepout_radius", float, 0.27, "m", "Distance from a tile the robot's centre prefers (the swept radius: it "
-      "can turn there); nearer costs the most a passable cell can.", 0.05),
     P("tile_clearance", float, round(TILE_CLEARANCE, 3), "m",
       "Closest the robot's centre may come to a tile (half the body's width "
       "plus 0.05 m, so that a 0.45 m strip between a tile and a wall is passable; cells it drove on yield to "
-      "0.173 m).", 0.16),
+      "0.173 m); beyond it the cost decays as it does beyond robot_radius.", 0.16),
     P("inflation_radius", float, 0.55, "m", "Distance beyond which obstacles add no cost.", 0.05),
     P("cost_scaling_factor", float, 8.0, "1/m", "Decay of inflated cost with distance.", 0.1),
     P("obstacle_range", float, 2.5, "m", "Laser hits nearer than this are marked as obstacles.", 0.1),
@@ -79,7 +77,7 @@ def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapCo
     """The core's configs from validated parameter ``values``."""
     costmap = CostmapConfig(robot_radius=values["robot_radius"], inflation_radius=values["inflation_radius"],
                             cost_scaling_factor=values["cost_scaling_factor"],
-                            keepout_radius=values["keepout_radius"], tile_clearance=values["tile_clearance"],
+                            tile_clearance=values["tile_clearance"],
                             obstacle_range=values["obstacle_range"],
                             raytrace_range=values["raytrace_range"])
     controller = ControllerConfig(max_linear=values["max_vel_x"], max_angular=values["max_vel_theta"],
