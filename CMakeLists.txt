@@ -27,6 +27,11 @@ install(DIRECTORY config launch worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
+# the real laser bag that `benchmark bags` reads (the rest of test/data serves the tests only)
+install(FILES test/data/bags/pioneer_hokuyo_corridor.bag
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data/bags
+)
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   file(GLOB MINITASK5_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/rostest/*.test)

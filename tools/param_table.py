@@ -14,7 +14,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from minitask5.params import markdown_table  # noqa: E402
+from minitask5.common.params import markdown_table  # noqa: E402
 from minitask5.explorer.settings import EXPLORER_PARAMS  # noqa: E402
 from minitask5.navigation.fake_server import FAKE_PARAMS  # noqa: E402
 from minitask5.navigation.settings import NAV_PARAMS  # noqa: E402

@@ -15,7 +15,7 @@ from typing import Iterable, Tuple
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.robot import WAFFLE
 
 DRIVEN_TILE_CLEARANCE = WAFFLE.width / 2.0 + 0.02  # m from a tile the centre may keep on a driven cell

@@ -17,8 +17,8 @@ import cv2
 import numpy as np
 import yaml
 
-from minitask5.files import write_atomic
-from minitask5.geometry import Circle, Footprint, Polygon, wrap_angle
+from minitask5.common.files import write_atomic
+from minitask5.common.geometry import Circle, Footprint, Polygon, wrap_angle
 from minitask5.robot import WAFFLE
 from minitask5.world import World
 

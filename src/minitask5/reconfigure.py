@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Sequence
 
-from minitask5.params import ParamSpec
+from minitask5.common.params import ParamSpec
 
 _TYPES = {int: ("int", "int"), float: ("double", "double"), bool: ("bool", "bool"), str: ("str", "std::string")}
 _INT_LIMITS = (-2 ** 31, 2 ** 31 - 1)

@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass
 from typing import Tuple
 
-from minitask5.geometry import Polygon, rectangle
+from minitask5.common.geometry import Polygon, rectangle
 
 
 @dataclass(frozen=True)

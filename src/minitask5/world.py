@@ -18,7 +18,7 @@ from typing import Any, Dict, Iterable, List, Mapping, NoReturn, Optional, Seque
 
 import yaml
 
-from minitask5.geometry import Circle, Footprint, Point, Polygon, rectangle
+from minitask5.common.geometry import Circle, Footprint, Point, Polygon, rectangle
 
 Color = Tuple[float, float, float]
 

@@ -4,7 +4,7 @@ import numpy as np
 
 from minitask5.driven import DRIVEN_TILE_CLEARANCE, TILE_CLEARANCE, driven_mask
 from minitask5.explorer.model import ModelConfig, WorldModel
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles
 from minitask5.mapping.occupancy import GridConfig
 from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL
@@ -100,7 +100,7 @@ def test_the_explorer_counts_a_gap_it_drove_through_as_drivable():
 
 
 def _resampled(data, source, target):
-    from minitask5.gridgeom import resample_nearest
+    from minitask5.common.gridgeom import resample_nearest
 
     return resample_nearest(data, source, target, 0) >= 100
 

@@ -188,7 +188,7 @@ def test_a_prebuilt_map_mission_runs_mission_map_launch_with_the_worlds_map(tmp_
 def test_package_files_are_found_in_the_source_tree_and_a_missing_one_is_named(tmp_path):
     import pytest
 
-    from minitask5.files import package_path
+    from minitask5.common.files import package_path
 
     assert (package_path("config") / "explorer.yaml").is_file()
     with pytest.raises(FileNotFoundError, match="no_such_folder: not in the package"):

@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 import pytest
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig, find_frontiers, frontier_mask
@@ -73,7 +73,7 @@ def test_beam_readings_follow_the_laserscan_spec():
 
 def test_one_update_touches_the_cells_a_sampled_ray_trace_crosses():
     """The OpenCV line tracing against gridgeom.ray_cells (independent: samples each beam at a third of a cell)."""
-    from minitask5.gridgeom import ray_cells
+    from minitask5.common.gridgeom import ray_cells
     from minitask5.world import open_world
     from minitask5.sim.laser import LaserConfig as Cfg
 
@@ -186,7 +186,7 @@ def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
     assert lite[0].centroid[0] > 9.0  # size wins when distance weighs little
     lite_default = find_frontiers(free, unknown, geometry, robot, FrontierConfig(scoring="explore_lite", **config))
     assert lite_default[0].centroid[0] < 2.0  # explore_lite's shipped weights (3, 1): distance wins
-    from minitask5.gridgraph import cost_wave
+    from minitask5.common.gridgraph import cost_wave
 
     costs, _ = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
     ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from minitask5.geometry import Circle, points_in_footprint, rectangle
+from minitask5.common.geometry import Circle, points_in_footprint, rectangle
 from minitask5.maps import FREE, OCCUPIED, UNKNOWN, MapFileError, load_map, rasterize_world, save_map
 from minitask5.world import open_world, parse_world
 

@@ -11,7 +11,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status

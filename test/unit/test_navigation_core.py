@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
-from minitask5.gridgraph import cost_wave, path_to
+from minitask5.common.gridgeom import GridGeometry, ray_cells, resample_nearest
+from minitask5.common.gridgraph import cost_wave, path_to
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.controller import follow
 from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig

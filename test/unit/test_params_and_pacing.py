@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 from ros_modules import ros_module
 
-from minitask5.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
+from minitask5.common.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, sim_config
 
@@ -205,7 +205,7 @@ def test_the_real_turtlebot3_profile_is_what_the_real_drivers_send():
 
 
 def test_a_listed_publisher_left_unconnected_for_the_patience_is_subscribed_to_again():
-    from minitask5.watch import ConnectionWatch
+    from minitask5.common.watch import ConnectionWatch
 
     watch = ConnectionWatch(patience=5.0)
     assert not watch.update(0.0, connected=False, publisher_listed=True)  # the clock starts
@@ -220,7 +220,7 @@ def test_a_listed_publisher_left_unconnected_for_the_patience_is_subscribed_to_a
 
 def test_the_explorer_parameters_reach_the_core_configs():
     from minitask5.explorer.settings import EXPLORER_PARAMS, model_config
-    from minitask5.params import read_params
+    from minitask5.common.params import read_params
 
     given = {"~gain_weight": 1.5, "~gain_radius": 2.0, "~map_beams": 16, "~map_update_period": 1.0,
              "~one_blob_per_colour": True}

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.perception.blobs import DEFAULT_CLASSES, class_mask, detect_blobs
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.localise import Sighting, localise

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from minitask5.geometry import Circle, Polygon
+from minitask5.common.geometry import Circle, Polygon
 from minitask5.world import (WorldError, available_worlds, load_world, open_world, parse_world,
                              resolve_world_path)
 

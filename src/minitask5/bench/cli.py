@@ -6,7 +6,7 @@ import os
 import platform
 from typing import List, Optional
 
-from minitask5.files import package_path
+from minitask5.common.files import package_path
 from minitask5.world import open_world
 
 

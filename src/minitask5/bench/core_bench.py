@@ -16,7 +16,7 @@ from typing import Callable, Dict
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.mapping.frontiers import find_frontiers
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.perception.blobs import DEFAULT_CLASSES, class_mask, detect_blobs

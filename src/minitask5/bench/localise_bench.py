@@ -17,7 +17,7 @@ from typing import List, Sequence, Tuple
 import cv2
 import numpy as np
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.mapping.scan_match import MatchConfig, ScanMatcher
 from minitask5.robot import WAFFLE

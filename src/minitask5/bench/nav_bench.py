@@ -13,7 +13,7 @@ from typing import Dict, List, Tuple
 
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.planner import PlannerConfig, cell_prices, path_length, plan_path

@@ -24,7 +24,7 @@ from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running,
                                          policy_name, run_mission)
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.evaluation.worldgen import STYLES, generate_world, style_world_name, write_world
-from minitask5.files import write_atomic
+from minitask5.common.files import write_atomic
 from minitask5.world import WorldError, open_world, resolve_world_path
 
 

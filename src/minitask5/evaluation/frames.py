@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from typing import Dict, List, Tuple
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.mapping.scan_match import MatchConfig, ScanMatcher
 from minitask5.scan import ScanPoints, compose
 from minitask5.sim.localiser import LocaliserModel

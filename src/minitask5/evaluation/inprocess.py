@@ -35,16 +35,16 @@ from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, 
                                         summary_lines)
 from minitask5.evaluation.frames import InProcessFrames
 from minitask5.explorer.settings import EXPLORER_PARAMS
-from minitask5.files import package_path, write_atomic
-from minitask5.geometry import Pose
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.files import package_path, write_atomic
+from minitask5.common.geometry import Pose
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.logs import ThrottledLog
 from minitask5.maps import GridMap, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
 from minitask5.navigation.sensing import mark_scan, near_points
 from minitask5.navigation.settings import NAV_PARAMS, navigator_config
-from minitask5.params import ParamSpec, read_params
+from minitask5.common.params import ParamSpec, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.robot import WAFFLE
 from minitask5.scan import ScanPoints, classify_scan, zero_means_no_return

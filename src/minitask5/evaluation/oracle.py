@@ -17,10 +17,10 @@ from typing import Optional, Sequence, Tuple
 import cv2
 import numpy as np
 
-from minitask5.geometry import Circle
+from minitask5.common.geometry import Circle
 from scipy.sparse.csgraph import dijkstra
 
-from minitask5.gridgraph import cost_wave, grid_graph
+from minitask5.common.gridgraph import cost_wave, grid_graph
 from minitask5.maps import OCCUPIED, GridMap, rasterize_tiles, rasterize_world
 from minitask5.robot import WAFFLE
 from minitask5.world import Solid, World

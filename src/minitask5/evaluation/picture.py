@@ -7,7 +7,7 @@ from typing import Any, Dict, Optional, Sequence
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry, resample_nearest
+from minitask5.common.gridgeom import GridGeometry, resample_nearest
 from minitask5.maps import FREE, OCCUPIED, UNKNOWN, GridMap, rasterize_tiles, rasterize_world
 from minitask5.world import World
 

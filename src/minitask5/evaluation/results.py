@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from minitask5.evaluation.scoring import score_objects
-from minitask5.gridgeom import GridGeometry, resample_nearest
+from minitask5.common.gridgeom import GridGeometry, resample_nearest
 from minitask5.maps import FREE, OCCUPIED, UNKNOWN, GridMap, MapFileError, load_map, rasterize_tiles, rasterize_world
 from minitask5.robot import WAFFLE
 from minitask5.sim.coverage import coverage_from_dict

@@ -23,7 +23,7 @@ import cv2
 
 from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import mission_result
-from minitask5.files import package_path, write_atomic
+from minitask5.common.files import package_path, write_atomic
 from minitask5.maps import MapFileError, load_map, rasterize_world, save_map
 from minitask5.world import World
 

@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 from minitask5.evaluation.oracle import OracleConfig, oracle_tour_length
-from minitask5.files import write_atomic
+from minitask5.common.files import write_atomic
 from minitask5.robot import WAFFLE
 from minitask5.world import World, parse_world
 

@@ -17,7 +17,7 @@ from minitask5.explorer.model import ObjectInView
 from minitask5.explorer.progress import MotionClock
 from minitask5.explorer.safety import ESCAPE_SPEED
 from minitask5.explorer.targets import Target
-from minitask5.geometry import Pose, wrap_angle
+from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.mapping.blacklist import Blacklist
 
 QUARTER_TURN = math.pi / 2  # rad: turning this far from an obstacle ahead clears the front sector

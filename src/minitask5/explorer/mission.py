@@ -27,7 +27,7 @@ from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
 from minitask5.explorer.report import report_data, write_report
 from minitask5.explorer.settings import behaviour_config, blob_config, model_config
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
 from minitask5.scan import ScanPoints, classify_scan, sectors, zero_means_no_return

@@ -12,7 +12,7 @@ from typing import List, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig

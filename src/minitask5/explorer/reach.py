@@ -9,8 +9,8 @@ import cv2
 import numpy as np
 
 from minitask5.driven import clear_of_tiles, driven_mask
-from minitask5.geometry import Pose
-from minitask5.gridgraph import cost_wave
+from minitask5.common.geometry import Pose
+from minitask5.common.gridgraph import cost_wave
 
 if TYPE_CHECKING:
     from minitask5.explorer.model import WorldModel

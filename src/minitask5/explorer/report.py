@@ -12,7 +12,7 @@ import numpy as np
 
 from minitask5.explorer.giveup import Unreached
 from minitask5.explorer.model import WorldModel
-from minitask5.files import write_atomic
+from minitask5.common.files import write_atomic
 from minitask5.maps import GridMap, save_map
 
 COLORS_BGR = {"red": (40, 40, 230), "green": (40, 180, 40)}

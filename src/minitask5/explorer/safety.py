@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.navigation.escape import TURN_RADIUS, EscapeConfig, best_escape
 from minitask5.navigation.safety import SafetyConfig, arc_poses, is_safe, safe_command
 

@@ -10,7 +10,7 @@ from minitask5.explorer.model import ModelConfig
 from minitask5.mapping.coverage import CoverageConfig
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig
-from minitask5.params import ParamSpec
+from minitask5.common.params import ParamSpec
 from minitask5.robot import INSCRIBED_RADIUS
 from minitask5.scan import NO_RETURN_ZERO_MODES
 from minitask5.perception.blobs import BlobConfig, ColorClass

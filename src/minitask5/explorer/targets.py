@@ -18,7 +18,7 @@ from minitask5.explorer.closed import ClosedRegions
 from minitask5.explorer.reach import reach_costs, reachable_window
 from minitask5.explorer.target import Target
 from minitask5.explorer.views import CameraTargets
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.frontiers import find_frontiers
 

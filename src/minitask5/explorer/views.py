@@ -9,7 +9,7 @@ import cv2
 import numpy as np
 
 from minitask5.explorer.target import Target
-from minitask5.gridgeom import cells_by_label
+from minitask5.common.gridgeom import cells_by_label
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 from minitask5.navigation.escape import TURN_RADIUS

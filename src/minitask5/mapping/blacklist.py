@@ -13,7 +13,7 @@ from typing import Iterator, Tuple
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 
 Point = Tuple[float, float]
 

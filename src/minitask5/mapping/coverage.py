@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ from typing import Callable, List, Optional, Tuple
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry, cells_by_label
+from minitask5.common.gridgeom import GridGeometry, cells_by_label
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.coverage import cells_in_sight
 

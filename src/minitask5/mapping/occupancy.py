@@ -19,7 +19,7 @@ from typing import Optional, Tuple
 import cv2
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import GridMap
 from minitask5.scan import ScanPoints
 

@@ -27,8 +27,8 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
-from minitask5.geometry import Pose, wrap_angle
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.geometry import Pose, wrap_angle
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.mapping.occupancy import OccupancyGrid
 from minitask5.scan import ScanPoints, compose, inverse_pose
 

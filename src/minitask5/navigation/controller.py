@@ -10,7 +10,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import wrap_angle
+from minitask5.common.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 
 

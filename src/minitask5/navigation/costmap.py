@@ -22,7 +22,7 @@ import cv2
 import numpy as np
 
 from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
-from minitask5.gridgeom import GridGeometry, ray_cells, resample_nearest
+from minitask5.common.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.robot import INSCRIBED_RADIUS
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional, Sequence, Tuple
 
-from minitask5.params import ParamSpec
+from minitask5.common.params import ParamSpec
 
 OUTCOMES = ("succeeded", "aborted", "hang")
 

@@ -20,7 +20,7 @@ from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose, wrap_angle
+from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
                                              path_heading_error, turn_to)
 from minitask5.navigation.costmap import Costmap

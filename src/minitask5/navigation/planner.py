@@ -13,8 +13,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from minitask5.gridgeom import GridGeometry
-from minitask5.gridgraph import cost_wave, path_to
+from minitask5.common.gridgeom import GridGeometry
+from minitask5.common.gridgraph import cost_wave, path_to
 from minitask5.navigation.costmap import INSCRIBED, LETHAL, NO_INFORMATION
 
 

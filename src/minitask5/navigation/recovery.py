@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Callable, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose, wrap_angle
+from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.outcome import Output, Status
 from minitask5.navigation.escape import best_escape, drive_poses, turn_room

@@ -9,7 +9,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.navigation.costmap import Costmap
 from minitask5.scan import FRONT_HALF_ANGLE, ScanPoints, inverse_pose, transform_points
 

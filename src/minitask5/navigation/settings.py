@@ -10,7 +10,7 @@ from minitask5.navigation.costmap import CostmapConfig
 from minitask5.navigation.navigator import NavigatorConfig
 from minitask5.navigation.planner import PlannerConfig
 from minitask5.navigation.safety import SafetyConfig
-from minitask5.params import ParamSpec
+from minitask5.common.params import ParamSpec
 from minitask5.robot import INSCRIBED_RADIUS
 from minitask5.scan import NO_RETURN_ZERO_MODES
 

@@ -15,7 +15,7 @@ from typing import Optional
 
 import numpy as np
 
-from minitask5.geometry import wrap_angle
+from minitask5.common.geometry import wrap_angle
 from minitask5.perception.camera_model import CameraPose
 
 FRESH, REPEAT, FROZEN, DARK = "fresh", "repeat", "frozen", "dark"

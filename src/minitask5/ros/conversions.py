@@ -9,7 +9,7 @@ import rospy
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import PointCloud2, PointField
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import GridMap, grid_layout_problem
 from minitask5.scan import ScanPoints, blind_scan, classify_scan, scan_problem, zero_means_no_return
 

@@ -10,7 +10,7 @@ from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, CompressedImage, LaserScan
 
 from minitask5.explorer.mission import ImageInput, Mission, PlacedScan
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.ros.conversions import occupancy_grid_problem, occupancy_grid_to_grid
 from minitask5.ros.images import compressed_to_rgb, raw_to_rgb

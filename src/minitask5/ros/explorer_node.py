@@ -28,7 +28,7 @@ from minitask5.explorer.report import default_report_path
 from minitask5.explorer.settings import EXPLORER_PARAMS
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.logs import ThrottledLog
-from minitask5.params import ParamError, read_params
+from minitask5.common.params import ParamError, read_params
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import private_names, store_latest
 from minitask5.ros.explorer_inputs import CycleInputs

@@ -17,7 +17,7 @@ from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 
 from minitask5.navigation.fake_server import FAKE_PARAMS, FakeSchedule
-from minitask5.params import ParamError, read_params
+from minitask5.common.params import ParamError, read_params
 from minitask5.ros.conversions import private_names
 
 

@@ -23,13 +23,13 @@ from move_base_msgs.msg import MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import LaserScan
 
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Output, Status
 from minitask5.navigation.faults import NavFaults
 from minitask5.navigation.settings import NAV_PARAMS, nav_fault_config, navigator_config
-from minitask5.params import ParamError, read_params
+from minitask5.common.params import ParamError, read_params
 from minitask5.ros.conversions import occupancy_grid_problem, pose_problem, private_names, store_latest
 from minitask5.ros.goal_server import GoalServer
 from minitask5.ros.heartbeat import Heartbeat

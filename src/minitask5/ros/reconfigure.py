@@ -9,7 +9,7 @@ from typing import Any, Callable, Dict, Optional, Sequence
 
 import rospy
 
-from minitask5.params import ParamError, ParamSpec
+from minitask5.common.params import ParamError, ParamSpec
 from minitask5.reconfigure import changed_values, config_type
 
 

@@ -21,7 +21,7 @@ from typing import List, Optional
 import yaml
 
 from minitask5.evaluation.runner import MissionSpec, end_launch, free_port, launch_command
-from minitask5.files import package_path
+from minitask5.common.files import package_path
 from minitask5.world import WorldError, open_world, resolve_world_path
 
 SENSOR_TOPICS = ("/scan", "/odom", "/tf", "/tf_static", "/camera/rgb/image_raw", "/camera/rgb/camera_info")

@@ -27,9 +27,9 @@ from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan
 from std_msgs.msg import Header, String
 from tf2_msgs.msg import TFMessage
 
-from minitask5.files import write_atomic
+from minitask5.common.files import write_atomic
 from minitask5.guard import CycleGuard, InjectedErrors
-from minitask5.params import ParamError, read_params
+from minitask5.common.params import ParamError, read_params
 from minitask5.ros.conversions import private_names
 from minitask5.ros.sim_messages import (camera_info, compressed_image, laser_scan, odometry, raw_image,
                                         static_transforms, transform, yaw_quaternion)

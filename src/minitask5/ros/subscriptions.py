@@ -1,6 +1,6 @@
 """rospy subscribers that subscribe again when their publisher is listed but not connected.
 
-See minitask5.watch for why. ``WatchedSubscribers.check()`` is called from a node's timer; it asks
+See minitask5.common.watch for why. ``WatchedSubscribers.check()`` is called from a node's timer; it asks
 the master at most once a second, once for all, and only while one of them has no connection.
 """
 from __future__ import annotations
@@ -10,7 +10,7 @@ from typing import List
 
 import rospy
 
-from minitask5.watch import ConnectionWatch
+from minitask5.common.watch import ConnectionWatch
 
 CHECK_PERIOD = 1.0  # s of wall time between two looks
 

@@ -8,7 +8,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import Pose, Quaternion
 
-from minitask5.geometry import Pose as Pose2  # (x, y, yaw); Pose here is geometry_msgs' message
+from minitask5.common.geometry import Pose as Pose2  # (x, y, yaw); Pose here is geometry_msgs' message
 
 
 def yaw_of(q: Quaternion) -> float:

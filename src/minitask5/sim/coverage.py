@@ -16,8 +16,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Pose, wrap_angle
-from minitask5.gridgeom import GridGeometry
+from minitask5.common.geometry import Pose, wrap_angle
+from minitask5.common.gridgeom import GridGeometry
 from minitask5.world import World
 
 RESOLUTION = 0.05  # m, the evaluation's true map

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from minitask5.geometry import wrap_angle
+from minitask5.common.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 
 

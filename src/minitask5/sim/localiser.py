@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Optional
 
-from minitask5.geometry import Pose
+from minitask5.common.geometry import Pose
 
 MODES = ("perfect", "lagged", "odometry")
 

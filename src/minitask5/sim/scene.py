@@ -10,7 +10,7 @@ from typing import List, Tuple
 
 import numpy as np
 
-from minitask5.geometry import Circle
+from minitask5.common.geometry import Circle
 from minitask5.world import World
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Dict, List, Tuple
 
-from minitask5.params import ParamSpec
+from minitask5.common.params import ParamSpec
 from minitask5.sim.camera import CameraConfig
 from minitask5.sim.drive import DriveLimits
 from minitask5.sim.faults import FaultConfig

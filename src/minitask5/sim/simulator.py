@@ -12,7 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from minitask5.geometry import wrap_angle
+from minitask5.common.geometry import wrap_angle
 from minitask5.robot import WAFFLE
 from minitask5.scan import compose
 from minitask5.sim.camera import Camera, CameraConfig

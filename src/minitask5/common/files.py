@@ -37,13 +37,13 @@ def write_atomic(path: Union[str, os.PathLike], payload: Union[bytes, str]) -> P
 def package_path(*parts: str) -> Path:
     """A file or folder of the package (``config``, ``test/data/...``): in the source tree beside ``src/`` (a
     catkin workspace links it there), else in an install's ``<prefix>/share/minitask5/`` (``catkin_make install``
-    puts config/, launch/ and worlds/ there). Raises FileNotFoundError naming both places."""
-    here = Path(__file__).resolve()  # <repo>/src/minitask5/files.py or <prefix>/lib/python3/dist-packages/...
-    places = [here.parents[2].joinpath(*parts)]
-    if here.parents[1].name in ("dist-packages", "site-packages") and len(here.parents) > 4:
-        places.append(here.parents[4].joinpath("share", PACKAGE, *parts))
+    puts config/, launch/, worlds/ and the benchmark's bag there). Raises FileNotFoundError naming both places."""
+    here = Path(__file__).resolve()  # <repo>/src/minitask5/common/files.py or <prefix>/lib/python3/dist-packages/...
+    places = [here.parents[3].joinpath(*parts)]
+    if here.parents[2].name in ("dist-packages", "site-packages") and len(here.parents) > 5:
+        places.append(here.parents[5].joinpath("share", PACKAGE, *parts))
     for place in places:
         if place.exists():
             return place
     raise FileNotFoundError(f"{'/'.join(parts)}: not in the package (looked in {', '.join(map(str, places))}); "
-                            f"test data is only in the source tree")
+                            f"of test/data, an install holds only the bag that `benchmark bags` reads")
