@@ -70,20 +70,25 @@ def test_without_a_pose_or_a_scan_the_mission_waits_and_says_what_for():
     assert log.said("unusable scan (all 360 ranges are no return); waiting for a good one")
 
 
-def test_a_stale_scan_or_a_pause_stops_the_robot_and_cancels_the_goal():
+def test_a_stale_scan_or_a_pause_is_a_hold_still_that_stops_the_robot_and_cancels_the_goal():
     inputs = SimInputs()
     log = Recorder()
     mission = Mission(params(), log)
     first = mission.step(inputs.cycle(0.0))
-    assert first.behaviour is not None and mission.started == 0.0 and log.said("mission started in frame map")
+    assert first.behaviour not in (None, "hold still") and mission.started == 0.0
+    assert log.said("mission started in frame map")
+    active = mission.arbiter.active
     stale = inputs.cycle(0.1)
     stale.scan.age = 5.0
     out = mission.step(stale)
-    assert out.command.drive == (0.0, 0.0) and out.command.cancel and out.behaviour is None
+    assert out.command.drive == (0.0, 0.0) and out.command.cancel and out.behaviour == "hold still"
     assert log.said("is 5.0 s old: stopped until a fresh one")
+    assert mission.arbiter.active is active  # a hold is no takeover: nothing was suppressed
     mission.paused = True
     out = mission.step(inputs.cycle(0.2))
-    assert out.command.cancel and out.behaviour is None
+    assert out.command.cancel and out.behaviour == "hold still"
+    mission.paused = False
+    assert mission.step(inputs.cycle(0.3)).behaviour not in (None, "hold still")
 
 
 def test_the_mission_maps_finds_and_announces_and_ends_at_its_time_limit_with_a_report(tmp_path):

@@ -64,6 +64,7 @@ class Context:
     # sim s of the latest scan the grid took (-inf: none yet); "nothing left" counts only on a map that is
     # being updated: before the first scan is placed (its transform late) the grid is empty, not explored
     map_updated_at: float = -math.inf
+    hold: Optional[str] = None  # why the robot must stand still this cycle (a stale scan, a blind camera, a pause)
 
 
 @dataclass
@@ -107,13 +108,14 @@ class BehaviourConfig:
 
 class Behaviour:
     name = "behaviour"
+    holds = False  # True: when it runs, the others only hold (see HoldStill)
 
     def observe(self, ctx: Context) -> None:
         """Update what the behaviour tracks (its triggers, its target) from this cycle's view; called by the
         arbiter just before :meth:`wants`, which only answers."""
 
     def hold(self) -> None:
-        """The mission holds the robot still before any behaviour is asked (a pause, a stale scan, a blind
+        """HoldStill holds the robot still before this behaviour is asked (a pause, a stale scan, a blind
         camera): whatever the behaviour times must not count that wait."""
 
     def wants(self, ctx: Context) -> bool:
@@ -125,6 +127,25 @@ class Behaviour:
     def suppress(self) -> Command:
         """Stop cleanly because a higher behaviour took over."""
         return Command(drive=(0.0, 0.0))
+
+
+class HoldStill(Behaviour):
+    """Stand still and cancel the goal while the mission must not decide (``Context.hold`` says why: the latest
+    scan is stale, and the robot never drives blind; the camera is blind; a pause). First in the priority list.
+    A hold is no takeover: the behaviour that was active stays so, unsuppressed, and every behaviour's timers
+    leave the wait out (the arbiter calls their :meth:`Behaviour.hold`)."""
+
+    name = "hold still"
+    holds = True
+
+    def __init__(self, config: BehaviourConfig):
+        self.config = config
+
+    def wants(self, ctx: Context) -> bool:
+        return ctx.hold is not None
+
+    def act(self, ctx: Context) -> Command:
+        return Command(drive=(0.0, 0.0), cancel=True)
 
 
 class AvoidObstacle(Behaviour):
@@ -606,6 +627,9 @@ class Arbiter:
 
     def step(self, ctx: Context) -> Tuple[Command, Behaviour]:
         chosen = next(b for b in self.behaviours if _observed(b, ctx).wants(ctx))
+        if chosen.holds:
+            self.hold()
+            return chosen.act(ctx), chosen
         handover = Command()
         if chosen is not self.active:
             if self.active is not None:
@@ -619,7 +643,7 @@ class Arbiter:
         return command, chosen
 
     def hold(self) -> None:
-        """The mission holds the robot still this cycle, without asking the behaviours (see Behaviour.hold)."""
+        """The robot holds still this cycle, the behaviours unasked (see Behaviour.hold)."""
         for behaviour in self.behaviours:
             behaviour.hold()
 
@@ -635,5 +659,5 @@ def _observed(behaviour: Behaviour, ctx: Context) -> Behaviour:
 
 
 def default_behaviours(config: BehaviourConfig, log: Callable[[str], None]) -> List[Behaviour]:
-    return [AvoidObstacle(config), AvoidTile(config), ApproachObject("red", config), ApproachObject("green", config),
-            LookAround(config), Explore(config, log)]
+    return [HoldStill(config), AvoidObstacle(config), AvoidTile(config), ApproachObject("red", config),
+            ApproachObject("green", config), LookAround(config), Explore(config, log)]

@@ -3,11 +3,12 @@
 The explorer node (minitask5.ros.explorer_node) turns messages and transforms into a
 :class:`CycleInput` at a fixed rate, calls :meth:`Mission.step`, and applies the
 :class:`CycleOutput` (goal, cancel, velocity) and publishes. Everything that decides lives here:
-the checks that outrank the behaviours (no usable scan, a stale scan, a blind camera, a pause:
-the robot holds still), the camera frame checks, the mission's lifecycle (start, time limit,
-stuck, the drive back to the start) and, after the arbiter, the safety filter on direct
-commands. The mission is handed its logger (as executive_smach's core is), so it runs the same
-under rospy, in a unit test, or stepped in-process against the simulator core.
+waiting for a pose and a usable scan, why the robot must hold still (a stale scan, a blind
+camera, a pause: the HoldStill behaviour, first in the priority list), the camera frame checks,
+the mission's lifecycle (start, time limit, stuck, the drive back to the start) and, after the
+arbiter, the safety filter on direct commands. The mission is handed its logger (as
+executive_smach's core is), so it runs the same under rospy, in a unit test, or stepped
+in-process against the simulator core.
 
 Poses (x, y m, yaw rad) are in the explorer's working frame (map, or odom with no localiser);
 times are the node's clock (sim seconds under /use_sim_time).
@@ -127,24 +128,19 @@ class Mission:
     def step(self, inp: CycleInput) -> CycleOutput:
         if self.finished is not None:
             return self._return_home(inp) if self.returning_since is not None else CycleOutput(over=True)
-        held = self._hold_reason(inp)
-        if held is not None:
-            return held
+        waiting = self._waiting(inp)
+        if waiting is not None:
+            return waiting
         assert inp.pose is not None and inp.scan is not None
-        if self.started is None:
-            self.started, self.start_pose = inp.now, inp.pose
-            pose = inp.pose
-            self.log.info(f"explorer: mission started in frame {inp.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
-        self.model.add_pose(inp.pose)
-        if inp.placed is not None:
-            self.model.add_scan(inp.placed.laser_pose, inp.placed.points, inp.placed.stamp, inp.placed.grid_points)
-        image = inp.image
-        if image is not None and self.camera.fresh(image.pixels, image.camera, inp.now):
-            self.model.add_image(image.pixels, image.intrinsics, image.camera, inp.now)
-        if self.camera.blind(inp.now) or self.paused:
-            return self._hold_still()
-        command, behaviour = self.arbiter.step(self._context(inp))
+        hold = self._stale_scan(inp)
+        if hold is None:
+            self._take(inp)
+            hold = "the camera is blind" if self.camera.blind(inp.now) else "paused" if self.paused else None
+        command, behaviour = self.arbiter.step(self._context(inp, hold))
         out = CycleOutput(self._safe(command, inp.pose), behaviour.name)
+        if behaviour.holds:
+            self.progress.hold()  # the wait counts toward neither ``stuck`` nor a wedge
+            return out
         self._progress(inp.now, behaviour.name)
         reason = command.done
         if reason is None and self.p["time_limit"] > 0 and inp.now - self.started >= self.p["time_limit"]:
@@ -156,8 +152,8 @@ class Mission:
             return self._finish(reason, out, inp.now)
         return out
 
-    def _hold_reason(self, inp: CycleInput) -> Optional[CycleOutput]:
-        """The output of a cycle that cannot decide (no pose, no usable or a stale scan), or None."""
+    def _waiting(self, inp: CycleInput) -> Optional[CycleOutput]:
+        """The output of a cycle that has nothing to decide on yet (no pose, no usable scan), or None."""
         if inp.scan_problem is not None:
             self.log.error(f"explorer: {self.names.scan}: unusable scan ({inp.scan_problem}); "
                            + ("dropped" if inp.scan is not None else "waiting for a good one"), every=5.0)
@@ -167,25 +163,38 @@ class Mission:
             self.log.warn("explorer: waiting for " + ("the robot's pose" if inp.pose is None else
                                                       f"a scan on {self.names.scan}"), every=5.0)
             return CycleOutput()
-        if inp.scan.age > self.p["scan_timeout"]:
-            self.log.warn(f"explorer: the latest scan on {self.names.scan} is {inp.scan.age:.1f} s old: stopped "
-                          f"until a fresh one (never driving blind)", every=5.0)
-            return self._hold_still()
         return None
 
-    def _hold_still(self) -> CycleOutput:
-        """Stop, cancel the goal, and do not count the wait toward ``stuck`` nor a wedge (stale laser, blind camera,
-        pause)."""
-        self.progress.hold()
-        self.arbiter.hold()
-        return CycleOutput(Command(drive=(0.0, 0.0), cancel=True))
+    def _stale_scan(self, inp: CycleInput) -> Optional[str]:
+        """Why HoldStill must hold when the latest scan is too old to drive on (then the cycle takes nothing in),
+        else None."""
+        assert inp.scan is not None
+        if inp.scan.age <= self.p["scan_timeout"]:
+            return None
+        self.log.warn(f"explorer: the latest scan on {self.names.scan} is {inp.scan.age:.1f} s old: stopped "
+                      f"until a fresh one (never driving blind)", every=5.0)
+        return "the scan is stale"
+
+    def _take(self, inp: CycleInput) -> None:
+        """The cycle's pose, placed scan and fresh image into the world model (the first pose starts the mission)."""
+        assert inp.pose is not None
+        if self.started is None:
+            self.started, self.start_pose = inp.now, inp.pose
+            pose = inp.pose
+            self.log.info(f"explorer: mission started in frame {inp.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
+        self.model.add_pose(inp.pose)
+        if inp.placed is not None:
+            self.model.add_scan(inp.placed.laser_pose, inp.placed.points, inp.placed.stamp, inp.placed.grid_points)
+        image = inp.image
+        if image is not None and self.camera.fresh(image.pixels, image.camera, inp.now):
+            self.model.add_image(image.pixels, image.intrinsics, image.camera, inp.now)
 
     def _safe(self, command: Command, pose: Pose) -> Command:
         if command.drive is not None:
             command.drive = self.model.safety.safe_drive(pose, *command.drive, escaping=command.escaping)
         return command
 
-    def _context(self, inp: CycleInput) -> Context:
+    def _context(self, inp: CycleInput, hold: Optional[str]) -> Context:
         pose, model = inp.pose, self.model
         assert pose is not None and inp.scan is not None
         around = sectors(inp.scan.points.hit_angles, inp.scan.points.hit_ranges, inp.scan.range_max)
@@ -197,7 +206,7 @@ class Mission:
             turn_room=lambda angle: model.safety.turn_room(pose, angle), path_length=model.path_length,
             drive_ok=lambda v, w: model.safety.drive_ok(pose, v, w), escape=lambda: model.safety.escape_command(pose),
             map_signature=model.map_signature, closed_regions=lambda: model.closed_regions(pose),
-            map_updated_at=model.grid_stamp)
+            map_updated_at=model.grid_stamp, hold=hold)
 
     def grid_points(self, ranges: Sequence[float], angle_min: float, angle_increment: float, range_min: float,
                     range_max: float, stamp: float) -> Optional[ScanPoints]:
