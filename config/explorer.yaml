@@ -128,6 +128,8 @@ goal_retry_after: 60.0
 goal_reselect_period: 2.0
 # A goal active this long is cancelled and blacklisted (a hung move_base). [s]
 goal_timeout: 90.0
+# A goal whose path is long may stay active as long as its path takes at this speed, when that is longer than goal_timeout (0: goal_timeout alone). [m/s]
+goal_min_speed: 0.1
 # A goal during which the robot drives under 0.1 m for this long is cancelled and blacklisted (a move_base that is stuck but does not say so). [s]
 goal_stall_time: 30.0
 # A goal that fails (aborted, stalled) after the robot drove under 0.1 m for this long leaves it wedged: it backs out along the way it came before the next goal. [s]

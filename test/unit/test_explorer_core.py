@@ -255,6 +255,30 @@ def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
     assert max(when for when, goal in sent if goal == (2.0, 0.0)) < 95.0
 
 
+def test_a_far_goal_may_stay_active_as_long_as_its_path_takes_at_goal_min_speed():
+    """A 14 m goal under a slow planner (move_base with DWA at the end of a mission): cancelled after goal_timeout
+    (90 s) short of it, it is now kept 140 s while the robot drives; a near one keeps goal_timeout."""
+    far = [Target(14.0, 0.0, 0.0, "frontier", 14.0, 14.0), Target(0.0, 3.0, 1.57, "unseen", 20.0, 3.0)]
+
+    def given_up_at(config, targets, speed):
+        """When the second target is sent while the robot drives on toward the first at ``speed`` m/s."""
+        arb, t, sent = Arbiter(default_behaviours(config, lambda text: None)), 0.0, False
+        while t < 160.0:
+            ctx = context(now=t, goal_state="active" if sent else "idle", targets=targets)
+            ctx.pose, ctx.path_length = (speed * t, 0.0, 0.0), speed * t
+            command, _ = arb.step(ctx)
+            sent = sent or command.goal is not None
+            if command.goal is not None and command.goal[:2] == (0.0, 3.0):
+                return t
+            t += 0.5
+        return None
+
+    assert 139.0 <= given_up_at(BehaviourConfig(), far, 0.09) <= 142.0
+    assert 89.0 <= given_up_at(BehaviourConfig(goal_min_speed=0.0), far, 0.09) <= 92.0
+    near = [Target(2.0, 0.0, 0.0, "frontier", 1.0, 2.0), Target(0.0, 3.0, 1.57, "unseen", 20.0, 3.0)]
+    assert 89.0 <= given_up_at(BehaviourConfig(), near, 0.01) <= 92.0
+
+
 def _run(arb, seconds, targets, front=lambda t: 3.0, goal_state=lambda t, sent: "active" if sent else "idle",
          pose=lambda t: (0.0, 0.0, 0.0)):
     """Steps ``arb`` every 0.5 s; returns the goals sent as (time, (x, y))."""

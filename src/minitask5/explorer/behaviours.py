@@ -94,6 +94,7 @@ class BehaviourConfig:
     steer_gain: float = 1.5
     goal_reselect_period: float = 2.0
     goal_timeout: float = 90.0  # s a single goal may stay active before it is cancelled and blacklisted
+    goal_min_speed: float = 0.1  # m/s: a goal whose path is long may stay active its path length at this speed
     goal_stall_time: float = 30.0  # s an active goal may go without the robot driving 0.1 m
     wedge_time: float = 20.0  # s: a goal failing after the robot drove under MIN_MOTION for this long: back out
     back_out_distance: float = 0.4  # m driven back along the way it came out of a wedge (0: never)
@@ -495,6 +496,14 @@ class Explore(Behaviour):
         self.goals_sent += 1
         return Command(goal=(chosen.x, chosen.y, chosen.yaw))
 
+    def _time_allowed(self) -> float:
+        """Seconds the goal under way may stay active: ``goal_timeout``, or its path length (m, when chosen) at
+        ``goal_min_speed`` when that is longer: a far goal under a slower planner (move_base with DWA drove 13 m
+        goals at the end of a mission and had each cancelled after 90 s, short of it)."""
+        cfg = self.config
+        path = self.goal.path_m if self.goal is not None and math.isfinite(self.goal.path_m) else 0.0
+        return max(cfg.goal_timeout, path / cfg.goal_min_speed) if cfg.goal_min_speed > 0.0 else cfg.goal_timeout
+
     def _check_goal(self, ctx: Context) -> Optional[Command]:
         """What becomes of the goal under way: the command that ends the cycle (kept, or given up and cancelled),
         or None to choose a target now (reached, aborted, or due for a check against the targets)."""
@@ -506,8 +515,8 @@ class Explore(Behaviour):
             self.goal = None
         elif ctx.goal_state == "aborted":
             self._give_up("move_base aborted it", ctx)
-        elif ctx.now - self.sent_at > cfg.goal_timeout:  # since first sent, interruptions included
-            return self._give_up(f"still active after {cfg.goal_timeout:.0f} s", ctx)
+        elif ctx.now - self.sent_at > self._time_allowed():  # since first sent, interruptions included
+            return self._give_up(f"still active after {self._time_allowed():.0f} s", ctx)
         elif self._stalled(ctx):
             return self._give_up(f"the robot did not move for {cfg.goal_stall_time:.0f} s", ctx)
         elif cfg.goal_hold_time > 0.0 and ctx.now - self.last_send >= cfg.goal_hold_time:

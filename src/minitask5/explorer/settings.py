@@ -132,6 +132,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("goal_reselect_period", float, 2.0, "s", "How often the active goal is checked for still being useful.", 0.1),
     P("goal_timeout", float, 90.0, "s", "A goal active this long is cancelled and blacklisted (a hung move_base).",
       1.0),
+    P("goal_min_speed", float, 0.1, "m/s", "A goal whose path is long may stay active as long as its path takes at "
+      "this speed, when that is longer than goal_timeout (0: goal_timeout alone).", 0.0),
     P("goal_stall_time", float, 30.0, "s", "A goal during which the robot drives under 0.1 m for this long is "
       "cancelled and blacklisted (a move_base that is stuck but does not say so).", 1.0),
     P("wedge_time", float, 20.0, "s", "A goal that fails (aborted, stalled) after the robot drove under 0.1 m "
@@ -220,6 +222,7 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
         approach_found_objects=p["approach_found_objects"],
         goal_reselect_period=p["goal_reselect_period"], goal_timeout=p["goal_timeout"],
+        goal_min_speed=p["goal_min_speed"],
         goal_stall_time=p["goal_stall_time"], wedge_time=p["wedge_time"],
         back_out_distance=p["back_out_distance"], goal_max_interruptions=p["goal_max_interruptions"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
