@@ -15,9 +15,10 @@ from minitask5.sim.simulator import SimConfig, Simulator
 from minitask5.world import open_world
 
 
-def context(now=0.0, front=3.0, tile=False, objects=(), goal_state="idle", targets=None, back=3.0):
+def context(now=0.0, front=3.0, tile=False, objects=(), goal_state="idle", targets=None, back=3.0, x=0.0):
+    """A cycle's view with the robot at (``x``, 0) facing +x (a tile ahead triggers only while ``x`` grows)."""
     found = [Target(2.0, 0.0, 0.0, "frontier", 1.0)] if targets is None else targets
-    return Context(now=now, pose=(0.0, 0.0, 0.0), front_range=front, back_range=back, left_space=2.0,
+    return Context(now=now, pose=(x, 0.0, 0.0), front_range=front, back_range=back, left_space=2.0,
                    right_space=1.0, tile_ahead=tile, tile_side=1.0, objects=list(objects), goal_state=goal_state,
                    targets=lambda blacklist: [t for t in found if (t.x, t.y) not in blacklist], map_updated_at=now)
 
@@ -47,7 +48,7 @@ def test_explore_sends_one_goal_and_keeps_it_while_active():
 def test_a_tile_ahead_preempts_an_active_goal_and_explore_resumes_after():
     arb = arbiter()
     arb.step(context())
-    command, behaviour = arb.step(context(now=0.1, tile=True, goal_state="active"))
+    command, behaviour = arb.step(context(now=0.1, tile=True, goal_state="active", x=0.02))  # driving onto it
     assert behaviour.name == "avoid blue tile" and command.cancel and command.drive[1] != 0.0
     command, behaviour = arb.step(context(now=0.2, goal_state="idle"))
     assert behaviour.name == "explore" and command.goal is not None  # re-sent after the suppression
@@ -80,12 +81,27 @@ def test_a_tile_ahead_that_turning_does_not_clear_is_left_along_the_way_it_came(
         assert (command.drive == (-0.05, 0.1)) == (t >= 10.0), (t, command.drive)
 
 
+def test_a_tile_ahead_of_a_robot_turning_on_the_spot_does_not_trigger_but_one_it_drives_onto_does():
+    """generated_6 seed 2: the navigator turned the robot on the spot toward its path between two tiles, the strip
+    ahead swept over a tile 0.4 m off, 'avoid blue tile' turned it back, and the two alternated for 120 s."""
+    arb = arbiter()
+    arb.step(context(now=0.0, goal_state="idle"))
+    for t in np.arange(0.1, 3.0, 0.1):  # turning on the spot (the pose's yaw is not what counts: x stays)
+        assert arb.step(context(now=t, tile=True, goal_state="active"))[1].name == "explore"
+    command, behaviour = arb.step(context(now=3.0, tile=True, goal_state="active", x=0.02))
+    assert behaviour.name == "avoid blue tile" and command.cancel
+    for t in np.arange(3.1, 4.0, 0.1):  # turning away, standing: it holds while the tile stays ahead
+        assert arb.step(context(now=t, tile=True, x=0.02))[1].name == "avoid blue tile"
+    assert arb.step(context(now=4.0, x=0.02))[1].name == "explore"
+
+
 def test_repeated_tile_triggers_turn_all_the_way_round():
     arb = arbiter()
     t = 0.0
     for _ in range(3):
-        arb.step(context(now=t, tile=True))
-        arb.step(context(now=t + 0.1))
+        arb.step(context(now=t - 0.1, x=t - 0.02))
+        arb.step(context(now=t, tile=True, x=t))  # driving onto it
+        arb.step(context(now=t + 0.1, x=t))
         t += 1.0
     _, behaviour = arb.step(context(now=t + 0.5))
     assert behaviour.name == "avoid blue tile"  # still turning round, though nothing is ahead now
@@ -247,7 +263,7 @@ def test_a_target_that_keeps_being_interrupted_is_given_up_after_goal_timeout():
     t, sent = 0.0, []
     while t < 120.0:
         command, behaviour = arb.step(context(now=t, goal_state="active" if sent else "idle", targets=targets,
-                                              tile=(int(t) % 10 == 5)))  # a tile interrupts every 10 s
+                                              tile=(int(t) % 10 == 5), x=0.02 * t))  # a tile every 10 s
         if command.goal is not None:
             sent.append((t, command.goal[:2]))
         t += 0.5

@@ -30,6 +30,7 @@ EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn
 MIN_MOTION = 0.1  # m: driving less than this is not moving (a goal stalls, a robot with goals failing is wedged)
 TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
 TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
+TILE_TRIGGER_MOTION = 0.005  # m a cycle's forward motion must exceed for a tile ahead to trigger (0.05 m/s at 10 Hz)
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
 LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
 SEARCH_TURN = 0.4  # rad/s: the turn toward where an object was last seen
@@ -190,6 +191,13 @@ class AvoidObstacle(Behaviour):
 
 
 class AvoidTile(Behaviour):
+    """A tile in the strip just ahead of the body while it drives forward onto it: turn away (see :meth:`act`).
+
+    Only forward motion triggers it: a robot turning on the spot (the navigator facing its path, which passes
+    between two tiles) sweeps the strip over a tile 0.4 m off without driving toward it, and turning it back
+    each time locked the two in a dance until the mission ended stuck. Once triggered it holds while the tile
+    stays ahead."""
+
     name = "avoid blue tile"
 
     def __init__(self, config: BehaviourConfig):
@@ -200,10 +208,13 @@ class AvoidTile(Behaviour):
         self.turn_around_until: Optional[float] = None
         self.last_release = -math.inf
         self.active_since = math.inf  # s: when the tile ahead came (inf: none ahead)
+        self.last_pose: Optional[Pose] = None  # at the previous cycle
+        self.forward = False  # the robot drove forward since the previous cycle
 
     def observe(self, ctx: Context) -> None:
         """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
         start a half turn."""
+        self._observe_motion(ctx.pose)
         wanted = self._wanted(ctx)
         if wanted and not self.active:
             self.active, self.active_since = True, ctx.now
@@ -216,8 +227,18 @@ class AvoidTile(Behaviour):
             self.active = False
             self.last_release = ctx.now
 
+    def _observe_motion(self, pose: Optional[Pose]) -> None:
+        """Whether the robot drove forward (more than TILE_TRIGGER_MOTION along its heading) since the last cycle."""
+        last, self.last_pose = self.last_pose, pose
+        if pose is None or last is None:
+            self.forward = pose is not None  # no motion known yet: as if driving, the guard errs on the safe side
+            return
+        self.forward = math.cos(pose[2]) * (pose[0] - last[0]) + math.sin(pose[2]) * (pose[1] - last[1]) \
+            > TILE_TRIGGER_MOTION
+
     def _wanted(self, ctx: Context) -> bool:
-        return ctx.tile_ahead or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
+        tile = ctx.tile_ahead and (self.active or self.forward)
+        return tile or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
 
     def wants(self, ctx: Context) -> bool:
         return self._wanted(ctx)
