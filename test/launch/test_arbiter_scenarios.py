@@ -44,8 +44,10 @@ def test_an_obstacle_ahead_beats_a_red_object_in_view(nodes, ros_client, clean_p
 
 
 def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clean_params, tmp_path):
+    """The tile appears while move_base drives the robot toward it (the fake move_base hangs: the test drives
+    forward on /cmd_vel in its stead; a tile ahead of a robot only turning on the spot does not trigger)."""
     from actionlib_msgs.msg import GoalStatus, GoalStatusArray
-    from geometry_msgs.msg import PoseStamped
+    from geometry_msgs.msg import PoseStamped, Twist
     from sensor_msgs.msg import Image
     from std_msgs.msg import String
 
@@ -65,7 +67,16 @@ def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clea
     assert wait_for(lambda: any(GoalStatus.ACTIVE in s for s in statuses.snapshot()), 20)
     assert behaviours.snapshot() == ["explore"]
     gate_open.set()
-    assert wait_for(lambda: "avoid blue tile" in behaviours.snapshot(), 30), nodes.output(explorer)[-2000:]
+    drive = ros_client.Publisher("/cmd_vel", Twist, queue_size=2)
+    forward = Twist()
+    forward.linear.x = 0.05
+
+    def driving_until_the_tile_takes_over():
+        drive.publish(forward)
+        time.sleep(0.1)
+        return "avoid blue tile" in behaviours.snapshot()
+
+    assert wait_for(driving_until_the_tile_takes_over, 30), nodes.output(explorer)[-2000:]
     assert wait_for(lambda: any(GoalStatus.PREEMPTED in s for s in statuses.snapshot()), 20), \
         "the explorer did not cancel its move_base goal when the tile took over"
     behaviours.close()
