@@ -117,7 +117,8 @@ def test_a_late_move_base_is_used_once_it_appears_and_a_stalled_goal_is_given_up
     nodes.start("rosrun", "minitask5", "sim", f"__name:=sim_s{n}", "_speed:=2.0", "_camera_width:=160",
                 "_camera_height:=120")
     explorer = nodes.start("rosrun", "minitask5", "explorer", f"__name:=explorer_s{n}",
-                           f"_report_path:={tmp_path / 'r.json'}", "_goal_timeout:=4.0")
+                           f"_report_path:={tmp_path / 'r.json'}", "_goal_timeout:=4.0",
+                           "_goal_min_speed:=0.0")  # goal_timeout alone, however long the goal's path
     assert wait_for(lambda: "no move_base action server at /move_base" in nodes.output(explorer), 60), \
         nodes.output(explorer)[-2000:]
     # the server comes only now, however long the explorer took to start (startup_delay: test_fake_move_base)
