@@ -278,16 +278,9 @@ def test_a_far_goal_may_stay_active_as_long_as_its_path_takes_at_goal_min_speed(
 
     def given_up_at(config, targets, speed):
         """When the second target is sent while the robot drives on toward the first at ``speed`` m/s."""
-        arb, t, sent = Arbiter(default_behaviours(config, lambda text: None)), 0.0, False
-        while t < 160.0:
-            ctx = context(now=t, goal_state="active" if sent else "idle", targets=targets)
-            ctx.pose, ctx.path_length = (speed * t, 0.0, 0.0), speed * t
-            command, _ = arb.step(ctx)
-            sent = sent or command.goal is not None
-            if command.goal is not None and command.goal[:2] == (0.0, 3.0):
-                return t
-            t += 0.5
-        return None
+        sent = _run(Arbiter(default_behaviours(config, lambda text: None)), 160.0, targets,
+                    pose=lambda t: (speed * t, 0.0, 0.0), driven=lambda t: speed * t)
+        return next((when for when, goal in sent if goal == (0.0, 3.0)), None)
 
     assert 139.0 <= given_up_at(BehaviourConfig(), far, 0.09) <= 142.0
     assert 89.0 <= given_up_at(BehaviourConfig(goal_min_speed=0.0), far, 0.09) <= 92.0
@@ -296,12 +289,12 @@ def test_a_far_goal_may_stay_active_as_long_as_its_path_takes_at_goal_min_speed(
 
 
 def _run(arb, seconds, targets, front=lambda t: 3.0, goal_state=lambda t, sent: "active" if sent else "idle",
-         pose=lambda t: (0.0, 0.0, 0.0)):
-    """Steps ``arb`` every 0.5 s; returns the goals sent as (time, (x, y))."""
+         pose=lambda t: (0.0, 0.0, 0.0), driven=lambda t: 0.0):
+    """Steps ``arb`` every 0.5 s (``driven``: the path length, m, at t); returns the goals sent as (time, (x, y))."""
     t, sent = 0.0, []
     while t < seconds:
         ctx = context(now=t, goal_state=goal_state(t, sent), targets=targets, front=front(t))
-        ctx.pose = pose(t)
+        ctx.pose, ctx.path_length = pose(t), driven(t)
         command, _ = arb.step(ctx)
         if command.goal is not None:
             sent.append((t, command.goal[:2]))
