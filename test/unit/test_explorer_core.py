@@ -12,7 +12,7 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.robot import WAFFLE
 from minitask5.scan import classify_scan
 from minitask5.sim.simulator import SimConfig, Simulator
-from minitask5.world import open_world
+from minitask5.world import open_world, parse_world
 
 
 def context(now=0.0, front=3.0, tile=False, objects=(), goal_state="idle", targets=None, back=3.0, x=0.0):
@@ -214,6 +214,31 @@ def test_model_maps_sees_and_finds_a_hydrant_in_the_simulated_training_world():
     assert model.tile_ahead((tx - front - 0.15, ty, 0.0))  # 0.15 m ahead of the bumper
     assert not model.tile_ahead((tx - front - 0.6, ty, 0.0))  # 0.6 m short of it
     assert not model.tile_ahead((tx - 0.1, ty, math.pi))  # facing away from it
+
+
+def test_two_hydrants_a_metre_apart_are_two_objects_each_where_it_stands():
+    # hard_17's pair: red 1 found alone (the other hidden behind it), then both in every image; each blob
+    # of the second lay within 1.0 m (association_radius + found_margin) of red 1, and its sightings were
+    # averaged into red 1, between the two
+    hydrant = {"kind": "red", "shape": "cylinder", "radius": 0.15, "height": 0.7}
+    world = parse_world({"name": "pair", "robot": {"pose": [0, 0, 0]}, "obstacles": [], "tiles": [], "objects": [
+        dict(hydrant, id="a", center=[2.0, 0.0]), dict(hydrant, id="b", center=[2.0, 0.95])]})
+    sim = Simulator(world, SimConfig(seed=1))
+    found = []
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-2, -3, 4, 3))), on_found=found.append)
+    cfg = sim.config.laser
+    intrinsics = Intrinsics.from_fov(640, 480, WAFFLE.camera_hfov)
+    for step, pose in enumerate([(2.0, -1.2, math.pi / 2)] * 3 + [(0.0, 0.45, 0.0)] * 6):
+        sim.body.x, sim.body.y, sim.body.yaw = pose
+        scan = classify_scan(sim.scan(), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+        model.add_scan(sim.sensor_pose(WAFFLE.scan_xyz), scan)
+        cx, cy, cyaw = sim.sensor_pose(WAFFLE.camera_xyz)
+        model.add_image(sim.image(), intrinsics, CameraPose(cx, cy, cyaw, WAFFLE.camera_height), now=step * 0.1)
+        if step == 2:
+            assert [o.label for o in found] == ["red object 1"]
+    assert [o.label for o in found] == ["red object 1", "red object 2"]
+    for obj, (x, y) in zip(found, [(2.0, 0.0), (2.0, 0.95)]):
+        assert math.hypot(obj.x - x, obj.y - y) < 0.1, (obj.label, obj.x, obj.y)
 
 
 def test_a_goal_that_never_ends_is_cancelled_and_blacklisted():

@@ -146,6 +146,38 @@ def test_a_candidate_that_ends_up_beside_a_found_object_of_its_class_is_merged_n
     assert [o.label for o in announced] == ["green object 1", "green object 2"]
 
 
+def test_two_sightings_of_one_class_in_one_image_are_two_objects_however_near():
+    announced = []
+    memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=3, merge_radius=1.0,
+                                       apart_radius=0.4), on_found=announced.append)
+    for frame in range(3):  # hydrant A alone: red 1
+        memory.add(Sighting("red", 2.0, 0.0, 1.2, 0.0, "laser"), 0.1 * frame, frame)
+    for frame in range(3, 6):  # then A and B, 0.95 m apart, in each image: B is within merge_radius of A
+        memory.add(Sighting("red", 2.0, 0.0, 2.0, -0.2, "laser"), 0.1 * frame, frame)
+        memory.add(Sighting("red", 2.0, 0.95, 2.0, 0.3, "laser"), 0.1 * frame, frame)
+    assert [o.label for o in announced] == ["red object 1", "red object 2"]
+    assert (announced[0].x, announced[0].y) == pytest.approx((2.0, 0.0)) and announced[1].y == pytest.approx(0.95)
+    # a box split in two by a pole in front: two blobs of one image 0.1 m apart are still one box
+    for frame in range(6, 9):
+        memory.add(Sighting("green", 3.0, 2.0, 1.0, 0.0, "laser"), 0.1 * frame, frame)
+        memory.add(Sighting("green", 3.1, 2.0, 1.0, 0.0, "laser"), 0.1 * frame, frame)
+    assert [o.label for o in announced][2:] == ["green object 1"] and len(memory.objects) == 3
+
+
+def test_objects_seen_apart_stay_apart_when_one_merges_into_a_third():
+    memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=2, merge_radius=1.0))
+    for frame in (0, 1):
+        memory.add(Sighting("red", 0.0, 0.0, 1.0, 0.0, "laser"), 0.0, frame)  # red 1
+    memory.add(Sighting("red", 0.7, 0.0, 1.0, 0.0, "laser"), 1.0, 2)  # a candidate near red 1 ...
+    memory.add(Sighting("red", 1.6, 0.0, 1.0, 0.0, "laser"), 1.0, 2)  # ... seen apart from another one
+    memory.add(Sighting("red", 0.75, 0.0, 1.0, 0.0, "laser"), 1.1, None)  # confirmed: merged into red 1
+    assert len(memory.objects) == 2
+    first, other = memory.objects
+    assert first.number == 1 and other.uid in first.apart and first.uid in other.apart
+    memory.add(Sighting("red", 1.1, 0.0, 1.0, 0.0, "laser"), 2.0, None)  # the other is confirmed beside red 1
+    assert [o.number for o in memory.found()] == [1, 2]
+
+
 def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
     from minitask5.perception.frames import DARK, FRESH, FROZEN, REPEAT, FrameCheck
     from minitask5.perception.camera_model import CameraPose

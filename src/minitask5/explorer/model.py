@@ -18,7 +18,7 @@ from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
-from minitask5.perception.blobs import DEFAULT_CLASSES, BlobConfig, class_mask, detect_blobs, to_hsv
+from minitask5.perception.blobs import DEFAULT_CLASSES, Blob, BlobConfig, class_mask, detect_blobs, to_hsv
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
@@ -85,9 +85,10 @@ class WorldModel:
         self.objects_in_view: List[ObjectInView] = []
         self.blue_points = np.zeros((0, 2))  # latest blue floor points in the global frame
         self.safety = MotionSafety(self)
-        self.last_targets: List[Target] = []
+        self.last_targets: List[Target] = []  # the targets found by the latest call to targets()
         self._tile_cells = np.zeros((0, 2))
-        self._tile_cells_version = -1  # the targets found by the latest call to targets()
+        self._tile_cells_version = -1
+        self._frame = 0  # images taken so far: two blobs of one class in one image are two objects
         self._grid_stamp: Optional[float] = None  # s: when the grid last took a scan
         self.near_floor = 0.0  # m ahead of the camera to the nearest floor its images show (latest image)
         self.reach = Reachability(self)  # where the body can go: explorer/reach.py
@@ -139,14 +140,14 @@ class WorldModel:
         cfg = self.config
         in_view: List[ObjectInView] = []
         hsv = to_hsv(image, encoding)
-        for blob in detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv):
-            sighting = localise(blob, intrinsics, camera, self.laser_points, cfg.localise)
-            if sighting is None or sighting.range > cfg.detection_range:
-                continue
+        self._frame += 1
+        for sighting in self._sightings(detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv),
+                                        intrinsics, camera):
             known = self._is_found(sighting, camera)
             if not known or self.config.known_object_rule == "distance":
-                self.memory.add(sighting, now)  # later, nearer sightings of a found object refine where it is
-            in_view.append(ObjectInView(blob.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
+                # later, nearer sightings of a found object refine where it is
+                self.memory.add(sighting, now, self._frame)
+            in_view.append(ObjectInView(sighting.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
                                         known or self._is_found(sighting, camera)))
         self.objects_in_view = in_view
         blue = class_mask(hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
@@ -157,12 +158,23 @@ class WorldModel:
         self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw),
                              min_range=self.near_floor)
 
+    def _sightings(self, blobs: List[Blob], intrinsics: Intrinsics, camera: CameraPose) -> List[Sighting]:
+        """The blobs' sightings within ``detection_range``, those nearest a remembered object of their class
+        first: of two blobs in one image, the one that is a known object claims it, and the other cannot."""
+        sightings = [s for s in (localise(blob, intrinsics, camera, self.laser_points, self.config.localise)
+                                 for blob in blobs) if s is not None and s.range <= self.config.detection_range]
+
+        def nearest_known(s: Sighting) -> float:
+            return min((math.hypot(o.x - s.x, o.y - s.y) for o in self.memory.objects if o.cls == s.cls),
+                       default=math.inf)
+        return sorted(sightings, key=nearest_known)
+
     def _is_found(self, sighting: Sighting, camera: Optional[CameraPose] = None) -> bool:
         if self.config.known_object_rule == "cardinal" and camera is not None:
             direction = _quadrant(camera, sighting.x, sighting.y)
             return any(o.cls == sighting.cls and _quadrant(camera, o.x, o.y) == direction for o in self.found_objects())
         radius = self.config.memory.association_radius + self.config.found_margin
-        obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius)
+        obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius, self._frame)
         return obj is not None and obj.number is not None
 
     # ----------------------------------------------------------------- questions

@@ -5,13 +5,15 @@ its position (a running mean, nearer sightings weighing more); otherwise it star
 candidate. A candidate becomes a found object after ``min_sightings``, numbered per class in
 the order found (green 1, green 2, red 1 ...), unless by then it lies within ``merge_radius``
 of a found object of its class: then it was that one, seen from afar or from another side, and
-its sightings refine it instead. Positions in map (m), times in s.
+its sightings refine it instead. Two sightings of one class in one image farther apart than
+``apart_radius`` are two objects: neither is associated with, nor merged into, the object the other
+went to (two hydrants 0.95 m apart were averaged into one between them). Positions in map (m), times in s.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, Set, Tuple
 
 from minitask5.perception.localise import Sighting
 
@@ -26,6 +28,10 @@ class TrackedObject:
     first_seen: float
     number: Optional[int] = None  # set once confirmed
     found_at: Optional[float] = None
+    uid: int = 0  # the memory's own id, never reused
+    frame: Optional[int] = None  # the image its latest sighting came from
+    frame_xy: Tuple[float, float] = (math.nan, math.nan)  # m, map: where that sighting put it
+    apart: Set[int] = field(default_factory=set)  # uids of objects seen apart from this one in one image
 
     @property
     def label(self) -> str:
@@ -37,6 +43,7 @@ class MemoryConfig:
     association_radius: float = 0.6  # m
     min_sightings: int = 3
     merge_radius: float = 1.0  # m: a candidate this near a found object of its class is that object
+    apart_radius: float = 0.4  # m: sightings of one class in one image farther apart are two objects
 
 
 @dataclass
@@ -45,18 +52,24 @@ class ObjectMemory:
     objects: List[TrackedObject] = field(default_factory=list)
     on_found: Callable[[TrackedObject], None] = lambda obj: None
 
-    def add(self, sighting: Sighting, now: float) -> TrackedObject:
-        """Associate ``sighting`` with the memory; returns the object it now belongs to."""
+    _next_uid: int = field(default=0, init=False, repr=False)
+
+    def add(self, sighting: Sighting, now: float, frame: Optional[int] = None) -> TrackedObject:
+        """Associate ``sighting``, taken from image number ``frame`` (None: no image rule), with the memory;
+        returns the object it now belongs to."""
         weight = 1.0 / max(sighting.range, 0.3) ** 2
-        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius)
+        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius, frame)
         if match is None:
-            match = TrackedObject(sighting.cls, sighting.x, sighting.y, 1, weight, now)
+            self._next_uid += 1
+            match = TrackedObject(sighting.cls, sighting.x, sighting.y, 1, weight, now, uid=self._next_uid)
             self.objects.append(match)
         else:
             total = match.weight + weight
             match.x = (match.x * match.weight + sighting.x * weight) / total
             match.y = (match.y * match.weight + sighting.y * weight) / total
             match.weight, match.sightings = total, match.sightings + 1
+        if frame is not None:
+            self._note_frame(match, sighting, frame)
         if match.number is None and match.sightings >= self.config.min_sightings:
             same = self._found_near(match)
             if same is not None:
@@ -66,8 +79,24 @@ class ObjectMemory:
             self.on_found(match)
         return match
 
+    def _note_frame(self, match: TrackedObject, sighting: Sighting, frame: int) -> None:
+        """Record that ``match`` was seen in image ``frame``, apart from the others of its class in it."""
+        for other in self._seen_apart(sighting.cls, sighting.x, sighting.y, frame):
+            if other is not match:
+                match.apart.add(other.uid)
+                other.apart.add(match.uid)
+        match.frame, match.frame_xy = frame, (sighting.x, sighting.y)
+
+    def _seen_apart(self, cls: str, x: float, y: float, frame: Optional[int]) -> List[TrackedObject]:
+        """Objects of ``cls`` a sighting in image ``frame`` farther than ``apart_radius`` from (x, y) went to."""
+        if frame is None:
+            return []
+        return [o for o in self.objects if o.cls == cls and o.frame == frame
+                and math.hypot(o.frame_xy[0] - x, o.frame_xy[1] - y) > self.config.apart_radius]
+
     def _found_near(self, candidate: TrackedObject) -> Optional[TrackedObject]:
-        found = [o for o in self.objects if o.cls == candidate.cls and o.number is not None]
+        found = [o for o in self.objects if o.cls == candidate.cls and o.number is not None
+                 and o.uid not in candidate.apart]
         near = [o for o in found if math.hypot(o.x - candidate.x, o.y - candidate.y) <= self.config.merge_radius]
         return min(near, key=lambda o: math.hypot(o.x - candidate.x, o.y - candidate.y)) if near else None
 
@@ -76,15 +105,25 @@ class ObjectMemory:
         into.x = (into.x * into.weight + candidate.x * candidate.weight) / total
         into.y = (into.y * into.weight + candidate.y * candidate.weight) / total
         into.weight, into.sightings = total, into.sightings + candidate.sightings
+        if candidate.frame is not None and (into.frame is None or candidate.frame >= into.frame):
+            into.frame, into.frame_xy = candidate.frame, candidate.frame_xy
         self.objects.remove(candidate)
+        for other in self.objects:
+            if candidate.uid in other.apart:
+                other.apart.discard(candidate.uid)
+                other.apart.add(into.uid)
+        into.apart |= candidate.apart - {into.uid}
         return into
 
-    def nearest(self, cls: str, x: float, y: float, radius: float) -> Optional[TrackedObject]:
-        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any."""
+    def nearest(self, cls: str, x: float, y: float, radius: float,
+                frame: Optional[int] = None) -> Optional[TrackedObject]:
+        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any; none that a sighting in
+        the same image ``frame`` farther than ``apart_radius`` from (x, y) went to."""
+        apart = {o.uid for o in self._seen_apart(cls, x, y, frame)}
         best, best_d = None, radius
         for obj in self.objects:
             d = math.hypot(obj.x - x, obj.y - y)
-            if obj.cls == cls and d <= best_d:
+            if obj.cls == cls and d <= best_d and obj.uid not in apart:
                 best, best_d = obj, d
         return best
 
