@@ -116,7 +116,7 @@ min_unseen_area: 0.3
 sweep_min_area: 0.1
 # ... while more than this much of the floor a path reaches is unseen by the camera ... [m^2]
 sweep_until: 0.8
-# ... and only those whose view lies within this path length of the robot (a sliver across the arena is not worth the drive). [m]
+# ... those whose view lies within this path length of the robot first; when none is that near, the nearest beyond it (each sliver is looked at once). [m]
 sweep_reach: 3.0
 # Pieces of floor the camera has not seen that lie nearer each other than this count as one area (0: each piece alone). [m]
 unseen_join: 1.0

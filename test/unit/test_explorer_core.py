@@ -778,14 +778,21 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()))
 
 
-def test_a_sliver_farther_than_sweep_reach_is_not_worth_the_drive():
+def test_slivers_beyond_sweep_reach_wait_for_the_near_ones_and_then_the_nearest_is_looked_at():
     """The prebuilt-map mission (clean-clone make test) ran into its 600 s limit driving 9 m for a 0.1 m^2
-    sliver, one after another."""
-    for reach, expected in ((3.0, ["sliver"]), (0.3, [])):
+    sliver, one after another: far slivers wait while a near one is left. But hard_19 ended 'explored' with
+    1.03 m^2 unseen in slivers all beyond sweep_reach: with none near, the nearest is looked at (once)."""
+    looked_at = {}
+    for reach in (3.0, 0.3, 0.05):
         model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1, sweep_reach=reach)
-        model.coverage.seen[(xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)] = False  # ~2 m from the robot
+        model.coverage.seen[(xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)] = False  # by the east wall
+        model.coverage.seen[(xs > -1.2) & (xs < -0.8) & (ys > -1.2) & (ys < -0.8)] = False  # the SW corner
         model.near_floor = 0.26
-        assert [t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())] == expected, reach
+        targets = model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())
+        assert {t.kind for t in targets} == {"sliver"} and all(t.one_try for t in targets)
+        looked_at[reach] = sorted(t.look_at for t in targets)
+    corner, east = (-1.0, -1.0), (1.0, 0.0)
+    assert looked_at == {3.0: [corner, east], 0.3: [corner], 0.05: [corner]}  # the corner's view is 0.1 m off
 
 
 def test_a_sliver_whose_goal_fails_is_given_up_at_once():

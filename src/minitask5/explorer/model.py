@@ -45,7 +45,7 @@ class ModelConfig:
     min_unseen_area: float = 0.3  # m^2
     sweep_min_area: float = 0.1  # m^2: when nothing larger is left, unseen areas this large that a view takes in
     sweep_until: float = 0.8  # m^2: are looked at while more than this much reachable floor is unseen
-    sweep_reach: float = 3.0  # m: and only from views within this path length of the robot
+    sweep_reach: float = 3.0  # m: views within this path length of the robot first, else the nearest
     unseen_chunk: float = 2.0  # m: unseen areas larger than this squared are cut into squares of this side
     unseen_join: float = 1.0  # m: unseen pieces nearer each other than this are one area
     robot_radius: float = INSCRIBED_RADIUS  # m: as the planner's, so that what the explorer calls reachable is

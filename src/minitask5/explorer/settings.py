@@ -121,8 +121,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "that one view takes in are looked at too (slivers behind boxes, at wall feet; 0: never) ...", 0.0),
     P("sweep_until", float, 0.8, "m^2", "... while more than this much of the floor a path reaches is unseen by "
       "the camera ...", 0.0),
-    P("sweep_reach", float, 3.0, "m", "... and only those whose view lies within this path length of the robot "
-      "(a sliver across the arena is not worth the drive).", 0.0),
+    P("sweep_reach", float, 3.0, "m", "... those whose view lies within this path length of the robot first; "
+      "when none is that near, the nearest beyond it (each sliver is looked at once).", 0.0),
     P("unseen_join", float, 1.0, "m", "Pieces of floor the camera has not seen that lie nearer each other than "
       "this count as one area (0: each piece alone).", 0.0),
     P("blacklist_tolerance", float, 0.4, "m", "A goal this near a reached or failed one is the same goal.", 0.0),

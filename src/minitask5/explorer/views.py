@@ -40,8 +40,10 @@ class CameraTargets:
         once, at the robot's own cell) ended the mission. Each target's goal is a view of it (see
         ``_view_goal``) or, where no cell gives one, its cheapest reachable cell (a roomy one where there
         is one) that is not near a goal already given up. ``views_only`` (the end sweep of slivers): only
-        targets with a view that takes in ``min_area`` of the area; driving into a sliver behind a box is how
-        a body gets wedged.
+        targets with a view that takes in ``min_area`` of the area (driving into a sliver behind a box is how
+        a body gets wedged), within ``sweep_reach`` of path; when none is that near, the nearest beyond it
+        (hard_19 ended with 1.03 m^2 unseen in slivers all 3.2-7.7 m away). Each is tried once, so the sweep
+        still ends.
         """
         geometry = self.model.grid.geometry
         res = geometry.resolution
@@ -51,6 +53,7 @@ class CameraTargets:
         viewable = np.where(allowed & self._turn_safe(checked), goal_costs, np.inf)
         cells_of = cells_by_label(labels, count)
         out: List[Target] = []
+        beyond_reach: List[Target] = []
         for label in range(1, count):
             rows, cols = cells_of[label]
             if rows.size < min_cells:
@@ -62,13 +65,15 @@ class CameraTargets:
             if goal is None:
                 continue
             gx, gy, path = goal
-            if views_only and path > self.model.config.sweep_reach:
-                continue  # a sliver far off is not worth the drive (an end sweep across the arena ran past 600 s)
             area = rows.size * res ** 2
             score = path - self.model.config.frontiers.gain_weight * area
             yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > res else 0.0
-            out.append(Target(gx, gy, yaw, "sliver" if views_only else "unseen", score, path, area, (cx, cy),
-                              one_try=views_only))
+            target = Target(gx, gy, yaw, "sliver" if views_only else "unseen", score, path, area, (cx, cy),
+                            one_try=views_only)
+            # slivers far off wait for the near ones (an end sweep to and fro across the arena ran past 600 s)
+            (beyond_reach if views_only and path > self.model.config.sweep_reach else out).append(target)
+        if not out and beyond_reach:
+            out.append(min(beyond_reach, key=lambda t: t.path_m))
         return out
 
     def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,
