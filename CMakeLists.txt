@@ -17,6 +17,7 @@ catkin_install_python(PROGRAMS
   scripts/navigator
   scripts/sim
   scripts/serve_map
+  scripts/tune
   scripts/record_sim_bag
   scripts/sim_snapshot
   scripts/world_to_map
