@@ -98,7 +98,7 @@ detection_range: 3.5
 min_sightings: 3
 # Sightings of one class nearer than this are one object. [m]
 association_radius: 0.6
-# Two blobs of one class in one image whose sightings lie farther apart than this are two objects, however near (never averaged or merged into one). [m]
+# Two blobs of one class in one image whose sightings lie farther apart than this, with a gap between them that shows what is behind them, are two objects, however near (never averaged or merged into one). [m]
 apart_radius: 0.4
 # Frontier choice: path_gain, explore_lite or nearest. [-]
 frontier_scoring: path_gain

@@ -241,6 +241,29 @@ def test_two_hydrants_a_metre_apart_are_two_objects_each_where_it_stands():
         assert math.hypot(obj.x - x, obj.y - y) < 0.1, (obj.label, obj.x, obj.y)
 
 
+def test_a_box_whose_middle_a_hydrant_hides_is_one_box():
+    # passages_6 on the real move_base: from the spawn a hydrant hid the middle of a box 1.2 m behind it; a
+    # sliver showed on each side, each placed 0.3 m off by its floor row, and the box was reported twice
+    world = parse_world({"name": "behind", "robot": {"pose": [1.184, 6.613, -0.717]}, "obstacles": [], "tiles": [],
+                         "objects": [{"id": "h", "kind": "red", "shape": "cylinder", "center": [2.366, 4.555],
+                                      "radius": 0.15, "height": 0.7},
+                                     {"id": "g", "kind": "green", "shape": "box", "center": [3.069, 3.36],
+                                      "size": [0.5, 0.5], "yaw": 0.729, "height": 1.0}]})
+    sim = Simulator(world, SimConfig(seed=1))
+    found = []
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(-1, 1, 6, 9)), detection_range=4.0),
+                       on_found=found.append)
+    cfg = sim.config.laser
+    intrinsics = Intrinsics.from_fov(640, 480, WAFFLE.camera_hfov)
+    sim.body.x, sim.body.y, sim.body.yaw = 1.29, 6.521, -0.9  # 0.14 m on from the spawn: slivers 3.36, 3.46 m off
+    for step in range(6):
+        scan = classify_scan(sim.scan(), cfg.angle_min, cfg.angle_increment, cfg.range_min, cfg.range_max)
+        model.add_scan(sim.sensor_pose(WAFFLE.scan_xyz), scan)
+        cx, cy, cyaw = sim.sensor_pose(WAFFLE.camera_xyz)
+        model.add_image(sim.image(), intrinsics, CameraPose(cx, cy, cyaw, WAFFLE.camera_height), now=step * 0.1)
+    assert sorted(o.label for o in found) == ["green object 1", "red object 1"]
+
+
 def test_a_goal_that_never_ends_is_cancelled_and_blacklisted():
     arb = arbiter()
     targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 3.0, 1.57, "unseen", 2.0)]

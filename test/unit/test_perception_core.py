@@ -146,21 +146,22 @@ def test_a_candidate_that_ends_up_beside_a_found_object_of_its_class_is_merged_n
     assert [o.label for o in announced] == ["green object 1", "green object 2"]
 
 
-def test_two_sightings_of_one_class_in_one_image_are_two_objects_however_near():
+def test_two_sightings_of_one_image_seen_apart_are_two_objects_however_near():
     announced = []
-    memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=3, merge_radius=1.0,
-                                       apart_radius=0.4), on_found=announced.append)
+    memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=3, merge_radius=1.0),
+                          on_found=announced.append)
     for frame in range(3):  # hydrant A alone: red 1
         memory.add(Sighting("red", 2.0, 0.0, 1.2, 0.0, "laser"), 0.1 * frame, frame)
-    for frame in range(3, 6):  # then A and B, 0.95 m apart, in each image: B is within merge_radius of A
-        memory.add(Sighting("red", 2.0, 0.0, 2.0, -0.2, "laser"), 0.1 * frame, frame)
-        memory.add(Sighting("red", 2.0, 0.95, 2.0, 0.3, "laser"), 0.1 * frame, frame)
+    for frame in range(3, 6):  # then A and B, 0.95 m apart, seen apart in each image: B is within merge_radius of A
+        a, b = Sighting("red", 2.0, 0.0, 2.0, -0.2, "laser"), Sighting("red", 2.0, 0.95, 2.0, 0.3, "laser")
+        memory.add(a, 0.1 * frame, frame, apart_from=[b])
+        memory.add(b, 0.1 * frame, frame, apart_from=[a])
     assert [o.label for o in announced] == ["red object 1", "red object 2"]
     assert (announced[0].x, announced[0].y) == pytest.approx((2.0, 0.0)) and announced[1].y == pytest.approx(0.95)
-    # a box split in two by a pole in front: two blobs of one image 0.1 m apart are still one box
+    # a box in two pieces (a hydrant in front hides its middle): not seen apart, one box
     for frame in range(6, 9):
-        memory.add(Sighting("green", 3.0, 2.0, 1.0, 0.0, "laser"), 0.1 * frame, frame)
-        memory.add(Sighting("green", 3.1, 2.0, 1.0, 0.0, "laser"), 0.1 * frame, frame)
+        memory.add(Sighting("green", 2.8, 2.0, 3.5, 0.0, "floor"), 0.1 * frame, frame)
+        memory.add(Sighting("green", 3.4, 2.0, 3.7, 0.0, "floor"), 0.1 * frame, frame)
     assert [o.label for o in announced][2:] == ["green object 1"] and len(memory.objects) == 3
 
 
@@ -168,14 +169,35 @@ def test_objects_seen_apart_stay_apart_when_one_merges_into_a_third():
     memory = ObjectMemory(MemoryConfig(association_radius=0.6, min_sightings=2, merge_radius=1.0))
     for frame in (0, 1):
         memory.add(Sighting("red", 0.0, 0.0, 1.0, 0.0, "laser"), 0.0, frame)  # red 1
-    memory.add(Sighting("red", 0.7, 0.0, 1.0, 0.0, "laser"), 1.0, 2)  # a candidate near red 1 ...
-    memory.add(Sighting("red", 1.6, 0.0, 1.0, 0.0, "laser"), 1.0, 2)  # ... seen apart from another one
+    near, far = Sighting("red", 0.7, 0.0, 1.0, 0.0, "laser"), Sighting("red", 1.6, 0.0, 1.0, 0.0, "laser")
+    memory.add(near, 1.0, 2, apart_from=[far])  # a candidate near red 1 ...
+    memory.add(far, 1.0, 2, apart_from=[near])  # ... seen apart from another one
     memory.add(Sighting("red", 0.75, 0.0, 1.0, 0.0, "laser"), 1.1, None)  # confirmed: merged into red 1
     assert len(memory.objects) == 2
     first, other = memory.objects
     assert first.number == 1 and other.uid in first.apart and first.uid in other.apart
     memory.add(Sighting("red", 1.1, 0.0, 1.0, 0.0, "laser"), 2.0, None)  # the other is confirmed beside red 1
     assert [o.number for o in memory.found()] == [1, 2]
+
+
+@pytest.mark.parametrize("scene, apart", [("two hydrants side by side", True), ("a box behind a hydrant", False)])
+def test_blobs_of_one_class_are_seen_apart_only_with_what_is_behind_them_between_them(scene, apart):
+    from minitask5.perception.localise import seen_apart
+
+    if apart:  # 0.95 m apart, 2 m ahead: the floor and the far wall show between them
+        objects = [dict(HYDRANT, id="a", center=[2.0, -0.45]), dict(HYDRANT, id="b", center=[2.0, 0.5])]
+        pose = (0.0, 0.0, 0.0)
+    else:  # passages_6's start: the hydrant hides the box's middle, a sliver shows on each side
+        objects = [dict(HYDRANT, center=[2.366, 4.555]),
+                   dict(BOX, center=[3.069, 3.36], yaw=0.729)]
+        pose = (1.184, 6.613, -0.717)
+    image, intrinsics, camera, hits = view(open_world_with(objects), *pose)
+    cls = "red" if apart else "green"
+    pairs = [(b, localise(b, intrinsics, camera, hits)) for b in detect_blobs(image) if b.cls == cls]
+    assert len(pairs) == 2 and all(s is not None for _, s in pairs)
+    distance = math.hypot(pairs[0][1].x - pairs[1][1].x, pairs[0][1].y - pairs[1][1].y)
+    assert distance > 0.5  # the box's two slivers are placed as far apart as the hydrants
+    assert seen_apart(pairs[0], pairs[1], intrinsics, ranges_by_bearing(hits, camera), 0.4) is apart
 
 
 def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
 from minitask5.perception.blobs import DEFAULT_CLASSES, Blob, BlobConfig, class_mask, detect_blobs, to_hsv
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
-from minitask5.perception.localise import LocaliseConfig, Sighting, localise
+from minitask5.perception.localise import LocaliseConfig, Sighting, localise, seen_apart
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
 from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
 from minitask5.driven import TILE_CLEARANCE, driven_mask
@@ -54,6 +54,7 @@ class ModelConfig:
     turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
+    apart_radius: float = 0.4  # m: two blobs of one class in one image, a gap behind them, this far apart: two objects
     known_object_rule: str = "distance"  # or "cardinal": the original design's same-direction rule
     reachable_targets_only: bool = True  # False: frontiers need no way on this grid (the planner finds one or fails)
     map_update_period: float = 0.0  # s between grid updates (0: every scan given)
@@ -140,41 +141,48 @@ class WorldModel:
         cfg = self.config
         in_view: List[ObjectInView] = []
         hsv = to_hsv(image, encoding)
+        ranges = ranges_by_bearing(self.laser_points, camera)
         self._frame += 1
-        for sighting in self._sightings(detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv),
-                                        intrinsics, camera):
-            known = self._is_found(sighting, camera)
+        blobs = detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv)
+        for sighting, apart_from in self._sightings(blobs, intrinsics, camera, ranges):
+            known = self._is_found(sighting, camera, apart_from)
             if not known or self.config.known_object_rule == "distance":
                 # later, nearer sightings of a found object refine where it is
-                self.memory.add(sighting, now, self._frame)
+                self.memory.add(sighting, now, self._frame, apart_from)
             in_view.append(ObjectInView(sighting.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
-                                        known or self._is_found(sighting, camera)))
+                                        known or self._is_found(sighting, camera, apart_from)))
         self.objects_in_view = in_view
         blue = class_mask(hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
-        self.blue_points = tile_points(blue, intrinsics, camera, ranges_by_bearing(self.laser_points, camera),
-                                       cfg.tiles)
+        self.blue_points = tile_points(blue, intrinsics, camera, ranges, cfg.tiles)
         self.keepout.add(self.blue_points)
         self.near_floor = nearest_floor(intrinsics, camera.height)
         self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw),
                              min_range=self.near_floor)
 
-    def _sightings(self, blobs: List[Blob], intrinsics: Intrinsics, camera: CameraPose) -> List[Sighting]:
-        """The blobs' sightings within ``detection_range``, those nearest a remembered object of their class
-        first: of two blobs in one image, the one that is a known object claims it, and the other cannot."""
-        sightings = [s for s in (localise(blob, intrinsics, camera, self.laser_points, self.config.localise)
-                                 for blob in blobs) if s is not None and s.range <= self.config.detection_range]
+    def _sightings(self, blobs: List[Blob], intrinsics: Intrinsics, camera: CameraPose,
+                   ranges: Callable[[np.ndarray], np.ndarray]) -> List[Tuple[Sighting, List[Sighting]]]:
+        """The blobs' sightings within ``detection_range``, each with the sightings of the same image seen apart
+        from it (localise.seen_apart: two objects), those nearest a remembered object of their class first: of
+        two objects in one image, the one that is a known object claims it, and the other cannot."""
+        placed = ((blob, localise(blob, intrinsics, camera, self.laser_points, self.config.localise)) for blob in blobs)
+        located = [(blob, s) for blob, s in placed if s is not None and s.range <= self.config.detection_range]
+
+        def apart_from(pair: Tuple[Blob, Sighting]) -> List[Sighting]:
+            return [other[1] for other in located if other is not pair and other[1].cls == pair[1].cls
+                    and seen_apart(pair, other, intrinsics, ranges, self.config.apart_radius)]
 
         def nearest_known(s: Sighting) -> float:
             return min((math.hypot(o.x - s.x, o.y - s.y) for o in self.memory.objects if o.cls == s.cls),
                        default=math.inf)
-        return sorted(sightings, key=nearest_known)
+        return sorted(((s, apart_from((blob, s))) for blob, s in located), key=lambda item: nearest_known(item[0]))
 
-    def _is_found(self, sighting: Sighting, camera: Optional[CameraPose] = None) -> bool:
+    def _is_found(self, sighting: Sighting, camera: Optional[CameraPose] = None,
+                  apart_from: Sequence[Sighting] = ()) -> bool:
         if self.config.known_object_rule == "cardinal" and camera is not None:
             direction = _quadrant(camera, sighting.x, sighting.y)
             return any(o.cls == sighting.cls and _quadrant(camera, o.x, o.y) == direction for o in self.found_objects())
         radius = self.config.memory.association_radius + self.config.found_margin
-        obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius, self._frame)
+        obj = self.memory.nearest(sighting.cls, sighting.x, sighting.y, radius, self._frame, apart_from)
         return obj is not None and obj.number is not None
 
     # ----------------------------------------------------------------- questions

@@ -106,7 +106,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("min_sightings", int, 3, "-", "Sightings before an object counts as found.", 1),
     P("association_radius", float, 0.6, "m", "Sightings of one class nearer than this are one object.", 0.05),
     P("apart_radius", float, 0.4, "m", "Two blobs of one class in one image whose sightings lie farther apart than "
-      "this are two objects, however near (never averaged or merged into one).", 0.05),
+      "this, with a gap between them that shows what is behind them, are two objects, however near (never "
+      "averaged or merged into one).", 0.05),
     P("frontier_scoring", str, "path_gain", "-", "Frontier choice: path_gain, explore_lite or nearest.",
       choices=("path_gain", "explore_lite", "nearest")),
     P("min_frontier_size", float, 0.3, "m", "Smaller laser frontiers are ignored.", 0.0),
@@ -205,8 +206,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
                                  gain_radius=p["gain_radius"], min_pocket=p["min_unknown_pocket"]),
         blobs=blob_config(p),
         memory=MemoryConfig(association_radius=p["association_radius"], min_sightings=p["min_sightings"],
-                            merge_radius=p["association_radius"] + ModelConfig.found_margin,
-                            apart_radius=p["apart_radius"]),
+                            merge_radius=p["association_radius"] + ModelConfig.found_margin),
+        apart_radius=p["apart_radius"],
         min_unseen_area=p["min_unseen_area"], sweep_min_area=p["sweep_min_area"],
         sweep_until=p["sweep_until"], sweep_reach=p["sweep_reach"], unseen_join=p["unseen_join"],
         detection_range=p["detection_range"],

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional, Tuple
+from typing import Callable, Optional, Tuple
 
 import numpy as np
 
@@ -76,3 +76,25 @@ def localise(blob: Blob, intrinsics: Intrinsics, pose: CameraPose, laser_points_
     heading = pose.yaw + mid
     return Sighting(blob.cls, pose.x + distance * math.cos(heading), pose.y + distance * math.sin(heading),
                     measured, mid, method)
+
+
+GAP_COLUMNS = 8  # image columns sampled between two blobs to see what lies between them
+GAP_MARGIN = 0.2  # m: a laser hit between two blobs this much nearer than both is in front of them
+
+
+def seen_apart(first: Tuple[Blob, Sighting], second: Tuple[Blob, Sighting], intrinsics: Intrinsics,
+               ranges: Callable[[np.ndarray], np.ndarray], min_distance: float) -> bool:
+    """Whether two blobs of one class in one image are two objects: their sightings lie more than
+    ``min_distance`` (m) apart and the image shows a gap between them whose laser ranges (``ranges``: bearing
+    from the camera, rad -> nearest hit, m) reach at least as far as the nearer of the two, less ``GAP_MARGIN``:
+    what lies between them is behind them. A box whose middle a nearer hydrant hides is seen as two slivers,
+    one each side of the hydrant, each placed by its floor row up to 0.3 m off: not two boxes."""
+    (blob_a, seen_a), (blob_b, seen_b) = sorted((first, second), key=lambda pair: pair[0].left)
+    if math.hypot(seen_a.x - seen_b.x, seen_a.y - seen_b.y) <= min_distance:
+        return False
+    gap_left, gap_right = blob_a.right + 1, blob_b.left - 1
+    if gap_right < gap_left:  # touching or overlapping: faces of one box, or one object behind the other
+        return False
+    columns = np.linspace(gap_left + 0.5, gap_right + 0.5, min(GAP_COLUMNS, gap_right - gap_left + 1))
+    between = ranges(bearing_of_column(intrinsics, columns))
+    return bool(np.all(between >= min(seen_a.range, seen_b.range) - GAP_MARGIN))

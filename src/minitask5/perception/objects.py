@@ -5,15 +5,15 @@ its position (a running mean, nearer sightings weighing more); otherwise it star
 candidate. A candidate becomes a found object after ``min_sightings``, numbered per class in
 the order found (green 1, green 2, red 1 ...), unless by then it lies within ``merge_radius``
 of a found object of its class: then it was that one, seen from afar or from another side, and
-its sightings refine it instead. Two sightings of one class in one image farther apart than
-``apart_radius`` are two objects: neither is associated with, nor merged into, the object the other
-went to (two hydrants 0.95 m apart were averaged into one between them). Positions in map (m), times in s.
+its sightings refine it instead. Two sightings of one image that the caller has seen apart (see
+localise.seen_apart) are two objects: neither is associated with, nor merged into, the object the other went
+to (two hydrants 0.95 m apart were averaged into one between them). Positions in map (m), times in s.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Set, Tuple
+from typing import Callable, List, Optional, Sequence, Set
 
 from minitask5.perception.localise import Sighting
 
@@ -30,7 +30,7 @@ class TrackedObject:
     found_at: Optional[float] = None
     uid: int = 0  # the memory's own id, never reused
     frame: Optional[int] = None  # the image its latest sighting came from
-    frame_xy: Tuple[float, float] = (math.nan, math.nan)  # m, map: where that sighting put it
+    frame_sighting: Optional[Sighting] = None  # that sighting
     apart: Set[int] = field(default_factory=set)  # uids of objects seen apart from this one in one image
 
     @property
@@ -43,7 +43,6 @@ class MemoryConfig:
     association_radius: float = 0.6  # m
     min_sightings: int = 3
     merge_radius: float = 1.0  # m: a candidate this near a found object of its class is that object
-    apart_radius: float = 0.4  # m: sightings of one class in one image farther apart are two objects
 
 
 @dataclass
@@ -54,11 +53,12 @@ class ObjectMemory:
 
     _next_uid: int = field(default=0, init=False, repr=False)
 
-    def add(self, sighting: Sighting, now: float, frame: Optional[int] = None) -> TrackedObject:
+    def add(self, sighting: Sighting, now: float, frame: Optional[int] = None,
+            apart_from: Sequence[Sighting] = ()) -> TrackedObject:
         """Associate ``sighting``, taken from image number ``frame`` (None: no image rule), with the memory;
-        returns the object it now belongs to."""
+        ``apart_from``: the sightings of that image that are of other objects. Returns its object."""
         weight = 1.0 / max(sighting.range, 0.3) ** 2
-        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius, frame)
+        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius, frame, apart_from)
         if match is None:
             self._next_uid += 1
             match = TrackedObject(sighting.cls, sighting.x, sighting.y, 1, weight, now, uid=self._next_uid)
@@ -69,7 +69,7 @@ class ObjectMemory:
             match.y = (match.y * match.weight + sighting.y * weight) / total
             match.weight, match.sightings = total, match.sightings + 1
         if frame is not None:
-            self._note_frame(match, sighting, frame)
+            self._note_frame(match, sighting, frame, apart_from)
         if match.number is None and match.sightings >= self.config.min_sightings:
             same = self._found_near(match)
             if same is not None:
@@ -79,20 +79,20 @@ class ObjectMemory:
             self.on_found(match)
         return match
 
-    def _note_frame(self, match: TrackedObject, sighting: Sighting, frame: int) -> None:
-        """Record that ``match`` was seen in image ``frame``, apart from the others of its class in it."""
-        for other in self._seen_apart(sighting.cls, sighting.x, sighting.y, frame):
+    def _note_frame(self, match: TrackedObject, sighting: Sighting, frame: int, apart_from: Sequence[Sighting]
+                    ) -> None:
+        """Record that ``match`` was seen in image ``frame``, apart from the objects ``apart_from`` went to."""
+        for other in self._seen_apart(frame, apart_from):
             if other is not match:
                 match.apart.add(other.uid)
                 other.apart.add(match.uid)
-        match.frame, match.frame_xy = frame, (sighting.x, sighting.y)
+        match.frame, match.frame_sighting = frame, sighting
 
-    def _seen_apart(self, cls: str, x: float, y: float, frame: Optional[int]) -> List[TrackedObject]:
-        """Objects of ``cls`` a sighting in image ``frame`` farther than ``apart_radius`` from (x, y) went to."""
-        if frame is None:
+    def _seen_apart(self, frame: Optional[int], apart_from: Sequence[Sighting]) -> List[TrackedObject]:
+        """Objects that a sighting of ``apart_from``, in image ``frame``, went to."""
+        if frame is None or not apart_from:
             return []
-        return [o for o in self.objects if o.cls == cls and o.frame == frame
-                and math.hypot(o.frame_xy[0] - x, o.frame_xy[1] - y) > self.config.apart_radius]
+        return [o for o in self.objects if o.frame == frame and any(o.frame_sighting is s for s in apart_from)]
 
     def _found_near(self, candidate: TrackedObject) -> Optional[TrackedObject]:
         found = [o for o in self.objects if o.cls == candidate.cls and o.number is not None
@@ -106,7 +106,7 @@ class ObjectMemory:
         into.y = (into.y * into.weight + candidate.y * candidate.weight) / total
         into.weight, into.sightings = total, into.sightings + candidate.sightings
         if candidate.frame is not None and (into.frame is None or candidate.frame >= into.frame):
-            into.frame, into.frame_xy = candidate.frame, candidate.frame_xy
+            into.frame, into.frame_sighting = candidate.frame, candidate.frame_sighting
         self.objects.remove(candidate)
         for other in self.objects:
             if candidate.uid in other.apart:
@@ -115,11 +115,11 @@ class ObjectMemory:
         into.apart |= candidate.apart - {into.uid}
         return into
 
-    def nearest(self, cls: str, x: float, y: float, radius: float,
-                frame: Optional[int] = None) -> Optional[TrackedObject]:
-        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any; none that a sighting in
-        the same image ``frame`` farther than ``apart_radius`` from (x, y) went to."""
-        apart = {o.uid for o in self._seen_apart(cls, x, y, frame)}
+    def nearest(self, cls: str, x: float, y: float, radius: float, frame: Optional[int] = None,
+                apart_from: Sequence[Sighting] = ()) -> Optional[TrackedObject]:
+        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any; none that a sighting of
+        ``apart_from`` (of other objects, in the same image ``frame``) went to."""
+        apart = {o.uid for o in self._seen_apart(frame, apart_from)}
         best, best_d = None, radius
         for obj in self.objects:
             d = math.hypot(obj.x - x, obj.y - y)
