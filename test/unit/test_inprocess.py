@@ -26,14 +26,16 @@ def test_a_whole_mission_runs_in_process_finds_the_object_and_ends_by_itself(tmp
 
 def test_a_training_world_mission_in_process_finds_every_object_without_touching_a_wall_or_a_tile(tmp_path):
     # the ROS-free mission loop, simulator and navigator cores on the COMP4034 arena: seed 3 found the last
-    # of its four objects at 48 s in the evaluation tables; 90 s of sim time, about 40 s of wall time
+    # of its four objects at 48 s in the evaluation tables; ended once all are found (as tune's trials are)
     world = open_world("comp4034_training")
-    run_inprocess(world, tmp_path, None, seed=3, time_limit=90.0)
+    run_inprocess(world, tmp_path, None, seed=3, time_limit=90.0, until_found=True)
     report = json.loads((tmp_path / "report.json").read_text())
     stats = json.loads((tmp_path / "stats.json").read_text())
     score = score_objects(world, report["objects"], match_radius=0.5)
     assert score.all_found and score.false_positives == 0 and score.repeats == 0, report["objects"]
     assert stats["collisions"] == 0 and stats["tile_entries"] == 0, (stats["contacts"], stats["entries"])
+    last_found = max(o["found_at_s"] for o in report["objects"])
+    assert report["finished"] == "all_found" and last_found <= stats["sim_time_s"] <= last_found + 1.5
 
 
 def test_the_same_seed_gives_the_same_mission_byte_for_byte(tmp_path):

@@ -18,6 +18,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Dict, List, Optional
 
+from minitask5.evaluation.distributed import LOCAL, RayRunner, ray_problem
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import succeeded
 from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, inprocess_problem, policy_file,
@@ -34,6 +35,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     _world_arguments(parser)
     _mission_arguments(parser)
     parser.add_argument("--out", default="out/evaluation", help="output folder")
+    ray_argument(parser)
     parser.add_argument("--resume", action="store_true",
                         help="missions whose folder in --out already holds their result.json are not run again; "
                              "their results are read and summarised with the new ones")
@@ -79,6 +81,16 @@ def _mission_arguments(parser: argparse.ArgumentParser) -> None:
                         help="ros: each mission through roscore and the nodes (the reference); inprocess: the "
                              "simulator, the mission and the navigator cores stepped in one process on sim time "
                              "(deterministic, no roscore; --speed 0)")
+    parser.add_argument("--until-found", action="store_true",
+                        help="in process only: end each mission once every object is found (finished all_found; "
+                             "for studies of the time to all objects, which need nothing after it)")
+
+
+def ray_argument(parser: argparse.ArgumentParser) -> None:
+    """``--ray [ADDRESS]`` (evaluate's and tune's)."""
+    parser.add_argument("--ray", nargs="?", const=LOCAL, default=None, metavar="ADDRESS",
+                        help="run each mission as a Ray task: on a Ray instance started here with --jobs CPUs, or on "
+                             "the cluster at ADDRESS (its workers need minitask5); Ray is an optional extra")
 
 
 def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
@@ -94,10 +106,14 @@ def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
     problem = inprocess_problem(args.speed) if args.engine == "inprocess" else None
     if problem is not None:
         parser.error(problem)
+    if args.until_found and args.engine != "inprocess":
+        parser.error("--until-found needs --engine inprocess (the evaluator ends the mission from the truth)")
     if args.prebuilt_map and args.navigator_params:
         parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:
         parser.error("--seeds and --jobs must be at least 1, --random at least 0")
+    if args.ray is not None and ray_problem() is not None:
+        parser.error(f"--ray: {ray_problem()}")
 
 
 def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:
@@ -113,13 +129,24 @@ def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:
     return worlds
 
 
-def _progress(done: int, total: int, results: List[dict], started: float) -> None:
-    width = 30
-    filled = int(width * done / total)
-    rate = sum(map(succeeded, results)) / len(results) if results else 0.0
-    elapsed = time.monotonic() - started
-    print(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} missions, success {100 * rate:.0f} %, "
-          f"{elapsed / 60:.1f} min", end="" if done < total else "\n", file=sys.stderr, flush=True)
+class Progress:
+    """The progress line: missions done of ``total``, success so far, minutes spent and the ETA (from the pace of
+    the missions run since it was made, not of those read back by --resume)."""
+
+    def __init__(self, results: List[dict], total: int):
+        self.results, self.total = results, total
+        self.first, self.started = len(results), time.monotonic()
+        self.show()
+
+    def show(self) -> None:
+        done, width = len(self.results), 30
+        filled = int(width * done / self.total)
+        rate = sum(map(succeeded, self.results)) / done if done else 0.0
+        elapsed = time.monotonic() - self.started
+        ran = done - self.first
+        eta = f", ETA {elapsed / ran * (self.total - done) / 60:.1f} min" if ran and done < self.total else ""
+        print(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{self.total} missions, success {100 * rate:.0f} %, "
+              f"{elapsed / 60:.1f} min{eta}", end="" if done < self.total else "\n", file=sys.stderr, flush=True)
 
 
 def earlier_result(spec: MissionSpec) -> Optional[dict]:
@@ -156,8 +183,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     if results:
         print(f"evaluate: {len(results)} missions already in {out}: not run again", file=sys.stderr)
     done = {(r["world"], r["policy"], r["seed"]) for r in results}
-    _run_all([s for s in specs if (s.world.name, s.name, s.seed) not in done], oracles, results, len(specs),
-             args.jobs)
+    to_run = [s for s in specs if (s.world.name, s.name, s.seed) not in done]
+    if args.ray is not None:
+        _run_on_ray(to_run, oracles, results, len(specs), args.ray, args.jobs)
+    else:
+        _run_all(to_run, oracles, results, len(specs), args.jobs)
     if not results:
         return 130
     _write_summary(results, specs, argv, out)
@@ -172,7 +202,7 @@ def mission_specs(args: argparse.Namespace, worlds: Dict[str, tuple], out: Path)
     return [MissionSpec(world, path, policy, seed,
                         out / name / policy_name(policy, args.profile, args.prebuilt_map) / str(seed),
                         args.time_limit, args.speed, args.wall_limit, sim_params, navigator_params, args.profile,
-                        args.prebuilt_map, args.engine)
+                        args.prebuilt_map, args.engine, args.until_found)
             for name, (world, path) in worlds.items() for policy in args.policy
             for seed in range(1, args.seeds + 1)]
 
@@ -181,14 +211,13 @@ def _run_all(to_run: List[MissionSpec], oracles: Dict[str, float], results: List
              jobs: int) -> None:
     """Run ``to_run`` ``jobs`` at a time, appending each result to ``results`` as it comes (a progress line of
     ``total``); Ctrl-C or SIGTERM ends the running missions and keeps what finished."""
-    started = time.monotonic()
-    _progress(len(results), total, results, started)
+    progress = Progress(results, total)
     pool = ThreadPoolExecutor(max_workers=jobs)
     futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in to_run]
     try:
         for future in as_completed(futures):
             results.append(future.result())
-            _progress(len(results), total, results, started)
+            progress.show()
     except KeyboardInterrupt:
         for future in futures:
             future.cancel()
@@ -196,6 +225,26 @@ def _run_all(to_run: List[MissionSpec], oracles: Dict[str, float], results: List
         results += [f.result() for f in futures if f.done() and not f.cancelled()
                     and not f.result().get("interrupted") and f.result() not in results]
     pool.shutdown(wait=True)
+
+
+def _run_on_ray(to_run: List[MissionSpec], oracles: Dict[str, float], results: List[dict], total: int,
+                address: str, jobs: int) -> None:
+    """As :func:`_run_all`, each mission a Ray task (evaluation/distributed.py) on the instance at ``address``."""
+    runner = RayRunner(address, jobs)
+    print(f"evaluate: Ray at {address} with {runner.workers()} CPUs", file=sys.stderr)
+    progress = Progress(results, total)
+
+    def taken(result: dict) -> None:
+        results.append(result)
+        progress.show()
+
+    try:
+        runner.run(to_run, oracles, on_result=taken)
+    except KeyboardInterrupt:
+        print(f"\nevaluate: interrupted; cancelled the Ray tasks left ({total - len(results)} missions)",
+              file=sys.stderr)
+    finally:
+        runner.shutdown()
 
 
 def _write_summary(results: List[dict], specs: List[MissionSpec], argv: Optional[List[str]], out: Path) -> None:

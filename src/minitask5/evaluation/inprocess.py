@@ -34,6 +34,8 @@ from minitask5.explorer.behaviours import Command
 from minitask5.explorer.mission import (CycleInput, ImageInput, Mission, Names, PlacedScan, ScanInput,
                                         summary_lines)
 from minitask5.evaluation.frames import InProcessFrames
+from minitask5.evaluation.results import MATCH_RADIUS
+from minitask5.evaluation.scoring import score_objects
 from minitask5.explorer.settings import EXPLORER_PARAMS
 from minitask5.common.files import package_path, write_atomic
 from minitask5.common.geometry import Pose
@@ -116,6 +118,7 @@ class InProcessMission:
                  navigator_values: Dict[str, Any], navigator_map: Optional[GridMap] = None,
                  explorer_map: Optional[GridMap] = None, log: logging.Logger = LOG):
         config, self.settings = sim_config(sim_values)
+        self.world = world
         self.sim = Simulator(world, config)
         start = tuple(explorer_values[f"initial_pose_{axis}"] for axis in "xya")
         self.frames = InProcessFrames(self.sim, self.settings.localization, self.settings.localization_period,
@@ -150,15 +153,20 @@ class InProcessMission:
         self._keepout_version = -1
         self._last_map = -math.inf
 
-    def run(self, time_limit: float, wall_limit: float = math.inf) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    def run(self, time_limit: float, wall_limit: float = math.inf, until_found: bool = False
+            ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
         """Step until the mission is over, sim time passes ``time_limit`` (+5 s for the report), or ``wall_limit``
-        wall seconds pass; returns the report and the simulator's statistics."""
+        wall seconds pass, or with ``until_found`` the explorer has found every object of the world (checked each
+        sim second against the truth: the evaluator ends the mission, finished ``all_found``, for studies of the
+        time to all objects that need nothing after it); returns the report and the simulator's statistics."""
         s = self.settings
         periods = {"odom": 1.0 / s.odom_rate, "scan": 1.0 / s.laser_rate,
                    "camera": 1.0 / s.camera_rate if s.camera_rate > 0 else math.inf,
                    "explorer": 1.0 / self.p["rate"], "navigator": 1.0 / self.np["controller_frequency"]}
         handlers = {"odom": self._odom, "scan": self._laser, "camera": self._camera, "explorer": self._explorer,
                     "navigator": self._navigator_cycle}
+        if until_found:
+            periods["truth"], handlers["truth"] = 1.0, self._all_found
         due = {name: 0.0 for name in periods}
         started, over = time.monotonic(), False
         while not over and self.sim.time < time_limit + 5.0 and time.monotonic() - started < wall_limit:
@@ -174,6 +182,14 @@ class InProcessMission:
         if self.mission.finished is None:
             self.mission.finished = "time_limit" if self.sim.time >= time_limit else "shutdown"
         return self.mission.report_data(self.clock), self.sim.stats()
+
+    def _all_found(self, now: float) -> bool:
+        """Whether every object of the world is among the explorer's found ones (then the mission ends)."""
+        found = [{"class": o.cls, "x": o.x, "y": o.y} for o in self.mission.model.found_objects()]
+        if len(found) < len(self.world.objects) or not score_objects(self.world, found, MATCH_RADIUS).all_found:
+            return False
+        self.mission.finished = "all_found"
+        return True
 
     # ----------------------------------------------------------------- the sensors
 
@@ -301,12 +317,12 @@ def jpeg_round_trip(pixels: np.ndarray, quality: int) -> np.ndarray:
 def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed: int, time_limit: float,
                   wall_limit: float = math.inf, sim_params: Optional[Path] = None,
                   navigator_params: Optional[Path] = None, navigator_map: bool = False,
-                  profile: str = "gazebo", prebuilt_map: bool = False) -> None:
+                  profile: str = "gazebo", prebuilt_map: bool = False, until_found: bool = False) -> None:
     """One mission in this process, as mission.launch would run it (``profile`` gazebo or tb3_real, as its
     ``profile:=``; tb3_real starts the explorer's own localiser at the spawn, as the evaluation's ROS engine
     does), or as mission_map.launch with ``prebuilt_map`` (the world's map for the navigator and the
     explorer's grid); writes ``report.json`` (+ PNG and map) and ``stats.json`` into ``folder``, as the nodes
-    do."""
+    do. ``until_found``: ended once every object is found (see :meth:`InProcessMission.run`)."""
     folder.mkdir(parents=True, exist_ok=True)
     profile_params = CONFIG_DIR / ("sim_tb3_real.yaml" if profile == "tb3_real" else "sim.yaml")
     sim_values = load_values(SIM_PARAMS, sim_params or profile_params, world=str(world.source),
@@ -321,7 +337,7 @@ def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed:
     prebuilt = rasterize_world(world, 0.05) if navigator_map or prebuilt_map else None
     mission = InProcessMission(world, sim_values, explorer_values, navigator_values, prebuilt,
                                prebuilt if prebuilt_map else None)
-    mission.run(time_limit, wall_limit)
+    mission.run(time_limit, wall_limit, until_found)
     mission.mission.write_report(folder / "report.json", mission.clock)
     stats = {**mission.sim.stats(with_coverage=True), "errors": {"count": 0, "last": None},
              "localisation_error": mission.frames.error_stats()}
@@ -344,6 +360,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                         help="robot profile, as mission.launch's profile:=")
     parser.add_argument("--prebuilt-map", action="store_true",
                         help="as mission_map.launch: the navigator and the explorer start from the world's map")
+    parser.add_argument("--until-found", action="store_true",
+                        help="end the mission once every object is found (finished all_found)")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stdout)
     try:
@@ -355,7 +373,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                   args.time_limit, sim_params=Path(args.sim_params) if args.sim_params else None,
                   navigator_params=Path(args.navigator_params) if args.navigator_params else None,
                   navigator_map=args.navigator_map, profile=args.profile,
-                  prebuilt_map=args.prebuilt_map)
+                  prebuilt_map=args.prebuilt_map, until_found=args.until_found)
     return 0
 
 

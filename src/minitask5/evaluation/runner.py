@@ -74,6 +74,7 @@ class MissionSpec:
     profile: str = "gazebo"  # or tb3_real: a real Waffle Pi's sensors, no localiser (the explorer localises itself)
     prebuilt_map: bool = False  # mission_map.launch: the world's map served on /map, the explorer starts from it
     engine: str = "ros"  # or inprocess: simulator, mission and navigator cores in one process (evaluation/inprocess.py)
+    until_found: bool = False  # inprocess only: ended once every object is found (finished all_found)
 
     @property
     def name(self) -> str:
@@ -135,6 +136,8 @@ def inprocess_command(spec: MissionSpec) -> List[str]:
         command.append("--prebuilt-map")
     elif spec.policy in PREBUILT_MAP_POLICIES:
         command.append("--navigator-map")
+    if spec.until_found:
+        command.append("--until-found")
     if spec.sim_params is not None:
         command += ["--sim-params", str(spec.sim_params.resolve())]
     if spec.navigator_params is not None:
@@ -192,6 +195,8 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     started = time.monotonic()
     error = None
     with open(spec.folder / "mission.log", "wb") as log:
+        if spec.until_found and spec.engine != "inprocess":
+            raise ValueError("until_found: only the in-process engine ends a mission once every object is found")
         command = inprocess_command(spec) if spec.engine == "inprocess" else launch_command(spec, port)
         proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
         with _running_lock:

@@ -4,10 +4,11 @@
         --trials 30 --holdout 6 --holdout-seed 201 --jobs 2 --out out/tuning
 
 Each trial is a policy (the trial's values as explorer overrides) run over the tuning worlds x seeds with the
-in-process engine; its score is the mean time to all objects (sim s) over those missions, a mission that did
-not succeed (see results.succeeded) counted at ``FAIL_FACTOR`` x its time limit, so a faster policy never wins
-by giving up. The search space comes from the explorer's ParamSpecs: their ranges and types, or the range given
-after ``=``. Then the default policy and the best one run on held-out worlds no trial saw.
+in-process engine, each mission ended once every object is found (``--full-trials``: at its own end); its score
+is the mean time to all objects (sim s) over those missions, a mission that did not succeed (see
+results.succeeded) counted at ``FAIL_FACTOR`` x its time limit, so a faster policy never wins by giving up.
+The search space comes from the explorer's ParamSpecs: their ranges and types, or the range given after ``=``.
+Then the default policy and the best one run on held-out worlds no trial saw, to their end.
 
 Writes ``OUT/study.db`` (the Optuna study: ``--resume`` continues it), ``OUT/trials/NNNN/`` (each trial's
 policy.yaml and missions), ``OUT/best.yaml`` (the best parameters, an explorer override file for
@@ -32,6 +33,8 @@ import yaml
 
 from minitask5.common.files import write_atomic
 from minitask5.common.params import ParamSpec
+from minitask5.evaluation.cli import ray_argument
+from minitask5.evaluation.distributed import RayRunner, ray_problem
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import mean_std, succeeded
 from minitask5.evaluation.runner import MissionSpec, end_all_running, run_mission
@@ -120,17 +123,19 @@ def policy_figures(results: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
 
 @dataclass(frozen=True)
 class Missions:
-    """How a policy's missions run: the worlds (name -> (World, path)), seeds 1..``seeds``, limits, parallelism."""
+    """How a policy's missions run: the worlds (name -> (World, path)), seeds 1..``seeds``, limits, parallelism,
+    and whether each ends once every object is found (trials: their score needs nothing after that)."""
 
     worlds: Dict[str, tuple]
     seeds: int
     time_limit: float
     wall_limit: float
     jobs: int
+    until_found: bool = False
 
     def specs(self, policy: Path, folder: Path) -> List[MissionSpec]:
         return [MissionSpec(world, path, str(policy), seed, folder / name / str(seed), self.time_limit, 0.0,
-                            self.wall_limit, engine="inprocess")
+                            self.wall_limit, engine="inprocess", until_found=self.until_found)
                 for name, (world, path) in self.worlds.items() for seed in range(1, self.seeds + 1)]
 
 
@@ -352,9 +357,15 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--wall-limit", type=float, default=1200.0, help="wall seconds before a mission is ended")
     parser.add_argument("--jobs", type=int, default=1, help="missions run in parallel")
     parser.add_argument("--sampler-seed", type=int, default=1, help="seed of Optuna's TPE sampler")
+    parser.add_argument("--full-trials", action="store_true",
+                        help="run each trial's missions to their end (by default each ends once every object is "
+                             "found: the score needs nothing after it; the held-out missions always run to the end)")
     parser.add_argument("--out", default="out/tuning", help="output folder")
     parser.add_argument("--resume", action="store_true", help="continue the study in --out (else it must be new)")
+    ray_argument(parser)
     args = parser.parse_args(argv)
+    if args.ray is not None and ray_problem() is not None:
+        parser.error(f"--ray: {ray_problem()}")
     if not args.param:
         parser.error("name at least one --param (e.g. --param gain_weight)")
     try:
@@ -399,8 +410,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     def log(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
-    def missions(worlds: Dict[str, tuple]) -> Missions:
-        return Missions(worlds, args.seeds, args.time_limit, args.wall_limit, args.jobs)
+    def missions(worlds: Dict[str, tuple], until_found: bool = False) -> Missions:
+        return Missions(worlds, args.seeds, args.time_limit, args.wall_limit, args.jobs, until_found)
 
     try:
         worlds = {world.name: (world, resolve_world_path(name)) for name, world in
@@ -409,7 +420,21 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"tune: {err}", file=sys.stderr)
         return 2
     worlds.update(generated_worlds(args.random, args.random_seed, args.random_style, out / "worlds"))
-    tuning = Tuning(args.dimensions, missions(worlds), out, args.sampler_seed, log=log)
+    ray_runner = RayRunner(args.ray, args.jobs) if args.ray is not None else None
+    try:
+        return _study(args, out, worlds, missions, log, command, ray_runner)
+    finally:
+        if ray_runner is not None:
+            ray_runner.shutdown()
+
+
+def _study(args: argparse.Namespace, out: Path, worlds: Dict[str, tuple], missions: Callable[..., Missions],
+           log: Callable[[str], None], command: str, ray_runner: Optional[RayRunner]) -> int:
+    """Run the trials, write best.yaml, compare on the held-out worlds, write the plots and study.md/json."""
+    runner: Runner = local_runner if ray_runner is None else \
+        (lambda specs, oracles, jobs: ray_runner.run(specs, oracles))
+    tuning = Tuning(args.dimensions, missions(worlds, until_found=not args.full_trials), out, args.sampler_seed,
+                    runner=runner, log=log)
     try:
         tuning.run(args.trials)
     except KeyboardInterrupt:
@@ -420,9 +445,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     compared: Dict[str, Dict[str, Any]] = {}
     if args.holdout:
         log(f"tune: the default and the best policy on {args.holdout} held-out worlds")
-        compared = compare_on_holdout(tuning, missions(generated_worlds(args.holdout, args.holdout_seed,
-                                                                        args.random_style, out / "holdout_worlds")),
-                                      out)
+        try:
+            compared = compare_on_holdout(tuning, missions(generated_worlds(
+                args.holdout, args.holdout_seed, args.random_style, out / "holdout_worlds")), out)
+        except KeyboardInterrupt:
+            log("tune: interrupted; no held-out comparison")
     tuning.write_plots()
     text = study_markdown(tuning, compared, command)
     summary = {"command": command, "best": {"trial": tuning.study.best_trial.number,
