@@ -12,7 +12,7 @@ from test_evaluate import ROOM, leftover_processes
 
 REPO = Path(__file__).resolve().parents[2]
 ARGS = ["--world", str(ROOM), "--random", "1", "--random-seed", "2", "--engine", "inprocess", "--jobs", "2",
-        "--time-limit", "40"]
+        "--time-limit", "20"]
 
 
 @pytest.fixture(scope="module")

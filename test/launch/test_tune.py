@@ -12,7 +12,7 @@ from test_evaluate import ROOM, leftover_processes
 def tune(out: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run(["rosrun", "minitask5", "tune", "--param", "gain_weight", "--param", "unseen_join=0.5:1.5",
                            "--world", str(ROOM), "--random", "0", "--holdout", "1", "--holdout-seed", "2",
-                           "--time-limit", "40", "--jobs", "2", "--out", str(out), *extra],
+                           "--time-limit", "20", "--jobs", "2", "--out", str(out), *extra],
                           capture_output=True, text=True, timeout=900)
 
 
