@@ -1,6 +1,6 @@
 """The tuner's pure parts: search dimensions from the ParamSpecs, the score, and the Optuna loop over a scripted
 mission runner whose time to all objects is a known function of the policy (the real missions: test/launch/
-test_tune.py)."""
+test_tune_missions.py)."""
 import math
 from pathlib import Path
 
