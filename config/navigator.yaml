@@ -12,8 +12,6 @@ robot_base_frame: base_footprint
 controller_frequency: 10.0
 # Re-planning rate while following a path. [Hz]
 planner_frequency: 1.0
-# A new plan replaces the one being followed (still open) only when it is cheaper by more than this share (0: always the cheapest; two ways round of one price made the robot turn to and fro). [-]
-plan_hysteresis: 0.2
 # Distance to the goal that counts as reached. [m]
 xy_goal_tolerance: 0.25
 # Heading error that counts as reached (3.15 ignores yaw). [rad]

@@ -435,21 +435,3 @@ def test_a_straight_passage_of_045_m_is_open_to_plans_however_its_walls_fall_on_
     model.seed_map(grid)
     costs, _, _ = model._path_costs((-1.5, 0.0, 0.0))
     assert np.isfinite(costs[model.grid.geometry.cell_of(1.5, 0.0)]), offset  # the explorer calls it reachable
-
-
-@pytest.mark.parametrize("hysteresis, mark_y, keeps", [(0.0, 1.8, False), (0.2, 1.8, True), (0.2, 1.6, False)])
-def test_a_plan_being_followed_stays_until_another_is_cheaper_by_the_hysteresis(hysteresis, mark_y, keeps):
-    """hard_15: two ways round of about one price flipped at each re-plan as the robot turned toward the other,
-    and it turned on the spot to and fro for 400 s. A mark near the north way makes it 2 % dearer (kept at a
-    hysteresis of 0.2) or closes it to the body (given up at any hysteresis)."""
-    _, grid, geometry = room(walls=[(0.0, 0.0, 2.0, math.pi / 2)])  # a wall across the middle: round north or south
-    costmap = costmap_of(grid, geometry)
-    nav = Navigator(costmap, NavigatorConfig(plan_hysteresis=hysteresis), log=lambda message: None)
-    nav.set_goal(1.5, 0.0, 0.0, now=0.0)
-    pose = (-1.5, 0.0, 0.0)
-    nav.update(0.0, pose, np.zeros((0, 2)), clearance=3.0)
-    assert nav.goal.plan[:, 1].mean() > 0.5  # round the north end first
-    costmap.update_scan(np.array([0.0, 1.0]), np.array([[0.0, mark_y]]), np.zeros((0, 2)))
-    out = nav.update(1.0, pose, np.zeros((0, 2)), clearance=3.0)  # a re-plan is due
-    assert bool(nav.goal.plan[:, 1].mean() > 0.5) == keeps
-    assert out.new_plan == (not keeps)

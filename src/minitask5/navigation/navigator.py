@@ -27,7 +27,7 @@ from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.escape import EscapeConfig, EscapeMove
 from minitask5.navigation.outcome import Output, Status
 from minitask5.navigation.recovery import Recovery
-from minitask5.navigation.planner import Plan, PlannerConfig, path_length, path_price, plan_path, start_prices
+from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
 
 __all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
@@ -43,7 +43,6 @@ class NavigatorConfig:
     xy_goal_tolerance: float = 0.25
     yaw_goal_tolerance: float = 0.17
     planner_frequency: float = 1.0  # Hz: re-plan this often while following
-    plan_hysteresis: float = 0.2  # a new plan replaces the one followed only when it is this share cheaper
     planner_patience: float = 5.0  # s without a plan before recovery, then abort
     progress_timeout: float = 15.0  # s without progress before abort (recovery at half of it)
     trap_time: float = 120.0  # s a spot where a goal was given up for no progress stays closed to plans (0: never)
@@ -243,25 +242,8 @@ class Navigator:
         if plan.path is None:
             goal.plan = None
             return False
-        if self._keeps_course(goal, pose, plan):
-            goal.no_plan_since = None
-            return False
         goal.plan, goal.path_index, goal.no_plan_since, goal.goal_used = plan.path, 0, None, plan.goal_used
         return True
-
-    def _keeps_course(self, goal: _Goal, pose: Pose, plan: Plan) -> bool:
-        """Whether the plan being followed stays: still open, and ``plan`` is not ``plan_hysteresis`` cheaper.
-        Two ways round of about one price flipped at each re-plan as the robot turned toward the other: it
-        turned on the spot to and fro for minutes (hard_15)."""
-        if goal.plan is None or self.costmap.geometry is None or plan.path is None or \
-                goal.goal_used != plan.goal_used:
-            return False
-        geometry = self.costmap.geometry
-        price = start_prices(self.costmap.costs(), geometry, geometry.cell_of(*pose[:2]), self.config.planner)
-        ahead = np.vstack([np.array(pose[:2])[None, :], goal.plan[goal.path_index + 1:]])
-        followed = path_price(ahead, price, geometry)
-        return bool(np.isfinite(followed) and
-                    followed <= (1.0 + self.config.plan_hysteresis) * path_price(plan.path, price, geometry))
 
     def _blocked(self, goal: _Goal) -> bool:
         """Whether the current plan now crosses a closed cell (a new obstacle or tile; a trap is no block)."""

@@ -70,7 +70,10 @@ def plan_path(cost: np.ndarray, geometry: GridGeometry, start: Tuple[float, floa
     for name, cell in (("start", start_cell), ("goal", goal_cell)):
         if not geometry.inside(np.array(cell[0]), np.array(cell[1])):
             return Plan(None, np.inf, f"{name} ({start if name == 'start' else goal}) is outside the costmap")
-    price = start_prices(cost, geometry, start_cell, config)
+    price = cell_prices(cost, config)
+    _open_escape(price, cost, geometry, start_cell, config)
+    if cost[start_cell] == LETHAL:
+        price[start_cell] = config.escape_price  # a mark under the robot itself must not trap it
     target = goal_cell if np.isfinite(price[goal_cell]) else _nearest_open(
         price, geometry, goal_cell, config.goal_search_radius)
     if target is None:
@@ -88,30 +91,6 @@ def plan_path(cost: np.ndarray, geometry: GridGeometry, start: Tuple[float, floa
     if target == goal_cell:
         path[-1] = goal
     return Plan(path, float(costs[target]), goal_used=(float(goal_used[0]), float(goal_used[1])))
-
-
-def start_prices(cost: np.ndarray, geometry: GridGeometry, start_cell: Tuple[int, int],
-                 config: PlannerConfig = PlannerConfig()) -> np.ndarray:
-    """Cell prices (per metre) for a plan from ``start_cell``: inscribed cells near it open at the escape price,
-    and a mark under the robot itself too (it must not trap it)."""
-    price = cell_prices(cost, config)
-    _open_escape(price, cost, geometry, start_cell, config)
-    if cost[start_cell] == LETHAL:
-        price[start_cell] = config.escape_price
-    return price
-
-
-def path_price(path: np.ndarray, price: np.ndarray, geometry: GridGeometry) -> float:
-    """What driving ``path`` (N, 2, m) costs over ``price``: each step's length x the mean price of the cells at
-    its ends, as the planner's graph prices an edge; ``inf`` when it crosses a closed cell or leaves the grid."""
-    if len(path) < 2:
-        return 0.0
-    rows, cols = geometry.cells_of(path)
-    if not np.all(geometry.inside(rows, cols)):
-        return np.inf
-    at = price[rows, cols]
-    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    return float(np.sum(steps * 0.5 * (at[1:] + at[:-1])))
 
 
 def _open_escape(price: np.ndarray, cost: np.ndarray, geometry: GridGeometry, start: Tuple[int, int],

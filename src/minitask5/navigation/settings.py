@@ -22,9 +22,6 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("robot_base_frame", str, "base_footprint", "-", "The robot's base frame."),
     P("controller_frequency", float, 10.0, "Hz", "Control cycles per second.", 1.0, 100.0),
     P("planner_frequency", float, 1.0, "Hz", "Re-planning rate while following a path.", 0.05, 20.0),
-    P("plan_hysteresis", float, 0.2, "-", "A new plan replaces the one being followed (still open) only when it is "
-      "cheaper by more than this share (0: always the cheapest; two ways round of one price made the robot turn "
-      "to and fro).", 0.0, 5.0),
     P("xy_goal_tolerance", float, 0.25, "m", "Distance to the goal that counts as reached.", 0.01),
     P("yaw_goal_tolerance", float, 0.17, "rad", "Heading error that counts as reached (3.15 ignores yaw).", 0.01),
     P("planner_patience", float, 5.0, "s", "Time without a valid plan before clearing, then aborting.", 0.1),
@@ -91,7 +88,6 @@ def navigator_config(values: Dict[str, Any]) -> Tuple[NavigatorConfig, CostmapCo
     nav = NavigatorConfig(xy_goal_tolerance=values["xy_goal_tolerance"],
                           yaw_goal_tolerance=values["yaw_goal_tolerance"],
                           planner_frequency=values["planner_frequency"],
-                          plan_hysteresis=values["plan_hysteresis"],
                           planner_patience=values["planner_patience"],
                           progress_timeout=values["progress_timeout"], trap_time=values["trap_time"],
                           controller=controller, planner=planner, safety=safety)
