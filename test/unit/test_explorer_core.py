@@ -705,17 +705,22 @@ def square_room_model(**config):
         model.add_scan((0.0, 0.0, 0.0), classify_scan(laser.scan(0.0, 0.0, 0.0, np.random.default_rng(0)),
                                                       cfg.angle_min, cfg.angle_increment, cfg.range_min,
                                                       cfg.range_max))
-    model.coverage.seen[:] = True
+    model.coverage.seen[:] = model.coverage.checked[:] = True
     g = model.grid.geometry
     rows, cols = np.indices(g.shape)
     return model, g.origin_x + (cols + 0.5) * g.resolution, g.origin_y + (rows + 0.5) * g.resolution
+
+
+def unsee(model, where) -> None:
+    """The camera has neither seen the cells ``where`` nor checked them for tiles."""
+    model.coverage.seen[where] = model.coverage.checked[where] = False
 
 
 def test_goals_keep_room_to_turn_where_the_area_allows():
     model, xs, ys = square_room_model(min_unseen_area=0.05)
     # the camera has seen all but a strip along the north wall (next to the robot, but hugging the wall)
     # that opens into a block in the north-east corner (far, but roomy)
-    model.coverage.seen[(ys > 1.2) | ((xs > 0.6) & (ys > 0.5))] = False
+    unsee(model, (ys > 1.2) | ((xs > 0.6) & (ys > 0.5)))
     unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert unseen
     goal = unseen[0]
@@ -729,7 +734,7 @@ def test_an_unseen_area_is_looked_at_from_seen_floor_not_driven_into():
     from minitask5.navigation.escape import TURN_RADIUS
 
     model, xs, ys = square_room_model(min_unseen_area=0.05)
-    model.coverage.seen[(xs > 0.3) & (ys < -0.3)] = False  # the south-east corner: 1.2 m x 1.2 m not seen
+    unsee(model, (xs > 0.3) & (ys < -0.3))  # the south-east corner: 1.2 m x 1.2 m not seen
     model.near_floor = 0.26
     unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert len(unseen) == 1
@@ -772,7 +777,7 @@ def test_floor_left_unseen_counts_only_what_a_path_reaches():
 def test_unseen_pieces_too_small_alone_but_near_each_other_are_one_target(join, expected):
     model, xs, ys = square_room_model(unseen_join=join, sweep_min_area=0.0)  # min_unseen_area 0.3 m^2
     for x0 in (-0.9, 0.0):  # two 0.4 m x 0.4 m pieces (0.16 m^2 each), 0.5 m apart
-        model.coverage.seen[(xs > x0) & (xs < x0 + 0.4) & (ys > -0.2) & (ys < 0.2)] = False
+        unsee(model, (xs > x0) & (xs < x0 + 0.4) & (ys > -0.2) & (ys < 0.2))
     unseen = [t for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()) if t.kind == "unseen"]
     assert len(unseen) == expected
     if unseen:
@@ -784,11 +789,11 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     min_unseen_area (behind boxes, at wall feet): the explorer's own report called the search unfinished."""
     model, xs, ys = square_room_model(unseen_join=0.0)  # min_unseen_area 0.3 m^2, sweep_min_area 0.1 m^2
     sliver = (xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)  # 0.16 m^2 by the east wall
-    model.coverage.seen[sliver] = False
+    unsee(model, sliver)
     model.near_floor = 0.26
     assert not model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())  # under sweep_until (0.8 m^2) left: done
     model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1)
-    model.coverage.seen[sliver] = False
+    unsee(model, sliver)
     model.near_floor = 0.26
     unseen = model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())
     assert [t.kind for t in unseen] == ["sliver"] and unseen[0].one_try
@@ -796,7 +801,7 @@ def test_slivers_too_small_for_a_target_are_looked_at_once_nothing_larger_is_lef
     goal = unseen[0]
     assert not sliver[model.grid.geometry.cell_of(goal.x, goal.y)]  # a view of it, not a drive into it
     assert abs(math.remainder(goal.yaw - math.atan2(0.0 - goal.y, 1.0 - goal.x), 2 * math.pi)) < 0.5
-    model.coverage.seen[(xs < -0.3) & (ys < -0.3)] = False  # a larger area left: the sliver waits
+    unsee(model, (xs < -0.3) & (ys < -0.3))  # a larger area left: the sliver waits
     assert {t.kind for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())} == {"unseen"}
     assert all(t.gain_m2 > 0.3 for t in model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist()))
 
@@ -808,8 +813,8 @@ def test_slivers_beyond_sweep_reach_wait_for_the_near_ones_and_then_the_nearest_
     looked_at = {}
     for reach in (3.0, 0.3, 0.05):
         model, xs, ys = square_room_model(unseen_join=0.0, sweep_until=0.1, sweep_reach=reach)
-        model.coverage.seen[(xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2)] = False  # by the east wall
-        model.coverage.seen[(xs > -1.2) & (xs < -0.8) & (ys > -1.2) & (ys < -0.8)] = False  # the SW corner
+        unsee(model, (xs > 0.8) & (xs < 1.2) & (ys > -0.2) & (ys < 0.2))  # by the east wall
+        unsee(model, (xs > -1.2) & (xs < -0.8) & (ys > -1.2) & (ys < -0.8))  # the SW corner
         model.near_floor = 0.26
         targets = model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())
         assert {t.kind for t in targets} == {"sliver"} and all(t.one_try for t in targets)

@@ -15,7 +15,7 @@ from minitask5.common.gridgeom import GridGeometry
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
-from minitask5.navigation.safety import SafetyConfig, arc_poses, footprint_clearance, safe_command
+from minitask5.navigation.safety import SQUEEZE_LOOKAHEAD, SafetyConfig, arc_poses, footprint_clearance, safe_command
 from minitask5.navigation.sensing import near_points
 from minitask5.robot import WAFFLE
 from minitask5.scan import classify_scan
@@ -95,7 +95,10 @@ def test_the_crawl_keeps_the_squeeze_margin_and_goes_no_faster_than_squeeze_spee
     config = SafetyConfig()
     side_walls = np.array([[x, y] for x in np.linspace(-0.3, 0.5, 33) for y in (-0.18, 0.18)])  # 0.36 m apart
     v, w, limited = safe_command(side_walls, 0.24, 0.1, config)
-    assert limited and 0.0 < v <= config.squeeze_speed and math.isclose(w / v, 0.1 / 0.24)
+    # the asked arc's way round, no sharper, with the squeeze margin kept for a body length of travel
+    assert limited and 0.0 < v <= config.squeeze_speed and 0.0 <= w / v <= 0.1 / 0.24
+    lookahead = arc_poses(v, w, SQUEEZE_LOOKAHEAD / v, config.step, 0.0)
+    assert footprint_clearance(side_walls, lookahead[1:]).min() >= config.squeeze_margin
     never = SafetyConfig(squeeze_speed=0.0)
     assert safe_command(side_walls, 0.24, 0.0, never)[:2] == (0.0, 0.0)
 
@@ -111,7 +114,47 @@ def test_a_body_already_inside_the_margins_slides_on_no_nearer_to_anything_and_n
     along = footprint_clearance(touching, arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance))
     assert np.all(along >= along[0] - 0.001)
     ahead = np.concatenate([touching, [[0.09, y] for y in np.linspace(-0.1, 0.1, 9)]])  # a wall 0.01 m ahead
-    assert safe_command(ahead, 0.24, 0.0, config)[0] == 0.0
+    v, w, _ = safe_command(ahead, 0.24, 0.0, config)
+    assert v <= 0.0  # never on into it; backing straight off the way it came takes it no nearer to anything
+    back = footprint_clearance(ahead, arc_poses(v, w, config.horizon, config.step, config.min_horizon_distance))
+    assert np.all(back >= back[0] - 0.001)
+
+
+@pytest.mark.parametrize("heading", [0.0, -0.05, -0.1])
+def test_a_body_crawling_at_an_angle_beside_a_wall_is_never_wedged_there(heading):
+    """hard_11 seed 3: 0.03-0.06 m off a wall on its right and angled a little toward it, asked to turn away (left),
+    the crawl crept on for a second at a time until the laser's noise put the wall inside the footprint, where no
+    move was left but stopping; the mission ended `stuck`. Checked over a body length, the crawl keeps the squeeze
+    margin, and where every turn swings a corner in, the body backs straight off the way it came."""
+    config = SafetyConfig()
+    for clearance in (0.03, 0.06):
+        worst, stopped, pose = drive_beside_a_wall(clearance, heading, (0.13, 0.45), config)
+        assert worst >= config.squeeze_margin, (clearance, worst)
+        assert stopped <= 15, (clearance, stopped)  # cycles of 150 standing still
+        assert pose[1] > 0.05 or pose[0] > 0.2, (clearance, pose)  # away from the wall, or on along it: progress
+
+
+def drive_beside_a_wall(clearance: float, heading: float, asked, config: SafetyConfig, cycles: int = 150):
+    """(worst true clearance m, cycles stopped, final pose) of a body that starts ``clearance`` m off a straight
+    wall on its right, at ``heading`` rad to it, asked for the same command each 0.1 s cycle (the laser's noise,
+    0.01 m, drawn afresh each cycle)."""
+    rng = np.random.default_rng(4)
+    wall_y = -(WAFFLE.width / 2.0 + clearance)
+    x, y, yaw = 0.0, 0.0, heading
+    worst, stopped = math.inf, 0
+    for _ in range(cycles):
+        xs = np.linspace(x - 1.0, x + 1.0, 101)
+        c, s = math.cos(yaw), math.sin(yaw)
+
+        def in_base(wall):
+            dx, dy = xs - x, wall - y
+            return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+        v, w, _ = safe_command(in_base(wall_y + rng.normal(0.0, 0.01, xs.size)), *asked, config)
+        worst = min(worst, footprint_clearance(in_base(np.full(xs.size, wall_y)), np.zeros((1, 3)))[0])
+        stopped += v == 0.0 and w == 0.0
+        x, y, yaw = arc_poses(v, w, 0.1, 0.1, 0.0)[-1] @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) + \
+            np.array([x, y, yaw])
+    return worst, stopped, (x, y, yaw)
 
 
 def corridor_below_a_door():

@@ -14,7 +14,7 @@ import numpy as np
 
 from minitask5.common.geometry import Pose
 from minitask5.mapping.blacklist import Blacklist
-from minitask5.mapping.coverage import CoverageConfig, CoverageLayer
+from minitask5.mapping.coverage import CoverageConfig, CoverageLayer, FloorCheck
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
@@ -22,7 +22,7 @@ from minitask5.perception.blobs import DEFAULT_CLASSES, Blob, BlobConfig, class_
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise, seen_apart
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
-from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points
+from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points, wall_margin
 from minitask5.driven import TILE_CLEARANCE, driven_mask
 from minitask5.explorer.reach import Reachability
 from minitask5.explorer.safety import MotionSafety
@@ -156,8 +156,10 @@ class WorldModel:
         self.blue_points = tile_points(blue, intrinsics, camera, ranges, cfg.tiles)
         self.keepout.add(self.blue_points)
         self.near_floor = nearest_floor(intrinsics, camera.height)
+        tiles = cfg.tiles
+        check = FloorCheck(tiles.max_range, lambda d: wall_margin(d, intrinsics.fy, camera.height, tiles))
         self.coverage.update(self.grid.occupied(), self.grid.observed, (camera.x, camera.y, camera.yaw),
-                             min_range=self.near_floor)
+                             min_range=self.near_floor, check=check)
 
     def _sightings(self, blobs: List[Blob], intrinsics: Intrinsics, camera: CameraPose,
                    ranges: Callable[[np.ndarray], np.ndarray]) -> List[Tuple[Sighting, List[Sighting]]]:
@@ -237,10 +239,18 @@ class WorldModel:
         """(costs, drivable, roomy) from ``pose`` (see explorer/reach.py)."""
         return self.reach.path_costs(pose)
 
-    def floor_checked(self) -> np.ndarray:
-        """Cells (bool grid) whose floor holds no unnoticed tile: seen by the camera, or covered by the body
+    def floor_seen(self) -> np.ndarray:
+        """Cells (bool grid) where no object can stand unnoticed: seen by the camera, or covered by the body
         (within ``BODY_CELLS`` of the centre's path)."""
-        return self.coverage.seen | driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
+        return self.coverage.seen | self._body_covered()
+
+    def floor_checked(self) -> np.ndarray:
+        """Cells (bool grid) whose floor holds no unnoticed tile: checked by the camera's tile detector (see
+        mapping/coverage.py: not a strip in front of a wall), or covered by the body."""
+        return self.coverage.checked | self._body_covered()
+
+    def _body_covered(self) -> np.ndarray:
+        return driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
 
     def targets(self, pose: Pose, blacklist: Blacklist) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first (see
@@ -274,14 +284,14 @@ class WorldModel:
         is named as unreached, not counted as floor left unseen."""
         reached = self._path_costs((self.path[-1][0], self.path[-1][1], 0.0)) if self.path else None
         if reached is None:
-            return self._drivable() & ~self.floor_checked()
+            return self._drivable() & ~self.floor_seen()
         costs, drivable, _ = reached
-        return self.unseen_floor(drivable, costs, self.floor_checked())
+        return self.unseen_floor(drivable, costs, self.floor_seen())
 
     @staticmethod
-    def unseen_floor(drivable: np.ndarray, costs: np.ndarray, checked: np.ndarray) -> np.ndarray:
-        """Drivable cells a path reaches (``costs`` finite) that are not ``checked`` (bool grid)."""
-        return drivable & ~checked & np.isfinite(costs)
+    def unseen_floor(drivable: np.ndarray, costs: np.ndarray, seen: np.ndarray) -> np.ndarray:
+        """Drivable cells a path reaches (``costs`` finite) that are not ``seen`` (bool grid)."""
+        return drivable & ~seen & np.isfinite(costs)
 
     def camera_unseen_m2(self) -> float:
         """Area (m^2) of the drivable floor the camera has not seen."""

@@ -7,10 +7,16 @@ in view). Floor nearer than ``min_range`` is not seen: a tile there would go unn
 Unknown cells do not block the view but are not marked either: the camera cannot vouch for
 what the grid has not mapped. Searched space means seen by the camera, not only mapped by
 the laser.
+
+A second layer, ``checked``, holds the floor the tile detector could vouch for (see
+perception/tiles.py): within the detector's range, and short of the first occupied cell by the
+margin it demands of a floor point before the laser's hit. A strip in front of a wall is seen
+(an object there would show) but not checked for tiles; a body turning there is not safe.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Optional, Tuple
 
 import numpy as np
 
@@ -24,11 +30,27 @@ class CoverageConfig:
     rays: int = 64
 
 
+@dataclass(frozen=True)
+class FloorCheck:
+    """What floor a detector on the camera's image vouches for: within ``max_range`` (m), and nearer than the
+    first occupied cell along the ray by ``margin(distance)`` (m, of the distance in m)."""
+
+    max_range: float
+    margin: Callable[[np.ndarray], np.ndarray]
+
+
 def cells_in_sight(occupied: np.ndarray, geometry: GridGeometry, x: float, y: float, angles: np.ndarray,
                    max_range: float, step: float, where: np.ndarray, min_range=0.0) -> np.ndarray:
     """Flat indices of the ``where`` cells (bool grid) that rays from (x, y) (m, map) along ``angles`` (rad)
     reach between ``min_range`` (m; one for all rays or one per ray) and ``max_range`` (m), sampled every
     ``step`` (m); a ray stops after its first occupied cell (nearer than ``min_range`` too)."""
+    return sight_and_check(occupied, geometry, x, y, angles, max_range, step, where, min_range)[0]
+
+
+def sight_and_check(occupied: np.ndarray, geometry: GridGeometry, x: float, y: float, angles: np.ndarray,
+                    max_range: float, step: float, where: np.ndarray, min_range=0.0,
+                    check: Optional[FloorCheck] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """As :func:`cells_in_sight`, and the flat indices of those cells that ``check`` vouches for (none without)."""
     t = np.arange(step, max_range + 1e-9, step)
     px = x + np.cos(angles)[:, None] * t[None, :]
     py = y + np.sin(angles)[:, None] * t[None, :]
@@ -41,17 +63,33 @@ def cells_in_sight(occupied: np.ndarray, geometry: GridGeometry, x: float, y: fl
     hidden = np.cumsum(blocked, axis=1) - blocked > 0
     near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[:, None]
     reached = inside & ~hidden & where[r, c] & (t[None, :] >= near)
-    return np.unique(r[reached] * geometry.width + c[reached])
+    seen = np.unique(r[reached] * geometry.width + c[reached])
+    if check is None:
+        return seen, np.zeros(0, dtype=np.int64)
+    first_blocked = np.where(blocked.any(axis=1), t[np.argmax(blocked, axis=1)], np.inf)[:, None]
+    # the occupied sample lies up to half a cell inside the wall: its face is that much nearer
+    face = first_blocked - 0.5 * geometry.resolution
+    vouched = reached & (t[None, :] <= check.max_range) & (t[None, :] < face - check.margin(t)[None, :])
+    return seen, np.unique(r[vouched] * geometry.width + c[vouched])
 
 
 def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,
-               config: CoverageConfig = CoverageConfig(), min_range: float = 0.0) -> np.ndarray:
+               config: CoverageConfig = CoverageConfig(), min_range: float = 0.0,
+               check: Optional[FloorCheck] = None) -> Tuple[np.ndarray, np.ndarray]:
     """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks, from the
-    floor at ``min_range`` (m ahead along the optical axis: the image's bottom edge) on."""
+    floor at ``min_range`` (m ahead along the optical axis: the image's bottom edge) on; and of those that
+    ``check`` vouches for."""
     x, y, yaw = camera
     offsets = np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
-    return cells_in_sight(occupied, geometry, x, y, yaw + offsets, config.max_range, geometry.resolution * 0.5,
-                          known, min_range / np.cos(offsets))
+    reach = config.max_range if check is None else max(config.max_range, check.max_range)
+    seen, checked = sight_and_check(occupied, geometry, x, y, yaw + offsets, reach, geometry.resolution * 0.5,
+                                    known, min_range / np.cos(offsets), check)
+    if reach > config.max_range:  # the check reaches farther than objects are trusted: trim what counts as seen
+        rows, cols = np.divmod(seen, geometry.width)
+        cx, cy = geometry.origin_x + (cols + 0.5) * geometry.resolution, geometry.origin_y + (rows + 0.5) * \
+            geometry.resolution
+        seen = seen[np.hypot(cx - x, cy - y) <= config.max_range + geometry.resolution]
+    return seen, checked
 
 
 class CoverageLayer:
@@ -61,23 +99,29 @@ class CoverageLayer:
         self.geometry = geometry
         self.config = config
         self.seen = np.zeros(geometry.shape, dtype=bool)
+        self.checked = np.zeros(geometry.shape, dtype=bool)  # seen floor the tile detector vouches for
 
     def regrid(self, geometry: GridGeometry) -> None:
         """Move onto a grown grid of the same resolution."""
         if geometry.same_as(self.geometry):
             return
-        grown = np.zeros(geometry.shape, dtype=bool)
         col0 = int(round((self.geometry.origin_x - geometry.origin_x) / geometry.resolution))
         row0 = int(round((self.geometry.origin_y - geometry.origin_y) / geometry.resolution))
-        grown[row0:row0 + self.geometry.height, col0:col0 + self.geometry.width] = self.seen
-        self.seen, self.geometry = grown, geometry
+        layers = []
+        for layer in (self.seen, self.checked):
+            grown = np.zeros(geometry.shape, dtype=bool)
+            grown[row0:row0 + self.geometry.height, col0:col0 + self.geometry.width] = layer
+            layers.append(grown)
+        (self.seen, self.checked), self.geometry = layers, geometry
 
-    def update(self, occupied: np.ndarray, known: np.ndarray, camera: tuple, min_range: float = 0.0) -> int:
-        """Mark what the camera at ``camera`` (x, y, yaw) sees from ``min_range`` (m) on; returns how many
-        cells were new."""
-        index = seen_cells(occupied, known, self.geometry, camera, self.config, min_range)
+    def update(self, occupied: np.ndarray, known: np.ndarray, camera: tuple, min_range: float = 0.0,
+               check: Optional[FloorCheck] = None) -> int:
+        """Mark what the camera at ``camera`` (x, y, yaw) sees from ``min_range`` (m) on, and what of it
+        ``check`` vouches for (without one: all of it); returns how many cells were newly seen."""
+        index, checked = seen_cells(occupied, known, self.geometry, camera, self.config, min_range, check)
         new = int(np.count_nonzero(~self.seen.flat[index]))
         self.seen.flat[index] = True
+        self.checked.flat[index if check is None else checked] = True
         return new
 
     def fraction_of(self, region: np.ndarray) -> float:

@@ -20,6 +20,7 @@ STEER_OFFSETS = (0.15, 0.3)  # rad/s tried either side of the asked turn when dr
 CRAWL_TURN_SHARES = (0.5, 0.25, 0.0)  # shares of the asked turn tried in the crawl, after the asked one
 EASE_TURN = 0.4  # rad/s of a turn on the spot that takes a body inside the margins no nearer to anything
 EASE_TOLERANCE = 0.001  # m a move that eases may lose of the clearance it starts with (float and arc sampling)
+SQUEEZE_LOOKAHEAD = 0.25  # m of travel a crawl is checked over: about a body length
 
 
 @dataclass(frozen=True)
@@ -126,6 +127,8 @@ def easing_command(points: np.ndarray, v: float, w: float, config: SafetyConfig)
     candidates = crawls(points, v, w, config) if v != 0.0 else []
     away = turn_away(points, 0.0)
     candidates += [(0.0, EASE_TURN * away), (0.0, -EASE_TURN * away)]
+    if v > 0.0:  # last, straight back the way it came: a body that crept in at an angle to a wall backs off it
+        candidates.append((-config.squeeze_speed, 0.0))  # (every turn swings a corner in)
     return next(((cv, cw) for cv, cw in candidates if eases(points, cv, cw, config)), None)
 
 
@@ -153,11 +156,13 @@ def turn_away(points: np.ndarray, v: float) -> float:
 
 
 def crawl_command(points: np.ndarray, v: float, w: float, config: SafetyConfig) -> Optional[Tuple[float, float]]:
-    """(v, w) slowed to ``squeeze_speed`` on the same arc, else steered, if safe with ``squeeze_margin``; else
-    None."""
+    """(v, w) slowed to ``squeeze_speed`` on the same arc, else steered, if safe with ``squeeze_margin`` over
+    ``SQUEEZE_LOOKAHEAD`` of travel; else None. Checked over a second only, a crawl angled at a wall crept on
+    until no turn was left (each swings a corner in) and the body stood wedged there (hard_11)."""
     if v == 0.0 or config.squeeze_speed <= 0.0 or config.squeeze_margin >= config.margin:
         return None
-    tight = replace(config, margin=config.squeeze_margin)
+    tight = replace(config, margin=config.squeeze_margin,
+                    horizon=max(config.horizon, SQUEEZE_LOOKAHEAD / config.squeeze_speed))
     return next(((cv, cw) for cv, cw in crawls(points, v, w, config) if is_safe(points, cv, cw, tight)), None)
 
 

@@ -3,7 +3,10 @@
 A blue pixel is floor only if its blue region lies wholly below the horizon (a region that
 reaches the horizon stands up: the postbox), it is within ``max_range`` on the floor, and it
 is nearer than what the laser sees along its bearing (a standing blue thing is hit by the
-laser at or before the floor point its pixels would project to).
+laser at or before the floor point its pixels would project to) by :func:`wall_margin`: a
+centimetre of noise and the floor one image row spans there (a standing thing's lowest row
+projects within half a row of its foot). A fixed 0.15 m hid a tile's strip in front of a wall
+from the camera (hard_11: the body turned onto it) while the coverage counted it seen.
 Every accepted pixel marks the cell under its floor point, so the layer holds the tile's
 extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
 """
@@ -22,7 +25,8 @@ from minitask5.perception.camera_model import CameraPose, Intrinsics, floor_poin
 class TileConfig:
     max_range: float = 2.0  # m: farther floor points are too foreshortened to place
     horizon_margin: int = 3  # px below the horizon before a pixel can be floor
-    laser_margin: float = 0.15  # m: a floor point must be this much nearer than the laser's hit
+    laser_margin: float = 0.05  # m: a floor point must be this much nearer than the laser's hit, plus
+    laser_margin_rows: float = 1.0  # image rows of floor at the point's distance (foreshortening)
     pixel_step: int = 2  # use every n-th pixel in each direction
     min_hits: int = 2
 
@@ -48,8 +52,16 @@ def tile_points(blue_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose,
     distance = np.hypot(dx, dy)
     bearings = np.arctan2(dy, dx) - pose.yaw
     laser = np.asarray(laser_range_at(np.arctan2(np.sin(bearings), np.cos(bearings))), dtype=float)
-    keep = (distance <= config.max_range) & (distance < laser - config.laser_margin)
+    margin = wall_margin(distance, intrinsics.fy, pose.height, config)
+    keep = (distance <= config.max_range) & (distance < laser - margin)
     return points[keep]
+
+
+def wall_margin(distance, fy: float, height: float, config: TileConfig = TileConfig()):
+    """How much nearer (m) than the laser's hit a floor point at ``distance`` m must be to count as floor: a
+    camera ``fy`` px focal, ``height`` m above the floor sees d^2 / (fy h) m of floor per image row there."""
+    distance = np.asarray(distance, dtype=float)
+    return config.laser_margin + config.laser_margin_rows * distance ** 2 / (fy * max(height, 1e-3))
 
 
 class KeepoutLayer:
