@@ -249,3 +249,42 @@ def test_unseen_floor_is_where_the_laser_never_looked_when_the_simulator_says_no
     (folder / "stats.json").write_text(json.dumps({**stats, "laser_seen": {"resolution": 0.05}}))
     broken = mission_result(WORLD, "default", 1, folder, 100.0, 50.0)
     assert broken["finished"] == "error" and "laser_seen" in broken["error"]
+
+
+def test_missions_interrupted_hand_over_what_finished_once_and_say_how_many_were_ended(monkeypatch, tmp_path):
+    """evaluate and tune share one pool (runner.run_missions): Ctrl-C arriving while a result is taken hands over
+    every other finished mission once, never an ended one, and says how many were running."""
+    from pathlib import Path
+
+    import pytest
+
+    from minitask5.evaluation import runner
+    from minitask5.evaluation.runner import MissionSpec, MissionsInterrupted, run_missions
+
+    room = Path(__file__).resolve().parents[1] / "data" / "worlds" / "room_red_ahead.yaml"
+    world = open_world(str(room))
+    specs = [MissionSpec(world, room, "default", seed, tmp_path / str(seed), time_limit=10.0) for seed in (1, 2, 3)]
+    import threading
+    import time as clock
+
+    returned = threading.Semaphore(0)
+
+    def fake_mission(spec, oracle):  # seed 3 is the one Ctrl-C ended
+        returned.release()
+        return {"world": spec.world.name, "policy": spec.name, "seed": spec.seed, "interrupted": spec.seed == 3}
+    monkeypatch.setattr(runner, "run_mission", fake_mission)
+    monkeypatch.setattr(runner, "end_all_running", lambda: 1)
+    taken = []
+
+    def take(result):
+        taken.append(result["seed"])
+        if len(taken) == 1:
+            for _ in specs:
+                returned.acquire(timeout=10.0)
+            clock.sleep(0.1)  # each future is done a moment after its mission returns
+            raise KeyboardInterrupt
+
+    with pytest.raises(MissionsInterrupted) as interrupted:
+        run_missions(specs, {world.name: 1.0}, 3, on_result=take)
+    assert interrupted.value.ended == 1
+    assert sorted(taken[1:]) == sorted({1, 2} - {taken[0]})  # each finished one once; the ended one never after

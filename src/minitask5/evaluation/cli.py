@@ -11,18 +11,16 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import signal
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Dict, List, Optional
 
 from minitask5.evaluation.distributed import LOCAL, RayRunner, ray_problem
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import succeeded
-from minitask5.evaluation.runner import (PROFILES, MissionSpec, end_all_running, inprocess_problem, policy_file,
-                                         policy_name, run_mission)
+from minitask5.evaluation.runner import (PROFILES, MissionSpec, MissionsInterrupted, inprocess_problem,
+                                         interrupt_on_signals, policy_file, policy_name, run_missions)
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.evaluation.worldgen import STYLES, generate_world, style_world_name, write_world
 from minitask5.common.files import write_atomic
@@ -161,16 +159,9 @@ def earlier_result(spec: MissionSpec) -> Optional[dict]:
     return result if same else None
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
 def main(argv: Optional[List[str]] = None) -> int:
     args = parse_args(argv)
-    # SIGTERM (a batch system, `kill`) ends the running missions as Ctrl-C does; SIGINT is restored in case
-    # the evaluator was started in the background, where shells ignore it
-    signal.signal(signal.SIGTERM, _interrupt)
-    signal.signal(signal.SIGINT, _interrupt)
+    interrupt_on_signals()
     out = Path(args.out).resolve()
     try:
         worlds = worlds_of(args, out)
@@ -212,19 +203,15 @@ def _run_all(to_run: List[MissionSpec], oracles: Dict[str, float], results: List
     """Run ``to_run`` ``jobs`` at a time, appending each result to ``results`` as it comes (a progress line of
     ``total``); Ctrl-C or SIGTERM ends the running missions and keeps what finished."""
     progress = Progress(results, total)
-    pool = ThreadPoolExecutor(max_workers=jobs)
-    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in to_run]
+
+    def taken(result: dict) -> None:
+        results.append(result)
+        progress.show()
+
     try:
-        for future in as_completed(futures):
-            results.append(future.result())
-            progress.show()
-    except KeyboardInterrupt:
-        for future in futures:
-            future.cancel()
-        print(f"\nevaluate: interrupted; ended {end_all_running()} running missions", file=sys.stderr)
-        results += [f.result() for f in futures if f.done() and not f.cancelled()
-                    and not f.result().get("interrupted") and f.result() not in results]
-    pool.shutdown(wait=True)
+        run_missions(to_run, oracles, jobs, on_result=taken)
+    except MissionsInterrupted as interrupted:
+        print(f"\nevaluate: interrupted; ended {interrupted.ended} running missions", file=sys.stderr)
 
 
 def _run_on_ray(to_run: List[MissionSpec], oracles: Dict[str, float], results: List[dict], total: int,

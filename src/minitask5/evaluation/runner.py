@@ -15,9 +15,10 @@ import subprocess
 import sys
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Set
+from typing import Any, Callable, Dict, List, Optional, Set
 
 import cv2
 
@@ -185,6 +186,53 @@ def end_all_running() -> int:
     for port, proc in running:
         end_launch(proc, port)
     return len(running)
+
+
+class MissionsInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM, see :func:`interrupt_on_signals`) during :func:`run_missions`: ``ended`` missions were
+    running and are ended; those that had finished were handed over first."""
+
+    def __init__(self, ended: int):
+        super().__init__(ended)
+        self.ended = ended
+
+
+def run_missions(specs: List[MissionSpec], oracles: Dict[str, float], jobs: int,
+                 on_result: Callable[[Dict[str, Any]], None]) -> None:
+    """Run ``specs`` ``jobs`` at a time on this machine, handing each result to ``on_result`` as it comes.
+
+    Ctrl-C cancels the missions not started, ends the running ones (:func:`end_all_running`), hands over those
+    that had finished (not the ended ones: they have no result.json, and ``--resume`` runs them again), and
+    raises :class:`MissionsInterrupted`."""
+    pool = ThreadPoolExecutor(max_workers=jobs)
+    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
+    taken: Set[int] = set()
+    try:
+        for future in as_completed(futures):
+            taken.add(id(future))
+            on_result(future.result())
+    except KeyboardInterrupt:
+        for future in futures:
+            future.cancel()
+        ended = end_all_running()
+        for future in futures:
+            if id(future) not in taken and future.done() and not future.cancelled() and \
+                    not future.result().get("interrupted"):
+                on_result(future.result())
+        raise MissionsInterrupted(ended) from None
+    finally:
+        pool.shutdown(wait=True)
+
+
+def interrupt_on_signals() -> None:
+    """SIGTERM (a batch system, ``kill``) ends the running missions as Ctrl-C does; SIGINT is restored too, in
+    case the command was started in the background, where shells ignore it."""
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    signal.signal(signal.SIGINT, _raise_interrupt)
+
+
+def _raise_interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:

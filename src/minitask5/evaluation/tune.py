@@ -20,11 +20,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import signal
 import sys
 import time
 import warnings
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
@@ -37,7 +35,7 @@ from minitask5.evaluation.cli import ray_argument
 from minitask5.evaluation.distributed import RayRunner, ray_problem
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import mean_std, succeeded
-from minitask5.evaluation.runner import MissionSpec, end_all_running, run_mission
+from minitask5.evaluation.runner import MissionSpec, interrupt_on_signals, run_missions
 from minitask5.evaluation.worldgen import STYLES, generate_world, style_world_name, write_world
 from minitask5.explorer.settings import EXPLORER_PARAMS
 from minitask5.world import WorldError, open_world, resolve_world_path
@@ -152,19 +150,16 @@ def run_policy(values: Dict[str, Any], folder: Path, missions: Missions, oracles
 
 
 def local_runner(specs: List[MissionSpec], oracles: Dict[str, float], jobs: int) -> List[Dict[str, Any]]:
-    """Run ``specs`` ``jobs`` at a time on this machine; Ctrl-C ends the running missions and is raised on."""
-    pool = ThreadPoolExecutor(max_workers=jobs)
-    futures = [pool.submit(run_mission, spec, oracles[spec.world.name]) for spec in specs]
-    try:
-        results = [future.result() for future in futures]
-    except KeyboardInterrupt:
-        for future in futures:
-            future.cancel()
-        end_all_running()
-        raise
-    finally:
-        pool.shutdown(wait=True)
-    return results
+    """Run ``specs`` ``jobs`` at a time on this machine, results in the order of ``specs``; Ctrl-C ends the
+    running missions and is raised on."""
+    index = {(spec.world.name, spec.name, spec.seed): i for i, spec in enumerate(specs)}
+    results: List[Optional[Dict[str, Any]]] = [None] * len(specs)
+
+    def taken(result: Dict[str, Any]) -> None:
+        results[index[(result["world"], result["policy"], result["seed"])]] = result
+
+    run_missions(specs, oracles, jobs, on_result=taken)
+    return [result for result in results if result is not None]
 
 
 def generated_worlds(count: int, first_seed: int, style: str, folder: Path) -> Dict[str, tuple]:
@@ -384,10 +379,6 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     return args
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
 INSTALL_HINT = ("tune needs Optuna, matplotlib and scikit-learn: on Debian 12 'apt install python3-optuna "
                 "python3-matplotlib python3-sklearn' (tools/setup.sh does), elsewhere 'pip install optuna matplotlib "
                 "scikit-learn'")
@@ -402,8 +393,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     except ImportError as err:
         print(f"tune: {err}; {INSTALL_HINT}", file=sys.stderr)
         return 2
-    signal.signal(signal.SIGTERM, _interrupt)  # as evaluate: `kill` ends the running missions as Ctrl-C does
-    signal.signal(signal.SIGINT, _interrupt)
+    interrupt_on_signals()  # as evaluate: `kill` ends the running missions as Ctrl-C does
     out = Path(args.out).resolve()
     command = "rosrun minitask5 tune " + " ".join(argv if argv is not None else sys.argv[1:])
 
