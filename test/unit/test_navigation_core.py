@@ -11,7 +11,7 @@ from minitask5.navigation.controller import follow
 from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.planner import PlannerConfig, path_length, plan_path
-from minitask5.navigation.safety import is_safe, safe_command
+from minitask5.navigation.safety import footprint_clearance, is_safe, safe_command
 from minitask5.sim.drive import integrate_pose
 from minitask5.world import parse_world
 
@@ -336,6 +336,32 @@ def test_navigator_turns_the_long_way_round_when_the_short_way_is_blocked():
         t += 0.1
     assert out.status == Status.SUCCEEDED, out.message
     assert abs(yaw - -2.0) < 0.3
+
+
+def test_navigator_turns_the_long_way_round_only_when_it_is_clear_all_the_way():
+    """hard_11 seed 3: the long way round (4-5 rad) was checked over its first second only and swept the body
+    over a tile beside it; 88 long ways in 90 hard missions. A second post that the back corner meets 3.5 rad
+    into the long way: the body does not set off on it from there, and touches neither post whatever it does."""
+    _, grid, geometry = room()
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0))
+    nav.set_goal(-1.5, 0.0, -2.0, now=0.0)
+    posts = [(0.25, a) for a in (118, 120, 122)] + [(0.26, a) for a in (58, 60, 62)]
+    box = np.array([[r * math.cos(math.radians(a)), r * math.sin(math.radians(a))] for r, a in posts])
+    t, pose, turned_left, out = 0.0, (-1.5, 0.0, 0.0), 0.0, None
+    while t < 30.0:
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        dx, dy = box[:, 0] - (x + 1.5), box[:, 1] - y  # the posts are fixed in the map round the start
+        points = np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+        assert footprint_clearance(points, np.zeros((1, 3)))[0] > 0.0, (t, pose)
+        out = nav.update(t, pose, points, clearance=0.2)
+        if out.status != Status.ACTIVE:
+            break
+        pose = integrate_pose(*pose, out.v, out.w, 0.1)
+        if t < 2.0:  # before the back-off that makes room (after it, the long way may be clear)
+            turned_left = max(turned_left, math.atan2(math.sin(pose[2]), math.cos(pose[2])))
+        t += 0.1
+    assert turned_left < 0.5  # it did not set off the long way from where the second post lies in its sweep
 
 
 def test_navigator_gives_up_a_heading_it_never_settles_on():

@@ -217,8 +217,10 @@ class Navigator:
             w = goal.turn_sign * max(abs(w), 0.5)
         out = self._guarded(points, v, w)
         if out.limited and not goal.flip_error:  # the long way round is tried once per goal
-            other = self._guarded(points, 0.0, -math.copysign(max(abs(w), 0.5), w))
-            if not other.limited:
+            other_w = -math.copysign(max(abs(w), 0.5), w)
+            other = self._guarded(points, 0.0, other_w)
+            # only a way round that is clear all the way: one blocked half way leaves the body turned to and fro
+            if not other.limited and self._turn_clear(points, other_w, 2.0 * math.pi - error):
                 goal.turn_sign, goal.flip_error = -math.copysign(1.0, w), error
                 goal.yaw_progress_at = now + 2.0 * math.pi / max(abs(other.w), 1e-3)  # time for the way round
                 self.log("navigator: the short turn to the goal heading is blocked; turning the other way")
