@@ -160,6 +160,20 @@ def test_the_original_design_overrides_are_valid_explorer_parameters():
         specs[name].validate(value, "config/original_design.yaml")
 
 
+def test_the_tuned_policy_is_valid_explorer_parameters_and_named_for_evaluate():
+    import yaml
+
+    from minitask5.evaluation.runner import policy_file
+    from minitask5.explorer.settings import EXPLORER_PARAMS
+
+    specs = {s.name: s for s in EXPLORER_PARAMS}
+    overrides = yaml.safe_load((REPO / "config" / "tuned.yaml").read_text())
+    assert overrides and policy_file("tuned") == (REPO / "config" / "tuned.yaml").resolve()
+    for name, value in overrides.items():
+        assert name in specs, f"config/tuned.yaml: {name} is not an explorer parameter"
+        specs[name].validate(value, "config/tuned.yaml")
+
+
 def test_a_key_that_is_not_a_parameter_is_refused_with_the_nearest_name():
     from minitask5.explorer.settings import EXPLORER_PARAMS
 

@@ -57,7 +57,8 @@ def _mission_arguments(parser: argparse.ArgumentParser) -> None:
     """How each mission runs: seeds, policies, limits, the simulated robot, the engine."""
     parser.add_argument("--seeds", type=int, default=1, metavar="K", help="missions per world and policy (seeds 1..K)")
     parser.add_argument("--policy", action="append", default=[],
-                        help="default, original, explore_lite or an explorer parameter YAML (repeatable)")
+                        help="default, original, explore_lite, tuned (config/tuned.yaml) or an explorer parameter YAML "
+                        "(repeatable)")
     parser.add_argument("--time-limit", type=float, default=600.0, help="sim seconds per mission")
     parser.add_argument("--speed", type=float, default=0.0, help="real-time factor (0: as fast as the nodes allow)")
     parser.add_argument("--jobs", type=int, default=1, help="missions run in parallel")

@@ -30,7 +30,7 @@ from minitask5.world import World
 
 CONFIG_DIR = package_path("config")
 POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml",
-                "explore_lite": CONFIG_DIR / "explore_lite.yaml"}
+                "explore_lite": CONFIG_DIR / "explore_lite.yaml", "tuned": CONFIG_DIR / "tuned.yaml"}
 PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map: the navigator gets the world's
 _running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
 _ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
