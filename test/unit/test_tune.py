@@ -75,11 +75,13 @@ def test_the_study_finds_the_fastest_policy_and_writes_its_parameters(tmp_path):
     best = yaml.safe_load(tuning.write_best().read_text())
     assert best == tuning.best_values()
     assert (tmp_path / "trials" / "0013" / "policy.yaml").exists()
-    again = Tuning([dimension("gain_weight=0.2:3.0")], missions, tmp_path, seed=3, runner=scripted_runner(calls))
+    again = Tuning([dimension("gain_weight=0.2:3.0")], missions, tmp_path, seed=3, runner=scripted_runner(calls),
+                   log=lines.append)
     again.run(16)  # --resume: the study goes on from where it was
     assert len(calls) == 16 and again.finished() == 16
     assert len({weight for weight, _, _ in calls}) == 16  # a resumed study does not suggest its first trials again
     compared = compare_on_holdout(again, missions, tmp_path)
+    assert lines[-1].startswith("tune: tuned on the held-out worlds: 2 missions, success 100 %")  # progress
     assert compared["tuned"]["score"] <= compared["default"]["score"]
     assert compared["default"]["time_vs_oracle"] == pytest.approx((100.0 + 200.0 * 0.09) / 50.0)
     text = study_markdown(again, compared, "tune --param gain_weight")

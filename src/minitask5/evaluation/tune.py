@@ -278,8 +278,11 @@ def compare_on_holdout(tuning: Tuning, holdout: Missions, out: Path) -> Dict[str
     oracles = {name: oracle_time(world) for name, (world, _) in holdout.worlds.items()}
     compared: Dict[str, Dict[str, Any]] = {}
     for name, values in (("default", {}), ("tuned", tuning.best_values())):
+        started = time.monotonic()
         results = run_policy(values, out / "holdout" / name, holdout, oracles, tuning.runner)
         compared[name] = dict(policy_figures(results), results=results)
+        tuning.log(f"tune: {name} on the held-out worlds: {len(results)} missions, success "
+                   f"{_percent(compared[name].get('success_rate'))}, {(time.monotonic() - started) / 60:.1f} min")
         ratios = [r["time_to_all_objects_s"] / r["oracle_time_s"] for r in results
                   if r.get("time_to_all_objects_s") is not None and r.get("oracle_time_s")]
         compared[name]["time_vs_oracle"] = round(sum(ratios) / len(ratios), 3) if ratios else None
