@@ -10,7 +10,7 @@ from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import laser_coverage, mission_result, succeeded
 from minitask5.evaluation.summary import markdown, summarise
 from minitask5.maps import rasterize_world, save_map
-from minitask5.world import open_world
+from minitask5.world import open_world, resolve_world_path
 
 WORLD = open_world("comp4034_training")
 
@@ -200,22 +200,23 @@ def test_a_mission_ended_by_the_evaluators_ctrl_c_is_no_result_and_resume_runs_i
     a mission) that --resume then took as the mission's result."""
     import threading
     import time as clock
-    from pathlib import Path
 
     from minitask5.evaluation import runner
     from minitask5.evaluation.cli import earlier_result
     from minitask5.evaluation.runner import MissionSpec, end_all_running, run_mission
 
-    room = Path(__file__).resolve().parents[1] / "data" / "worlds" / "room_red_ahead.yaml"
-    spec = MissionSpec(open_world(str(room)), room, "default", 1, tmp_path / "m", time_limit=600.0,
-                       engine="inprocess")
+    # the training world: minutes of wall time even in process (the small room's whole mission took about a second
+    # on an idle machine, and once ended before the second below was up)
+    world = open_world("comp4034_training")
+    spec = MissionSpec(world, resolve_world_path("comp4034_training"), "default", 1, tmp_path / "m",
+                       time_limit=600.0, engine="inprocess")
     out = {}
     worker = threading.Thread(target=lambda: out.update(run_mission(spec, None)))
     worker.start()
     deadline = clock.monotonic() + 60.0
     while not runner._running and clock.monotonic() < deadline:  # under load the process starts late
         clock.sleep(0.05)
-    clock.sleep(1.0)  # under way (its imports alone take longer), far from its end (17 s of sim time)
+    clock.sleep(1.0)  # under way, far from its end
     assert end_all_running() == 1
     worker.join(60)
     assert not runner._ended  # only that mission was marked: the next one runs as usual
