@@ -269,6 +269,28 @@ def test_camera_coverage_stops_at_walls_and_respects_range_and_view():
     assert 0.0 < layer.fraction_of(known & ~occupied) < 0.3
 
 
+def test_the_floor_checked_for_tiles_stops_short_of_walls_and_at_the_detectors_range():
+    from minitask5.mapping.coverage import FloorCheck
+
+    geometry = GridGeometry(0.05, -2.0, -2.0, 80, 80)
+    occupied = np.zeros(geometry.shape, bool)
+    occupied[:, geometry.cell_of(1.0, 0.0)[1]] = True  # a wall at x = 1 m (its face at 0.95-1.0 m)
+    known = np.ones(geometry.shape, bool)
+    layer = CoverageLayer(geometry, CoverageConfig(max_range=2.5))
+    layer.update(occupied, known, (0.0, 0.0, 0.0), check=FloorCheck(2.0, lambda d: np.full_like(d, 0.1)))
+    assert layer.seen[geometry.cell_of(0.93, 0.02)] and not layer.checked[geometry.cell_of(0.93, 0.02)]  # in front
+    assert layer.checked[geometry.cell_of(0.6, 0.0)] and layer.checked[geometry.cell_of(0.6, 0.3)]
+    assert np.all(layer.checked <= layer.seen)
+    open_floor = CoverageLayer(geometry, CoverageConfig(max_range=2.5))
+    open_floor.update(np.zeros(geometry.shape, bool), known, (-1.9, 0.0, 0.0),
+                      check=FloorCheck(2.0, lambda d: np.zeros_like(d)))
+    assert open_floor.seen[geometry.cell_of(0.4, 0.0)] and not open_floor.checked[geometry.cell_of(0.4, 0.0)]
+    assert open_floor.checked[geometry.cell_of(-0.1, 0.0)]  # 1.8 m: within the detector's 2 m
+    plain = CoverageLayer(geometry)
+    plain.update(occupied, known, (0.0, 0.0, 0.0))
+    assert np.array_equal(plain.checked, plain.seen)  # without a check, what is seen is checked
+
+
 def test_floor_nearer_than_the_image_shows_is_not_seen():
     from minitask5.perception.camera_model import Intrinsics, nearest_floor
     from minitask5.robot import WAFFLE

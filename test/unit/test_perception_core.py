@@ -100,6 +100,18 @@ def test_a_tile_projects_onto_its_true_cells_within_one_cell():
     assert layer.to_int8().max() == 100
 
 
+def test_a_tile_against_a_wall_is_placed_up_to_a_few_centimetres_from_the_wall():
+    """hard_11 seed 3: a tile whose edge lay 0.02 m from a wall's face kept a 0.1 m strip in front of the wall
+    unplaced (floor points had to lie 0.15 m nearer than the laser's hit), and the body turned onto it."""
+    wall = {"center": [1.775, 0.0], "size": [0.15, 3.0]}  # its face at x = 1.7 m
+    tile = {"center": [1.43, 0.1], "size": [0.5, 0.5]}  # x 1.18-1.68: 0.02 m short of the face
+    world = parse_world({"name": "t", "robot": {"pose": [0, 0, 0]}, "walls": [wall], "tiles": [tile]})
+    image, intrinsics, camera, hits = view(world, 0.4, 0.1, 0.0)
+    points = tile_points(blue_mask(image), intrinsics, camera, ranges_by_bearing(hits, camera))
+    assert len(points) > 50 and np.all(points[:, 0] <= 1.68 + 0.05)
+    assert points[:, 0].max() >= 1.6  # within 0.1 m of the wall's face (1.55 m with the old 0.15 m margin)
+
+
 def test_the_blue_postbox_standing_up_is_not_a_tile():
     postbox = {"id": "postbox", "shape": "box", "center": [1.5, 0.0], "size": [0.45, 0.45], "height": 1.2,
                "color": [0.1, 0.2, 0.6]}
