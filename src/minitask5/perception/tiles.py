@@ -3,10 +3,11 @@
 A blue pixel is floor only if its blue region lies wholly below the horizon (a region that
 reaches the horizon stands up: the postbox), it is within ``max_range`` on the floor, and it
 is nearer than what the laser sees along its bearing (a standing blue thing is hit by the
-laser at or before the floor point its pixels would project to) by :func:`wall_margin`: a
-centimetre of noise and the floor one image row spans there (a standing thing's lowest row
-projects within half a row of its foot). A fixed 0.15 m hid a tile's strip in front of a wall
-from the camera (hard_11: the body turned onto it) while the coverage counted it seen.
+laser at or before the floor point its pixels would project to) by :func:`wall_margin`:
+``laser_margin`` (the laser's noise, the bearing bins of its lookup) and the floor one image row
+spans there (a standing thing's lowest row projects within half a row of its foot). A fixed
+0.15 m hid a tile's strip in front of a wall from the camera (hard_11: the body turned onto it)
+while the coverage counted it seen.
 Every accepted pixel marks the cell under its floor point, so the layer holds the tile's
 extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
 """
@@ -57,7 +58,7 @@ def tile_points(blue_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose,
     return points[keep]
 
 
-def wall_margin(distance, fy: float, height: float, config: TileConfig = TileConfig()):
+def wall_margin(distance: np.ndarray, fy: float, height: float, config: TileConfig = TileConfig()) -> np.ndarray:
     """How much nearer (m) than the laser's hit a floor point at ``distance`` m must be to count as floor: a
     camera ``fy`` px focal, ``height`` m above the floor sees d^2 / (fy h) m of floor per image row there."""
     distance = np.asarray(distance, dtype=float)
