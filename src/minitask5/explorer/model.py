@@ -242,15 +242,14 @@ class WorldModel:
     def floor_seen(self) -> np.ndarray:
         """Cells (bool grid) where no object can stand unnoticed: seen by the camera, or covered by the body
         (within ``BODY_CELLS`` of the centre's path)."""
-        return self.coverage.seen | self._body_covered()
+        return self.floor_seen_and_checked()[0]
 
-    def floor_checked(self) -> np.ndarray:
-        """Cells (bool grid) whose floor holds no unnoticed tile: checked by the camera's tile detector (see
-        mapping/coverage.py: not a strip in front of a wall), or covered by the body."""
-        return self.coverage.checked | self._body_covered()
-
-    def _body_covered(self) -> np.ndarray:
-        return driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
+    def floor_seen_and_checked(self) -> Tuple[np.ndarray, np.ndarray]:
+        """:meth:`floor_seen`, and the cells whose floor holds no unnoticed tile: checked by the camera's tile
+        detector (see mapping/coverage.py: not a strip in front of a wall), or covered by the body (one driven
+        mask for both)."""
+        covered = driven_mask(self.grid.geometry, self.path, grow_cells=BODY_CELLS)
+        return self.coverage.seen | covered, self.coverage.checked | covered
 
     def targets(self, pose: Pose, blacklist: Blacklist) -> List[Target]:
         """Laser frontiers and areas the camera has not seen, reachable from ``pose``, best first (see

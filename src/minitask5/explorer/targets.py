@@ -51,8 +51,8 @@ class TargetSearch:
         # goals where the body can turn round: cells that hug a wall only where nothing roomier is near
         goal_costs = np.where(roomy, costs, np.inf)
         found = self._frontier_targets(pose, blacklist, costs, drivable, goal_costs)
-        checked = self.model.floor_checked()  # for turns: no tile can hide there
-        unseen = self.model.unseen_floor(drivable, costs, self.model.floor_seen())
+        seen, checked = self.model.floor_seen_and_checked()  # checked, for turns: no tile can hide there
+        unseen = self.model.unseen_floor(drivable, costs, seen)
         found += self.views.targets(unseen, checked, costs, goal_costs, blacklist, self.model.config.min_unseen_area)
         if not found and self._sweep_due(unseen):
             # nothing larger left: the slivers (behind boxes, at wall feet), looked at from views

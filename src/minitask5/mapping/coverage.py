@@ -78,18 +78,11 @@ def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, 
                check: Optional[FloorCheck] = None) -> Tuple[np.ndarray, np.ndarray]:
     """Flat indices of the cells seen from ``camera`` (x, y, yaw in map) given the grid's masks, from the
     floor at ``min_range`` (m ahead along the optical axis: the image's bottom edge) on; and of those that
-    ``check`` vouches for."""
+    ``check`` vouches for (checked floor is seen floor: within both ranges)."""
     x, y, yaw = camera
     offsets = np.linspace(-config.hfov / 2, config.hfov / 2, config.rays)
-    reach = config.max_range if check is None else max(config.max_range, check.max_range)
-    seen, checked = sight_and_check(occupied, geometry, x, y, yaw + offsets, reach, geometry.resolution * 0.5,
-                                    known, min_range / np.cos(offsets), check)
-    if reach > config.max_range:  # the check reaches farther than objects are trusted: trim what counts as seen
-        rows, cols = np.divmod(seen, geometry.width)
-        cx, cy = geometry.origin_x + (cols + 0.5) * geometry.resolution, geometry.origin_y + (rows + 0.5) * \
-            geometry.resolution
-        seen = seen[np.hypot(cx - x, cy - y) <= config.max_range + geometry.resolution]
-    return seen, checked
+    return sight_and_check(occupied, geometry, x, y, yaw + offsets, config.max_range, geometry.resolution * 0.5,
+                           known, min_range / np.cos(offsets), check)
 
 
 class CoverageLayer:
