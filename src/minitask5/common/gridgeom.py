@@ -71,11 +71,14 @@ def ray_cells(geometry: GridGeometry, origin: np.ndarray, ends: np.ndarray) -> T
     t = np.arange(samples) * step  # (S,)
     inside_segment = t[None, :] < (lengths[:, None] - step)  # stop short of the end cell
     directions = (ends - origin) / np.maximum(lengths, 1e-12)[:, None]
-    points = origin[None, None, :] + directions[:, None, :] * t[None, :, None]
-    points = points[inside_segment]
-    rows, cols = geometry.cells_of(points)
+    xs = (origin[0] + directions[:, 0, None] * t[None, :])[inside_segment]
+    ys = (origin[1] + directions[:, 1, None] * t[None, :])[inside_segment]
+    cols = np.floor((xs - geometry.origin_x) / geometry.resolution).astype(np.int64)
+    rows = np.floor((ys - geometry.origin_y) / geometry.resolution).astype(np.int64)
     keep = geometry.inside(rows, cols)
-    flat = np.unique(rows[keep] * geometry.width + cols[keep])
+    crossed = np.zeros(geometry.height * geometry.width, dtype=bool)  # a scatter, not a sort, makes them unique
+    crossed[rows[keep] * geometry.width + cols[keep]] = True
+    flat = np.flatnonzero(crossed)
     return flat // geometry.width, flat % geometry.width
 
 

@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import dijkstra
 
 NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
 Cell = Tuple[int, int]
+FINITE_MAX = float(np.finfo(float).max)
 
 
 @lru_cache(maxsize=4)
@@ -56,8 +57,9 @@ def cost_wave(price: np.ndarray, resolution: float, start: Cell, limit: float = 
     """
     graph = grid_graph(price, resolution)
     width = price.shape[1]
+    # A finite limit keeps blocked cells (cost inf) out of the heap; with inf scipy scans every cell.
     costs, predecessors = dijkstra(graph, indices=start[0] * width + start[1], return_predecessors=True,
-                                   limit=limit)
+                                   limit=min(limit, FINITE_MAX))
     return costs.reshape(price.shape), predecessors
 
 

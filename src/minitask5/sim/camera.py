@@ -184,9 +184,13 @@ class Camera:
             runs[:, 1, 1] = last_rows[columns, layer]
             cv2.polylines(layer_of_pixel, runs, False, layer, lineType=cv2.LINE_8)
         painted = (layer_of_pixel >= 0).view(np.uint8)
-        lookup = np.clip(colors, 0, 255).astype(np.uint8).reshape(-1, 3)  # index = column * L + layer
+        # index = column * L + layer; colours packed as one uint32 (RGB + a pad byte), which np.take
+        # gathers several times faster than 3-byte rows
+        lookup = np.zeros((cfg.width * layers, 4), dtype=np.uint8)
+        lookup[:, :3] = np.clip(colors, 0, 255).astype(np.uint8).reshape(-1, 3)
         index = np.arange(cfg.width, dtype=np.int32)[None, :] * layers + np.maximum(layer_of_pixel, 0)
-        cv2.copyTo(np.take(lookup, index, axis=0), painted, image)
+        gathered = np.take(lookup.view(np.uint32).ravel(), index).view(np.uint8).reshape(cfg.height, cfg.width, 4)
+        cv2.copyTo(cv2.cvtColor(gathered, cv2.COLOR_RGBA2RGB), painted, image)
 
     def _shaded_colors(self, origin: np.ndarray, directions: np.ndarray, distances: np.ndarray,
                        order: np.ndarray) -> np.ndarray:
