@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from minitask5.common.geometry import wrap_angle
 from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, Explore, default_behaviours
 from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
 from minitask5.mapping.blacklist import Blacklist
@@ -1123,3 +1124,46 @@ def test_nothing_left_on_a_map_no_scan_has_reached_is_no_end_of_the_mission():
     c = context(now=4.0 * patience + 0.1, targets=[])
     assert explore.act(c).done is None  # the first scan placed shows nothing: patience runs from then
     assert explore.act(context(now=5.0 * patience + 0.2, targets=[])).done == "explored"
+
+
+def _corridor_to_a_side_frontier(width: float) -> WorldModel:
+    """A 3 m x 3 m map: a corridor of ``width`` m running north along x = 1.5 m, walls elsewhere, and
+    unknown floor east of its top end (a frontier beside the corridor, not ahead of it)."""
+    from minitask5.maps import GridMap
+
+    data = np.full((60, 60), 100, dtype=np.int8)
+    west, east = int(round((1.5 - width / 2) / 0.05)), int(round((1.5 + width / 2) / 0.05))
+    data[4:52, west:east] = 0
+    data[40:52, east:58] = -1
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(0, 0, 3, 3))))
+    model.seed_map(GridMap(data, 0.05, (0.0, 0.0)))
+    return model
+
+
+def test_a_frontier_goal_where_the_body_cannot_turn_keeps_the_heading_it_arrives_with():
+    """In-process training seed 3: a frontier goal in a strip too narrow to turn in faced the frontier, 1.4 rad
+    off the way in; the navigator stopped within its tolerance, could not turn either way, backed off, rotated
+    and aborted: 30 s lost. In a 0.45 m corridor the goal keeps the corridor's heading; in a wide one it faces
+    the frontier."""
+    pose = (1.5, 0.5, math.pi / 2)
+    narrow = [t for t in _corridor_to_a_side_frontier(0.45).targets(pose, Blacklist()) if t.kind == "frontier"]
+    assert narrow and abs(wrap_angle(narrow[0].yaw - math.pi / 2)) < 0.4, narrow
+    wide = [t for t in _corridor_to_a_side_frontier(1.2).targets(pose, Blacklist()) if t.kind == "frontier"]
+    assert wide and wrap_angle(wide[0].yaw - math.pi / 2) < -0.3, wide  # turned towards the frontier, east
+
+
+def test_approach_cells_lead_back_along_the_cheapest_way():
+    from minitask5.common.gridgraph import cost_wave
+    from minitask5.explorer.reach import approach_cells
+
+    price = np.ones((20, 20))
+    price[5:15, 10] = np.inf  # a wall between the start and the goal's column
+    costs, _ = cost_wave(price, 0.05, (10, 2))
+    way = approach_cells(costs, (10, 18), 30)
+    assert way[-1] == (10, 2) and len(way) < 30  # ends at the start
+    assert all(costs[b] < costs[a] for a, b in zip([(10, 18)] + way, way))
+    assert any(r < 5 or r >= 15 for r, c in way if c == 10)  # round the wall's end
+    assert approach_cells(costs, (10, 2), 5) == []
+    blocked = costs.copy()
+    blocked[0, 0] = np.inf
+    assert approach_cells(blocked, (0, 0), 5) == []

@@ -96,6 +96,26 @@ def reach_costs(costs: np.ndarray, drivable: np.ndarray, robot_radius: float, re
     return reach
 
 
+def approach_cells(costs: np.ndarray, cell: Tuple[int, int], count: int) -> List[Tuple[int, int]]:
+    """Up to ``count`` cells back from ``cell`` along the cheapest way there (steepest descent of the path
+    ``costs``, 8 neighbours): where a robot driving to ``cell`` comes from, nearest first; fewer where the
+    way begins (the robot's cell) or ``cell`` is not reached."""
+    height, width = costs.shape
+    way: List[Tuple[int, int]] = []
+    row, col = cell
+    if not np.isfinite(costs[row, col]):
+        return way
+    for _ in range(count):
+        r0, r1, c0, c1 = max(0, row - 1), min(height, row + 2), max(0, col - 1), min(width, col + 2)
+        window = costs[r0:r1, c0:c1]
+        best = int(np.argmin(window))
+        if not window.flat[best] < costs[row, col]:
+            break
+        row, col = r0 + best // window.shape[1], c0 + best % window.shape[1]
+        way.append((row, col))
+    return way
+
+
 def reachable_window(cell: Tuple[int, int], reach: int, goal_costs: np.ndarray, costs: np.ndarray
                      ) -> Optional[Tuple[np.ndarray, int, int]]:
     """(window, first row, first col) of the square of half-side ``reach`` cells round ``cell``: of

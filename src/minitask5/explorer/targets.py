@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, List, Optional, Tuple
 import numpy as np
 
 from minitask5.explorer.closed import ClosedRegions
-from minitask5.explorer.reach import reach_costs, reachable_window
+from minitask5.explorer.reach import approach_cells, reach_costs, reachable_window
 from minitask5.explorer.target import Target
 from minitask5.explorer.views import CameraTargets
 from minitask5.common.geometry import Pose
@@ -26,6 +26,8 @@ if TYPE_CHECKING:
     from minitask5.explorer.model import WorldModel
 
 __all__ = ["Target", "TargetSearch"]
+
+ARRIVAL_STRETCH = 0.25  # m: the last part of the way to a frontier goal where move_base may stop (our xy tolerance)
 
 
 class TargetSearch:
@@ -87,8 +89,22 @@ class TargetSearch:
             gx, gy = goal
             yaw = math.atan2(f.centroid[1] - gy, f.centroid[0] - gx) if (gx, gy) != f.centroid \
                 else math.atan2(gy - pose[1], gx - pose[0])
+            yaw = self._heading_it_can_turn_to(geometry.cell_of(gx, gy), yaw, costs, goal_costs)
             found.append(Target(gx, gy, yaw, "frontier", f.score, f.path_cost, f.gain))
         return found
+
+    def _heading_it_can_turn_to(self, cell: Tuple[int, int], wanted: float, costs: np.ndarray,
+                                goal_costs: np.ndarray) -> float:
+        """``wanted`` (rad), the heading to a frontier, where the body can turn to it wherever it stops on the last
+        ``ARRIVAL_STRETCH`` m to the goal ``cell`` (roomy cells all the way); else the heading it arrives with, so that
+        move_base has no turn to make where the body has no room for one (it stops short of the goal by up to its
+        xy tolerance, and a blocked turn there ends in recoveries and an abort)."""
+        geometry = self.model.grid.geometry
+        way = approach_cells(costs, cell, int(math.ceil(ARRIVAL_STRETCH / geometry.resolution)))
+        if not way or all(np.isfinite(goal_costs[c]) for c in [cell] + way):
+            return wanted
+        (row, col), (from_row, from_col) = cell, way[-1]
+        return math.atan2(row - from_row, col - from_col)  # rows grow with y, columns with x
 
     def _sweep_due(self, unseen: np.ndarray) -> bool:
         """Whether the slivers are to be swept: more than ``sweep_until`` m^2 of the floor a path reaches is
