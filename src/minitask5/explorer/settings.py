@@ -81,6 +81,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "0.05 m (keep equal to the navigator's).", 0.16),
     P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
       "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),
+    P("goal_xy_tolerance", float, 0.25, "m", "How far short of a goal move_base may stop (its xy_goal_tolerance): "
+      "a frontier goal faces its frontier only where the body can turn anywhere on that last stretch of the "
+      "way, else it keeps the heading the robot arrives with.", 0.0),
     P("keepout_margin", float, 0.05, "m", "~keepout and ~keepout_cloud hold the tiles grown by this much, except "
       "within tile_clearance of the driven path (the way in stays a way out): move_base keeps the footprint's "
       "edge off a lethal cell's centre, not off the cell, and drove onto tiles through strips beside them "
@@ -213,7 +216,8 @@ def model_config(p: Dict[str, Any]) -> ModelConfig:
         detection_range=p["detection_range"],
         robot_radius=p["robot_radius"], keepout_radius=p["keepout_radius"], tile_clearance=p["tile_clearance"],
         known_object_rule=p["known_object_rule"],
-        turn_clearance=p["turn_clearance"], reachable_targets_only=p["reachable_targets_only"],
+        turn_clearance=p["turn_clearance"], goal_xy_tolerance=p["goal_xy_tolerance"],
+        reachable_targets_only=p["reachable_targets_only"],
         map_update_period=p["map_update_period"])
 
 

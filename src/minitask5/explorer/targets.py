@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Target", "TargetSearch"]
 
-ARRIVAL_STRETCH = 0.25  # m: the last part of the way to a frontier goal where move_base may stop (our xy tolerance)
+ARRIVAL_HEADING_CELLS = 5  # the heading a robot arrives with is taken over this many cells of its way in
 
 
 class TargetSearch:
@@ -95,13 +95,14 @@ class TargetSearch:
 
     def _heading_it_can_turn_to(self, cell: Tuple[int, int], wanted: float, costs: np.ndarray,
                                 goal_costs: np.ndarray) -> float:
-        """``wanted`` (rad), the heading to a frontier, where the body can turn to it wherever it stops on the last
-        ``ARRIVAL_STRETCH`` m to the goal ``cell`` (roomy cells all the way); else the heading it arrives with, so that
-        move_base has no turn to make where the body has no room for one (it stops short of the goal by up to its
-        xy tolerance, and a blocked turn there ends in recoveries and an abort)."""
-        geometry = self.model.grid.geometry
-        way = approach_cells(costs, cell, int(math.ceil(ARRIVAL_STRETCH / geometry.resolution)))
-        if not way or all(np.isfinite(goal_costs[c]) for c in [cell] + way):
+        """``wanted`` (rad), the heading to a frontier, where the body can turn to it wherever it stops on the
+        last ``goal_xy_tolerance`` m to the goal ``cell`` (roomy cells all the way); else the heading it arrives
+        with (over the last ARRIVAL_HEADING_CELLS cells at least), so that move_base has no turn to make where
+        the body has no room for one: stopped short of the goal, a blocked turn ends in recoveries and an abort."""
+        resolution = self.model.grid.geometry.resolution
+        stretch = int(math.ceil(self.model.config.goal_xy_tolerance / resolution))
+        way = approach_cells(costs, cell, max(stretch, ARRIVAL_HEADING_CELLS))
+        if not way or all(np.isfinite(goal_costs[c]) for c in [cell] + way[:stretch]):
             return wanted
         (row, col), (from_row, from_col) = cell, way[-1]
         return math.atan2(row - from_row, col - from_col)  # rows grow with y, columns with x
