@@ -80,3 +80,28 @@ def test_a_navigator_at_its_goal_that_cannot_turn_drives_out_and_then_turns():
         t += 0.1
     assert out.status == Status.SUCCEEDED, (out.message, pose)
     assert any(m.startswith("recovery: ") and m != "recovery: rotating" for m in moves)
+
+
+def test_a_navigator_stopped_short_of_its_goal_where_it_cannot_turn_drives_on_to_the_goal_point_and_turns_there():
+    """In-process training seed 3: stopped within xy_goal_tolerance in a strip too narrow to turn in, the
+    navigator backed off, rotated and aborted a goal whose point, 0.23 m on, had room to turn (30 s lost)."""
+    _, grid, geometry = room(size=8.0)
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(progress_timeout=10.0, xy_goal_tolerance=0.35))
+    # a corridor 0.40 m wide along x (too narrow for the waffle's 0.21 m turning circle) opening at x = 0 into a
+    # room 2 m x 2 m
+    corridor = np.concatenate([outline(-2.0, -0.2, 0.0, -0.2), outline(-2.0, 0.2, 0.0, 0.2)])
+    walls = np.concatenate([corridor, outline(0.0, -1.0, 2.0, 1.0)])
+    walls = walls[~((walls[:, 0] == 0.0) & (np.abs(walls[:, 1]) < 0.19))]  # the room's west side open to the corridor
+    pose, t, out, moves = (-0.05, 0.0, 0.0), 0.0, None, []
+    nav.set_goal(0.28, 0.0, math.pi / 2, now=0.0)
+    while t < 30.0:
+        out = nav.update(t, pose, in_base(walls, pose), clearance=1.0)
+        if out.status != Status.ACTIVE:
+            break
+        moves.append(out.message)
+        pose = drive(pose, out.v, out.w, 0.1)
+        assert not footprint_hits(in_base(walls, pose), np.zeros((1, 3)), 0.0), (t, pose)
+        t += 0.1
+    assert out.status == Status.SUCCEEDED, (out.message, pose, t)
+    assert pose[0] > 0.2 and t < 6.0, (pose, t)  # 3.5 s; 10.6 s by a backoff before
+    assert not any(m.startswith("recovery: ") for m in moves), sorted(set(moves))

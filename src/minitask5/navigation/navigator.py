@@ -34,6 +34,8 @@ __all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
 
 RESEND_WINDOW = 5.0  # s: a goal sent again this soon after its cancel continues where it stopped
 RESEND_TOLERANCE = 0.3  # m: and this near the cancelled one
+CLOSE_IN_TOLERANCE = 0.05  # m: a robot at its goal that cannot turn there drives on to this near the goal point
+CLOSE_IN_TIME = 6.0  # s it may take for that before it turns (or backs off) where it is
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,8 @@ class _Goal:
     turn_sign: float = 0.0  # +1/-1: turning to the goal heading the long way round (the short way is blocked)
     flip_error: float = 0.0  # rad: the heading error when the long way round was chosen (0: not chosen)
     reversing: bool = False  # has backed along the path (logged once per goal)
+    closing_until: Optional[float] = None  # s: driving on to the goal point (its turn was blocked) until then
+    closed_in: bool = False  # has driven on to the goal point once (tried once per goal)
 
 
 class Navigator:
@@ -126,13 +130,19 @@ class Navigator:
             return Output(0.0, 0.0, Status.ACTIVE, "waiting for the robot's pose")
         if goal.recovery is not None:
             return self.recovery.step(goal, now, pose, points)
-        if math.hypot(goal.x - pose[0], goal.y - pose[1]) <= self.config.xy_goal_tolerance:
-            return self._at_goal(goal, now, pose, points)
+        distance = math.hypot(goal.x - pose[0], goal.y - pose[1])
+        if goal.closing_until is not None and (distance <= CLOSE_IN_TOLERANCE or now > goal.closing_until):
+            goal.closing_until, goal.yaw_progress_at = None, now  # there, or out of time: turn from here
+        tolerance = CLOSE_IN_TOLERANCE if goal.closing_until is not None else self.config.xy_goal_tolerance
+        if distance <= tolerance:
+            return self._at_goal(goal, now, pose, points, distance)
         return self._follow_plan(goal, now, pose, points, clearance)
 
-    def _at_goal(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray) -> Output:
-        """Within the goal's position tolerance: turn to its heading (room made by a backoff once), or abort
-        when the turn is blocked or does not settle."""
+    def _at_goal(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray, distance: float) -> Output:
+        """Within the goal's position tolerance (``distance`` m from the goal point): turn to its heading; where
+        the turn is blocked both ways, drive on to the goal point first (the client chose it where the body has
+        room; xy_goal_tolerance short of it, it may not have), then make room by a backoff once; abort when the
+        turn stays blocked or does not settle."""
         cfg = self.config
         error = abs(wrap_angle(goal.yaw - pose[2]))
         if error <= cfg.yaw_goal_tolerance:
@@ -149,7 +159,14 @@ class Navigator:
                                f"{now - goal.yaw_progress_at:.0f} s)")
         if now - goal.turning_since > 2.0 * cfg.progress_timeout:
             return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
-        return self._turn_to_heading(goal, now, pose[2], points)
+        out = self._turn_to_heading(goal, now, pose[2], points)
+        if out.v == 0.0 and out.w == 0.0 and not goal.closed_in and distance > CLOSE_IN_TOLERANCE + 0.02:
+            goal.closed_in = True  # once: a goal point behind or beside would need the turn it cannot make
+            bearing = wrap_angle(math.atan2(goal.y - pose[1], goal.x - pose[0]) - pose[2])
+            if abs(bearing) < cfg.controller.rotate_in_place_angle:
+                goal.closing_until, goal.progress_at = now + CLOSE_IN_TIME, now
+                self.log("navigator: no room to turn to the goal heading here; driving on to the goal point")
+        return out
 
     def _follow_plan(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray, clearance: float) -> Output:
         """On the way: plan when due, watch progress (recoveries, then an abort that closes the spot to plans
