@@ -1167,3 +1167,23 @@ def test_approach_cells_lead_back_along_the_cheapest_way():
     blocked = costs.copy()
     blocked[0, 0] = np.inf
     assert approach_cells(blocked, (0, 0), 5) == []
+
+
+def test_the_saved_state_gives_the_same_targets_offline(tmp_path):
+    """report_state.npz (explorer/state.py) rebuilds the grid, coverage, tiles, path and kept-out goals: the
+    target search on it finds what the mission's found."""
+    from minitask5.explorer.state import describe_state, load_state, state_bytes
+
+    model = _corridor_to_a_side_frontier(1.2)
+    model.keepout.add(np.array([[1.3, 1.0], [1.35, 1.0]]))
+    model.coverage.seen[10:20, 25:35] = True
+    model.add_pose((1.5, 0.5, 0.0))
+    model.add_pose((1.5, 0.9, 0.0))
+    pose, kept_out = (1.5, 0.9, math.pi / 2), Blacklist(((1.5, 0.3),))
+    (tmp_path / "report_state.npz").write_bytes(state_bytes(model, pose, kept_out))
+    again, saved_pose, saved_out = load_state(tmp_path / "report_state.npz", WorldModel(model.config))
+    assert saved_pose == pose and saved_out == kept_out and again.path == model.path
+    assert np.array_equal(again.keepout.mask(), model.keepout.mask())
+    assert again.targets(pose, kept_out) == model.targets(pose, kept_out)
+    lines = describe_state(tmp_path / "report_state.npz")
+    assert lines[0].startswith("robot at (1.50, 0.90") and any(line.startswith("laser frontier at") for line in lines)

@@ -28,7 +28,10 @@ from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
 from minitask5.explorer.report import report_data, write_report
 from minitask5.explorer.settings import behaviour_config, blob_config, model_config
+from minitask5.explorer.state import state_bytes
+from minitask5.common.files import write_atomic
 from minitask5.common.geometry import Pose
+from minitask5.mapping.blacklist import Blacklist
 from minitask5.perception.camera_model import CameraPose, Intrinsics
 from minitask5.perception.objects import TrackedObject
 from minitask5.scan import ScanPoints, classify_scan, sectors, zero_means_no_return
@@ -118,6 +121,7 @@ class Mission:
         self.started: Optional[float] = None
         self.finished: Optional[str] = None
         self.start_pose: Optional[Pose] = None
+        self.pose: Optional[Pose] = None  # the latest pose a cycle decided on
         self.returning_since: Optional[float] = None  # s when the drive back to the start began
         self.returned_home: Optional[bool] = None
         self.paused = False
@@ -183,6 +187,7 @@ class Mission:
             pose = inp.pose
             self.log.info(f"explorer: mission started in frame {inp.frame} at ({pose[0]:.2f}, {pose[1]:.2f})")
         self.model.add_pose(inp.pose)
+        self.pose = inp.pose
         if inp.placed is not None:
             self.model.add_scan(inp.placed.laser_pose, inp.placed.points, inp.placed.stamp, inp.placed.grid_points)
         image = inp.image
@@ -282,10 +287,15 @@ class Mission:
         return report_data(self.model, self.finished, self._elapsed(now), self.returned_home, errors, self.unreached)
 
     def write_report(self, path: Path, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
-        """Write the report as it stands at ``now`` (s) to ``path`` (JSON, PNG and map beside it, each atomically;
-        see minitask5.explorer.report); returns it. ``errors``: the failed cycles (minitask5.guard)."""
-        return write_report(self.model, path, self.finished, self._elapsed(now), self.returned_home, errors,
-                            self.unreached)
+        """Write the report as it stands at ``now`` (s) to ``path`` (JSON, PNG and map beside it, and what the
+        explorer knew as ``<stem>_state.npz``, each atomically; see minitask5.explorer.report and .state); returns
+        it. ``errors``: the failed cycles (minitask5.guard)."""
+        report = write_report(self.model, path, self.finished, self._elapsed(now), self.returned_home, errors,
+                              self.unreached)
+        explore = self.arbiter.behaviours[-1]
+        kept_out = explore.given_up.kept_out(now) if hasattr(explore, "given_up") else Blacklist()
+        write_atomic(path.with_name(f"{path.stem}_state.npz"), state_bytes(self.model, self.pose, kept_out))
+        return report
 
     def _elapsed(self, now: float) -> float:
         """Seconds since the mission started at ``now`` (0 before it has)."""
