@@ -289,3 +289,15 @@ def test_missions_interrupted_hand_over_what_finished_once_and_say_how_many_were
         run_missions(specs, {world.name: 1.0}, 3, on_result=take)
     assert interrupted.value.ended == 1
     assert sorted(taken[1:]) == sorted({1, 2} - {taken[0]})  # each finished one once; the ended one never after
+
+
+def test_missions_started_at_once_never_get_the_same_master_port():
+    """--jobs 2 on scenario_retry: the kernel gave two missions starting together the same free port, and the
+    second roslaunch failed ("port ... is already in use"). Ports handed out are never handed out again."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from minitask5.evaluation.runner import free_port
+
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        ports = list(pool.map(lambda _: free_port(), range(600)))
+    assert len(set(ports)) == len(ports)

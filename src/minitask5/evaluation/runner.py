@@ -35,6 +35,8 @@ PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map
 _running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
 _ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
 _running_lock = threading.Lock()
+_ports_given: Set[int] = set()  # masters' ports handed out by free_port
+_ports_lock = threading.Lock()
 
 
 def policy_file(policy: str) -> Optional[Path]:
@@ -84,9 +86,17 @@ class MissionSpec:
 
 
 def free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
+    """A free TCP port on 127.0.0.1 for a mission's master, never one this process handed out before: the
+    kernel gave two missions starting at once the same port (the second roslaunch failed: "port ... is already
+    in use", "run_id on parameter server does not match")."""
+    with _ports_lock:
+        while True:
+            with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+                sock.bind(("127.0.0.1", 0))
+                port = int(sock.getsockname()[1])
+            if port not in _ports_given:
+                _ports_given.add(port)
+                return port
 
 
 def launch_command(spec: MissionSpec, port: int) -> List[str]:

@@ -10,7 +10,8 @@ move_base does: the first starts after half the timeout, each is followed by a q
 timeout of path following. Backing off is the short drive, forward or back, straight or on an
 arc, that best frees the body to turn (navigation/escape.py); where turning on the spot is not
 possible it comes first, and a robot at its goal that cannot turn to the goal's heading drives on
-to the goal point itself (when it lies ahead), then tries a backoff before giving the goal up. A logger (any callable taking a string) is handed in by the ROS layer.
+to the goal point itself (when it lies ahead), then tries a backoff before giving the goal up.
+A logger (any callable taking a string) is handed in by the ROS layer.
 """
 from __future__ import annotations
 
