@@ -39,6 +39,21 @@ def drive(pose, v, w, dt):
             math.atan2(math.sin(yaw + w * dt), math.cos(yaw + w * dt)))
 
 
+def drive_to_goal(nav, pose, walls, clearance: float, limit: float, dt: float = 0.1):
+    """Close the loop: the navigator's commands drive an ideal body among ``walls`` (map points) until its goal
+    ends or ``limit`` s pass, never into a wall; (last output, pose, time, messages)."""
+    t, out, moves = 0.0, None, []
+    while t < limit:
+        out = nav.update(t, pose, in_base(walls, pose), clearance=clearance)
+        if out.status != Status.ACTIVE:
+            break
+        moves.append(out.message)
+        pose = drive(pose, out.v, out.w, dt)
+        assert not footprint_hits(in_base(walls, pose), np.zeros((1, 3)), 0.0), (t, pose)
+        t += dt
+    return out, pose, t, moves
+
+
 def test_the_turn_radius_is_the_distance_to_the_farthest_corner_of_the_waffle():
     assert math.isclose(TURN_RADIUS, math.hypot(0.064 + 0.1405, 0.153), rel_tol=1e-6)
 
@@ -69,15 +84,7 @@ def test_a_navigator_at_its_goal_that_cannot_turn_drives_out_and_then_turns():
     start = (-0.97, -3.74 + 3.0, math.pi)  # the pocket, moved 3 m up into the room's free floor
     pocket = POCKET + np.array([0.0, 3.0])
     nav.set_goal(start[0], start[1], 1.5, now=0.0)  # turn to face up (2.0 rad, up and left, it reaches slowly)
-    pose, t, out, moves = start, 0.0, None, []
-    while t < 40.0:
-        out = nav.update(t, pose, in_base(pocket, pose), clearance=0.2)
-        if out.status != Status.ACTIVE:
-            break
-        moves.append(out.message)
-        pose = drive(pose, out.v, out.w, 0.1)
-        assert not footprint_hits(in_base(pocket, pose), np.zeros((1, 3)), 0.0), (t, pose)
-        t += 0.1
+    out, pose, t, moves = drive_to_goal(nav, start, pocket, clearance=0.2, limit=40.0)
     assert out.status == Status.SUCCEEDED, (out.message, pose)
     assert any(m.startswith("recovery: ") and m != "recovery: rotating" for m in moves)
 
@@ -92,16 +99,8 @@ def test_a_navigator_stopped_short_of_its_goal_where_it_cannot_turn_drives_on_to
     corridor = np.concatenate([outline(-2.0, -0.2, 0.0, -0.2), outline(-2.0, 0.2, 0.0, 0.2)])
     walls = np.concatenate([corridor, outline(0.0, -1.0, 2.0, 1.0)])
     walls = walls[~((walls[:, 0] == 0.0) & (np.abs(walls[:, 1]) < 0.19))]  # the room's west side open to the corridor
-    pose, t, out, moves = (-0.05, 0.0, 0.0), 0.0, None, []
     nav.set_goal(0.28, 0.0, math.pi / 2, now=0.0)
-    while t < 30.0:
-        out = nav.update(t, pose, in_base(walls, pose), clearance=1.0)
-        if out.status != Status.ACTIVE:
-            break
-        moves.append(out.message)
-        pose = drive(pose, out.v, out.w, 0.1)
-        assert not footprint_hits(in_base(walls, pose), np.zeros((1, 3)), 0.0), (t, pose)
-        t += 0.1
+    out, pose, t, moves = drive_to_goal(nav, (-0.05, 0.0, 0.0), walls, clearance=1.0, limit=30.0)
     assert out.status == Status.SUCCEEDED, (out.message, pose, t)
     assert pose[0] > 0.2 and t < 6.0, (pose, t)  # 3.5 s; 10.6 s by a backoff before
     assert not any(m.startswith("recovery: ") for m in moves), sorted(set(moves))
