@@ -92,6 +92,13 @@ def ray_argument(parser: argparse.ArgumentParser) -> None:
                              "the cluster at ADDRESS (its workers need minitask5); Ray is an optional extra")
 
 
+def check_ray(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """With ``--ray``: a parser error saying how to install Ray when it cannot be imported."""
+    problem = ray_problem() if args.ray is not None else None
+    if problem is not None:
+        parser.error(f"--ray: {problem}")
+
+
 def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
     """Defaults that depend on other arguments, and the combinations that make no sense (parser.error)."""
     if not args.world and not args.random:
@@ -111,8 +118,7 @@ def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
         parser.error("--prebuilt-map runs mission_map.launch, which takes no --navigator-params")
     if args.seeds < 1 or args.jobs < 1 or args.random < 0:
         parser.error("--seeds and --jobs must be at least 1, --random at least 0")
-    if args.ray is not None and ray_problem() is not None:
-        parser.error(f"--ray: {ray_problem()}")
+    check_ray(parser, args)
 
 
 def worlds_of(args: argparse.Namespace, out: Path) -> Dict[str, tuple]:

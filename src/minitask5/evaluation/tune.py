@@ -31,8 +31,8 @@ import yaml
 
 from minitask5.common.files import write_atomic
 from minitask5.common.params import ParamSpec
-from minitask5.evaluation.cli import ray_argument
-from minitask5.evaluation.distributed import RayRunner, ray_problem
+from minitask5.evaluation.cli import check_ray, ray_argument
+from minitask5.evaluation.distributed import RayRunner
 from minitask5.evaluation.oracle import oracle_time
 from minitask5.evaluation.results import mean_std, succeeded
 from minitask5.evaluation.runner import MissionSpec, interrupt_on_signals, run_missions
@@ -362,8 +362,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     parser.add_argument("--resume", action="store_true", help="continue the study in --out (else it must be new)")
     ray_argument(parser)
     args = parser.parse_args(argv)
-    if args.ray is not None and ray_problem() is not None:
-        parser.error(f"--ray: {ray_problem()}")
+    check_ray(parser, args)
     if not args.param:
         parser.error("name at least one --param (e.g. --param gain_weight)")
     try:

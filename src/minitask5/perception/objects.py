@@ -58,7 +58,9 @@ class ObjectMemory:
         """Associate ``sighting``, taken from image number ``frame`` (None: no image rule), with the memory;
         ``apart_from``: the sightings of that image that are of other objects. Returns its object."""
         weight = 1.0 / max(sighting.range, 0.3) ** 2
-        match = self.nearest(sighting.cls, sighting.x, sighting.y, self.config.association_radius, frame, apart_from)
+        seen_apart = self._seen_apart(frame, apart_from)
+        match = self._nearest_except(sighting.cls, sighting.x, sighting.y, self.config.association_radius,
+                                     {o.uid for o in seen_apart})
         if match is None:
             self._next_uid += 1
             match = TrackedObject(sighting.cls, sighting.x, sighting.y, 1, weight, now, uid=self._next_uid)
@@ -69,7 +71,7 @@ class ObjectMemory:
             match.y = (match.y * match.weight + sighting.y * weight) / total
             match.weight, match.sightings = total, match.sightings + 1
         if frame is not None:
-            self._note_frame(match, sighting, frame, apart_from)
+            self._note_frame(match, sighting, frame, seen_apart)
         if match.number is None and match.sightings >= self.config.min_sightings:
             same = self._found_near(match)
             if same is not None:
@@ -79,10 +81,12 @@ class ObjectMemory:
             self.on_found(match)
         return match
 
-    def _note_frame(self, match: TrackedObject, sighting: Sighting, frame: int, apart_from: Sequence[Sighting]
+    @staticmethod
+    def _note_frame(match: TrackedObject, sighting: Sighting, frame: int, seen_apart: Sequence[TrackedObject]
                     ) -> None:
-        """Record that ``match`` was seen in image ``frame``, apart from the objects ``apart_from`` went to."""
-        for other in self._seen_apart(frame, apart_from):
+        """Record that ``match`` was seen in image ``frame``, apart from the objects ``seen_apart`` (those the
+        image's other sightings went to)."""
+        for other in seen_apart:
             if other is not match:
                 match.apart.add(other.uid)
                 other.apart.add(match.uid)
@@ -119,7 +123,11 @@ class ObjectMemory:
                 apart_from: Sequence[Sighting] = ()) -> Optional[TrackedObject]:
         """The remembered object of ``cls`` nearest (x, y) within ``radius`` m, if any; none that a sighting of
         ``apart_from`` (of other objects, in the same image ``frame``) went to."""
-        apart = {o.uid for o in self._seen_apart(frame, apart_from)}
+        return self._nearest_except(cls, x, y, radius, {o.uid for o in self._seen_apart(frame, apart_from)})
+
+    def _nearest_except(self, cls: str, x: float, y: float, radius: float, apart: Set[int]
+                        ) -> Optional[TrackedObject]:
+        """The remembered object of ``cls`` nearest (x, y) within ``radius`` m whose uid is not in ``apart``."""
         best, best_d = None, radius
         for obj in self.objects:
             d = math.hypot(obj.x - x, obj.y - y)
