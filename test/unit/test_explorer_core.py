@@ -1187,3 +1187,23 @@ def test_the_saved_state_gives_the_same_targets_offline(tmp_path):
     assert again.targets(pose, kept_out) == model.targets(pose, kept_out)
     lines = describe_state(tmp_path / "report_state.npz")
     assert lines[0].startswith("robot at (1.50, 0.90") and any(line.startswith("laser frontier at") for line in lines)
+
+
+def test_a_tile_ahead_that_nothing_clears_hands_control_back_to_exploring_for_a_while():
+    """In-process training seed 3 with the tuned gain weight: beside a tile and walls, neither turn nor the way
+    out cleared the tile ahead; 'avoid blue tile' held the robot on the spot for 136 s and the mission ended
+    'stuck'. After TILE_HOLD_LIMIT the goals (which the planner keeps off the tile) have the robot again."""
+    from minitask5.explorer.behaviours import TILE_HOLD_LIMIT, TILE_QUIET_TIME
+
+    arb = arbiter()
+    arb.step(context(now=0.0, goal_state="idle"))
+    names = {}
+    for t in np.arange(0.1, TILE_HOLD_LIMIT + TILE_QUIET_TIME + 2.0, 0.1):
+        ctx = context(now=t, tile=True, x=0.1 * t)  # driving forward, the tile ahead all the while
+        ctx.turn_room = lambda angle: (False, False)
+        ctx.drive_ok = lambda v, w: False
+        ctx.escape = lambda: None
+        names[round(t, 1)] = arb.step(ctx)[1].name
+    assert names[5.0] == names[19.5] == "avoid blue tile"
+    assert names[20.5] == names[TILE_HOLD_LIMIT + TILE_QUIET_TIME - 0.5] == "explore"
+    assert names[TILE_HOLD_LIMIT + TILE_QUIET_TIME + 1.0] == "avoid blue tile"  # quiet is over

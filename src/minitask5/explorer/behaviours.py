@@ -29,6 +29,8 @@ MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
 MIN_MOTION = 0.1  # m: driving less than this is not moving (a goal stalls, a robot with goals failing is wedged)
 TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
+TILE_HOLD_LIMIT = 20.0  # s with a tile ahead all the while after which avoiding it hands control back
+TILE_QUIET_TIME = 15.0  # s after that hand-back in which a tile ahead does not take control again
 TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
 TILE_TRIGGER_MOTION = 0.005  # m a cycle's forward motion must exceed for a tile ahead to trigger (0.05 m/s at 10 Hz)
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
@@ -196,7 +198,9 @@ class AvoidTile(Behaviour):
     Only forward motion triggers it: a robot turning on the spot (the navigator facing its path, which passes
     between two tiles) sweeps the strip over a tile 0.4 m off without driving toward it, and turning it back
     each time locked the two in a dance until the mission ended stuck. Once triggered it holds while the tile
-    stays ahead."""
+    stays ahead, for TILE_HOLD_LIMIT at most: a body between a tile and walls that neither turns nor a way out
+    clears (training seed 3, tuned gain weight: 136 s on the spot, then ``stuck``) hands control back for
+    TILE_QUIET_TIME, to goals that the planner keeps off the tile."""
 
     name = "avoid blue tile"
 
@@ -210,11 +214,15 @@ class AvoidTile(Behaviour):
         self.active_since = math.inf  # s: when the tile ahead came (inf: none ahead)
         self.last_pose: Optional[Pose] = None  # at the previous cycle
         self.forward = False  # the robot drove forward since the previous cycle
+        self.quiet_until = -math.inf  # s: handed control back after TILE_HOLD_LIMIT; no trigger until then
 
     def observe(self, ctx: Context) -> None:
         """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
         start a half turn."""
         self._observe_motion(ctx.pose)
+        if self.active and ctx.now - self.active_since >= TILE_HOLD_LIMIT:
+            self.active, self.last_release = False, ctx.now
+            self.quiet_until, self.turn_around_until = ctx.now + TILE_QUIET_TIME, None
         wanted = self._wanted(ctx)
         if wanted and not self.active:
             self.active, self.active_since = True, ctx.now
@@ -237,6 +245,8 @@ class AvoidTile(Behaviour):
             > TILE_TRIGGER_MOTION
 
     def _wanted(self, ctx: Context) -> bool:
+        if ctx.now < self.quiet_until:
+            return False
         tile = ctx.tile_ahead and (self.active or self.forward)
         return tile or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
 
