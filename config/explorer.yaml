@@ -70,8 +70,8 @@ keepout_radius: 0.27
 tile_clearance: 0.203
 # Goals keep this far from obstacles where the area allows, so that the body can turn on the spot there (the waffle's corners swing out to 0.26 m). [m]
 turn_clearance: 0.28
-# How far short of a goal move_base may stop (its xy_goal_tolerance): a frontier goal faces its frontier only where the body can turn anywhere on that last stretch of the way, else it keeps the heading the robot arrives with. [m]
-goal_xy_tolerance: 0.25
+# How far short of a goal move_base may stop (its xy_goal_tolerance, e.g. 0.25): a frontier goal faces its frontier only where the body can turn anywhere on that last stretch of the way, else it keeps the heading the robot arrives with; 0: always faces its frontier (the arrival heading led a robot into a pocket it could not turn out of on hard_1). [m]
+goal_xy_tolerance: 0.0
 # ~keepout and ~keepout_cloud hold the tiles grown by this much, except within tile_clearance of the driven path (the way in stays a way out): move_base keeps the footprint's edge off a lethal cell's centre, not off the cell, and drove onto tiles through strips beside them without it (mission.launch sets 0: the embedded navigator keeps tile_clearance). [m]
 keepout_margin: 0.05
 # Height of the ~keepout_cloud points (inside an obstacle layer's min/max_obstacle_height). [m]

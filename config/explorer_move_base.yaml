@@ -7,5 +7,3 @@
 # explorer's goals and paths where DWA drives; straight passages of 0.5 m stay open.
 # Clearance the planner keeps from obstacles (keep equal to the costmap's inscribed radius or more). [m]
 robot_radius: 0.18
-# How far short of a goal move_base may stop: dwa_waffle.yaml's xy_goal_tolerance. [m]
-goal_xy_tolerance: 0.1

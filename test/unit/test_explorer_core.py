@@ -1126,7 +1126,7 @@ def test_nothing_left_on_a_map_no_scan_has_reached_is_no_end_of_the_mission():
     assert explore.act(context(now=5.0 * patience + 0.2, targets=[])).done == "explored"
 
 
-def _corridor_to_a_side_frontier(width: float) -> WorldModel:
+def _corridor_to_a_side_frontier(width: float, goal_xy_tolerance: float = 0.25) -> WorldModel:
     """A 3 m x 3 m map: a corridor of ``width`` m running north along x = 1.5 m, walls elsewhere, and
     unknown floor east of its top end (a frontier beside the corridor, not ahead of it)."""
     from minitask5.maps import GridMap
@@ -1135,7 +1135,7 @@ def _corridor_to_a_side_frontier(width: float) -> WorldModel:
     west, east = int(round((1.5 - width / 2) / 0.05)), int(round((1.5 + width / 2) / 0.05))
     data[4:52, west:east] = 0
     data[40:52, east:58] = -1
-    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(0, 0, 3, 3))))
+    model = WorldModel(ModelConfig(grid=GridConfig(initial_extent=(0, 0, 3, 3)), goal_xy_tolerance=goal_xy_tolerance))
     model.seed_map(GridMap(data, 0.05, (0.0, 0.0)))
     return model
 
@@ -1150,6 +1150,8 @@ def test_a_frontier_goal_where_the_body_cannot_turn_keeps_the_heading_it_arrives
     assert narrow and abs(wrap_angle(narrow[0].yaw - math.pi / 2)) < 0.4, narrow
     wide = [t for t in _corridor_to_a_side_frontier(1.2).targets(pose, Blacklist()) if t.kind == "frontier"]
     assert wide and wrap_angle(wide[0].yaw - math.pi / 2) < -0.3, wide  # turned towards the frontier, east
+    off = [t for t in _corridor_to_a_side_frontier(0.45, 0.0).targets(pose, Blacklist()) if t.kind == "frontier"]
+    assert off and wrap_angle(off[0].yaw - math.pi / 2) < -0.3, off  # the rule off (the default): it faces it
 
 
 def test_approach_cells_lead_back_along_the_cheapest_way():

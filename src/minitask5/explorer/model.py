@@ -52,7 +52,7 @@ class ModelConfig:
     keepout_radius: float = 0.27  # m: goals keep this far off tiles, so the body can turn there
     tile_clearance: float = TILE_CLEARANCE  # m: paths keep this far off tiles, as the planner's hard limit
     turn_clearance: float = 0.28  # m: goals keep this far from obstacles where they can, so the body can turn there
-    goal_xy_tolerance: float = 0.25  # m: move_base may stop this far short of a goal (frontier headings)
+    goal_xy_tolerance: float = 0.0  # m: move_base may stop this far short of a goal (frontier headings; 0: off)
     detection_range: float = 3.5  # m
     found_margin: float = 0.4  # m beyond the association radius within which a blob is a known object
     apart_radius: float = 0.4  # m: two blobs of one class in one image, a gap behind them, this far apart: two objects

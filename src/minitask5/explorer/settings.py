@@ -81,9 +81,10 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "0.05 m (keep equal to the navigator's).", 0.16),
     P("turn_clearance", float, 0.28, "m", "Goals keep this far from obstacles where the area allows, so that the "
       "body can turn on the spot there (the waffle's corners swing out to 0.26 m).", 0.05),
-    P("goal_xy_tolerance", float, 0.25, "m", "How far short of a goal move_base may stop (its xy_goal_tolerance): "
-      "a frontier goal faces its frontier only where the body can turn anywhere on that last stretch of the "
-      "way, else it keeps the heading the robot arrives with.", 0.0),
+    P("goal_xy_tolerance", float, 0.0, "m", "How far short of a goal move_base may stop (its xy_goal_tolerance, "
+      "e.g. 0.25): a frontier goal faces its frontier only where the body can turn anywhere on that last stretch "
+      "of the way, else it keeps the heading the robot arrives with; 0: always faces its frontier (the arrival "
+      "heading led a robot into a pocket it could not turn out of on hard_1).", 0.0),
     P("keepout_margin", float, 0.05, "m", "~keepout and ~keepout_cloud hold the tiles grown by this much, except "
       "within tile_clearance of the driven path (the way in stays a way out): move_base keeps the footprint's "
       "edge off a lethal cell's centre, not off the cell, and drove onto tiles through strips beside them "

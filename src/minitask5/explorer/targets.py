@@ -99,6 +99,8 @@ class TargetSearch:
         last ``goal_xy_tolerance`` m to the goal ``cell`` (roomy cells all the way); else the heading it arrives
         with (over the last ARRIVAL_HEADING_CELLS cells at least), so that move_base has no turn to make where
         the body has no room for one: stopped short of the goal, a blocked turn ends in recoveries and an abort."""
+        if self.model.config.goal_xy_tolerance <= 0.0:
+            return wanted
         resolution = self.model.grid.geometry.resolution
         stretch = int(math.ceil(self.model.config.goal_xy_tolerance / resolution))
         way = approach_cells(costs, cell, max(stretch, ARRIVAL_HEADING_CELLS))
