@@ -62,7 +62,7 @@ costmap_publish_frequency: 1.0
 fault_seed: 0
 # Share of accepted goals aborted on purpose, fault_abort_after later. [-]
 fault_abort_share: 0.0
-# The first this many accepted goals at least fault_abort_min_distance away are aborted on purpose, fault_abort_after later (a goal that fails once). [-]
+# This many goals at least fault_abort_min_distance away are aborted on purpose, fault_abort_after later: the first ones still running then (a goal that fails once). [-]
 fault_abort_first: 0
 # Goals nearer the robot than this when accepted do not count for fault_abort_first. [m]
 fault_abort_min_distance: 0.0

@@ -435,6 +435,15 @@ def test_the_first_goals_can_be_doomed_to_an_abort_whatever_the_share():
         doomed.append(far_only.abort_due(0.0))
         far_only.goal_ended()
     assert doomed == [False, True, False]  # the near one does not count
+    replaced = NavFaults(NavFaultConfig(abort_first=1, abort_after=1.0, abort_min_distance=1.0),
+                         np.random.default_rng(0))
+    replaced.goal_accepted(0.0, 2.0)  # a far goal the explorer replaces before its abort is due
+    assert not replaced.abort_due(0.5)
+    replaced.goal_accepted(0.5, 1.5)  # so the next far one is doomed in its place
+    assert [replaced.abort_due(t) for t in (1.4, 1.5, 1.6)] == [False, True, False]
+    replaced.goal_ended()
+    replaced.goal_accepted(3.0, 2.0)
+    assert not replaced.abort_due(9.0) and replaced.aborted == 1
 
 
 @pytest.mark.parametrize("offset", [0.0, 0.013, 0.025, 0.038])

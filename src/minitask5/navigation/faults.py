@@ -1,6 +1,8 @@
 """Seeded navigator faults, for testing the explorer against a move_base that misbehaves.
 
-- aborts a share of the goals it accepted, or the first few, a while after accepting them;
+- aborts a share of the goals it accepted, or the first few far ones, a while after accepting them (a far goal
+  replaced before its abort was due does not use up one of the first few: the fault strikes however soon the
+  explorer changes its mind);
 - is absent at the start: the action server comes up only after a delay;
 - dies mid-mission (once: a respawned navigator does not die again).
 
@@ -20,7 +22,7 @@ class NavFaultConfig:
     """Share of goals aborted (0..1), and delays (s; 0 = no such fault)."""
 
     abort_share: float = 0.0
-    abort_first: int = 0  # the first this many accepted goals at least abort_min_distance away are aborted too
+    abort_first: int = 0  # this many goals at least abort_min_distance away are aborted too, the first ones that last
     abort_min_distance: float = 0.0  # m from the robot when accepted
     abort_after: float = 2.0  # s after the goal was accepted
     start_delay: float = 0.0  # s of sim time before the action server starts
@@ -36,7 +38,8 @@ class NavFaults:
         self.exited_before = exited_before
         self.abort_at: Optional[float] = None
         self.aborted = 0
-        self.accepted = 0
+        self.first_aborted = 0  # aborts done for abort_first
+        self.doomed_first = False  # whether the running goal's abort counts for abort_first
 
     def server_may_start(self, now: float) -> bool:
         return now >= self.config.start_delay
@@ -45,13 +48,12 @@ class NavFaults:
         """Draw whether the goal accepted at ``now``, ``distance`` m from the robot, will be aborted, and when."""
         cfg = self.config
         doomed = cfg.abort_share > 0 and self.rng.random() < cfg.abort_share
-        if distance >= cfg.abort_min_distance:
-            self.accepted += 1
-            doomed = doomed or self.accepted <= cfg.abort_first
-        self.abort_at = now + self.config.abort_after if doomed else None
+        self.doomed_first = distance >= cfg.abort_min_distance and self.first_aborted < cfg.abort_first
+        self.abort_at = now + self.config.abort_after if doomed or self.doomed_first else None
 
     def goal_ended(self) -> None:
         self.abort_at = None
+        self.doomed_first = False
 
     def abort_due(self, now: float) -> bool:
         """Whether the running goal must be aborted now (once per doomed goal)."""
@@ -59,6 +61,8 @@ class NavFaults:
             return False
         self.abort_at = None
         self.aborted += 1
+        self.first_aborted += self.doomed_first
+        self.doomed_first = False
         return True
 
     def exit_due(self, now: float) -> bool:

@@ -59,8 +59,8 @@ NAV_PARAMS: Tuple[ParamSpec, ...] = (
     P("fault_seed", int, 0, "-", "Seed of the injected faults.", 0),
     P("fault_abort_share", float, 0.0, "-", "Share of accepted goals aborted on purpose, fault_abort_after later.",
       0.0, 1.0),
-    P("fault_abort_first", int, 0, "-", "The first this many accepted goals at least fault_abort_min_distance "
-      "away are aborted on purpose, fault_abort_after later (a goal that fails once).", 0),
+    P("fault_abort_first", int, 0, "-", "This many goals at least fault_abort_min_distance away are aborted on "
+      "purpose, fault_abort_after later: the first ones still running then (a goal that fails once).", 0),
     P("fault_abort_min_distance", float, 0.0, "m", "Goals nearer the robot than this when accepted do not count "
       "for fault_abort_first.", 0.0),
     P("fault_abort_after", float, 2.0, "s", "When a goal picked for an injected abort is aborted.", 0.0),
