@@ -55,6 +55,24 @@ def test_a_tile_ahead_preempts_an_active_goal_and_explore_resumes_after():
     assert behaviour.name == "explore" and command.goal is not None  # re-sent after the suppression
 
 
+@pytest.mark.parametrize("interruption", ["hold", "takeover"])
+def test_a_goal_aborted_in_a_cycle_explore_does_not_act_in_counts_as_failed(interruption):
+    """move_base gives a goal's outcome once: aborted during a hold (a stale scan) or in the cycle a higher
+    behaviour took over, it still counts, and the goal is not sent again as if merely dropped."""
+    logs = []
+    arb = Arbiter(default_behaviours(BehaviourConfig(), logs.append))
+    targets = [Target(2.0, 0.0, 0.0, "frontier", 1.0), Target(0.0, 2.0, 0.0, "frontier", 0.5)]
+    command, _ = arb.step(context(targets=targets))
+    assert command.goal == (2.0, 0.0, 0.0)
+    aborted = context(now=0.1, goal_state="aborted", targets=targets, front=3.0 if interruption == "hold" else 0.2)
+    if interruption == "hold":
+        aborted.hold = "the latest scan is stale"
+    arb.step(aborted)
+    assert any("move_base aborted it: tried again in" in line for line in logs), logs
+    command, behaviour = arb.step(context(now=0.2, targets=targets))
+    assert behaviour.name == "explore" and command.goal == (0.0, 2.0, 0.0)  # the other frontier, not a re-send
+
+
 def test_a_tile_ahead_with_no_room_to_turn_backs_off_or_takes_a_way_out():
     arb = arbiter()
     ctx = context(tile=True)

@@ -122,6 +122,10 @@ class Behaviour:
         """HoldStill holds the robot still before this behaviour is asked (a pause, a stale scan, a blind
         camera): whatever the behaviour times must not count that wait."""
 
+    def goal_ended(self, ctx: Context) -> None:
+        """The move_base goal ended (``ctx.goal_state``: succeeded or aborted) in a cycle this active behaviour
+        does not act in (a hold, or a takeover): the outcome is given once, so it is handed over here."""
+
     def wants(self, ctx: Context) -> bool:
         raise NotImplementedError
 
@@ -614,6 +618,10 @@ class Explore(Behaviour):
         self.stall_clock.note(ctx.now, ctx.path_length)
         return self.stall_clock.still_for(ctx.now) > self.config.goal_stall_time
 
+    def goal_ended(self, ctx: Context) -> None:
+        if self.goal is not None and self.sent:
+            self._check_goal(ctx)  # counted as when it acts; a hold's or a takeover's cancel comes after
+
     def suppress(self) -> Command:
         self.interrupted = self.interrupted or self.sent
         self.sent = False  # re-send (or re-choose) when resumed
@@ -667,6 +675,9 @@ class Arbiter:
 
     def step(self, ctx: Context) -> Tuple[Command, Behaviour]:
         chosen = next(b for b in self.behaviours if _observed(b, ctx).wants(ctx))
+        if ctx.goal_state in ("succeeded", "aborted") and self.active is not None \
+                and (chosen.holds or chosen is not self.active):
+            self.active.goal_ended(ctx)
         if chosen.holds:
             self.hold()
             return chosen.act(ctx), chosen
