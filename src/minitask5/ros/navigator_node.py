@@ -109,9 +109,6 @@ class NavigatorNode:
         """Apply the injected faults due at ``now``; False when the node is to die."""
         t = now.to_sec()
         self._start_server(now)
-        if self._active and self.faults.abort_due(t):
-            self.core.cancel()
-            self._finish(Status.ABORTED, "injected fault: goal aborted on purpose")
         if self.faults.exit_due(t):
             rospy.set_param("~fault_exited", True)
             rospy.logerr(f"navigator: injected fault: exiting at {t:.1f} s")
@@ -140,6 +137,9 @@ class NavigatorNode:
         self.guard.working_on = "the goal"
         pose, why = lookup_pose2(self.tf, self.p["global_frame"], self.p["robot_base_frame"])
         self._take_goals(now, simple)
+        if self._active and self.faults.abort_due(now.to_sec()):  # after the requests: a cancelled goal is spared
+            self.core.cancel()
+            self._finish(Status.ABORTED, "injected fault: goal aborted on purpose")
         self.guard.working_on = f"the scan on {rospy.resolve_name('scan')}"
         points, clearance, scan_ok = self.intake.use(scan, now, pose)
         self.guard.working_on = "following the plan"
