@@ -22,7 +22,7 @@ from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence
 
 import numpy as np
 
-from minitask5.explorer.behaviours import Arbiter, Command, Context, default_behaviours
+from minitask5.explorer.behaviours import Arbiter, Command, Context, Explore, default_behaviours
 from minitask5.explorer.camera_watch import CameraWatch
 from minitask5.explorer.model import WorldModel
 from minitask5.explorer.progress import ProgressWatch
@@ -279,8 +279,13 @@ class Mission:
         self.arbiter.reconfigure(behaviour_config(self.p))
 
     @property
+    def explore(self) -> Optional[Explore]:
+        """The arbiter's Explore behaviour (None in an arbiter built without one)."""
+        return next((b for b in self.arbiter.behaviours if isinstance(b, Explore)), None)
+
+    @property
     def unreached(self) -> List:
-        return list(getattr(self.arbiter.behaviours[-1], "unreached", ()))
+        return list(self.explore.unreached) if self.explore is not None else []
 
     def report_data(self, now: float, errors: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
         """The report as it stands at ``now`` (s), not written (see minitask5.explorer.report)."""
@@ -292,8 +297,7 @@ class Mission:
         it. ``errors``: the failed cycles (minitask5.guard)."""
         report = write_report(self.model, path, self.finished, self._elapsed(now), self.returned_home, errors,
                               self.unreached)
-        explore = self.arbiter.behaviours[-1]
-        kept_out = explore.given_up.kept_out(now) if hasattr(explore, "given_up") else Blacklist()
+        kept_out = self.explore.given_up.kept_out(now) if self.explore is not None else Blacklist()
         write_atomic(path.with_name(f"{path.stem}_state.npz"), state_bytes(self.model, self.pose, kept_out))
         return report
 

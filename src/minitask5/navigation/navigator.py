@@ -36,6 +36,7 @@ __all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
 RESEND_WINDOW = 5.0  # s: a goal sent again this soon after its cancel continues where it stopped
 RESEND_TOLERANCE = 0.3  # m: and this near the cancelled one
 CLOSE_IN_TOLERANCE = 0.05  # m: a robot at its goal that cannot turn there drives on to this near the goal point
+CLOSE_IN_MIN_DISTANCE = CLOSE_IN_TOLERANCE + 0.02  # m: nearer the goal point than this, driving on gains nothing
 CLOSE_IN_TIME = 6.0  # s it may take for that before it turns (or backs off) where it is
 
 
@@ -161,7 +162,7 @@ class Navigator:
         if now - goal.turning_since > 2.0 * cfg.progress_timeout:
             return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
         out = self._turn_to_heading(goal, now, pose[2], points)
-        if out.v == 0.0 and out.w == 0.0 and not goal.closed_in and distance > CLOSE_IN_TOLERANCE + 0.02:
+        if out.v == 0.0 and out.w == 0.0 and not goal.closed_in and distance > CLOSE_IN_MIN_DISTANCE:
             goal.closed_in = True  # once: a goal point behind or beside would need the turn it cannot make
             bearing = wrap_angle(math.atan2(goal.y - pose[1], goal.x - pose[0]) - pose[2])
             if abs(bearing) < cfg.controller.rotate_in_place_angle:
