@@ -1008,6 +1008,26 @@ def test_a_mission_with_nothing_left_but_a_room_behind_a_slit_ends_unreachable_n
     assert explore.act(context(now=5.0 + patience, targets=[])).done == "explored"  # nothing closed: explored
 
 
+@pytest.mark.parametrize("between", ["takeover", "hold", "targets"])
+def test_the_end_waits_for_done_patience_of_acts_in_a_row_that_found_nothing(between):
+    """Two cycles with no target, seconds apart, are no end when something came between: a higher behaviour
+    (the robot turned off a tile into the planner's margin, where no path leaves for a moment), a hold, or a
+    cycle that found a target."""
+    arb = arbiter()
+    patience = BehaviourConfig().done_patience
+    assert arb.step(context(now=0.0, targets=[]))[0].done is None
+    if between == "takeover":
+        assert arb.step(context(now=0.5, front=0.2, targets=[]))[1].name == "avoid obstacle"
+    elif between == "hold":
+        held = context(now=0.5, targets=[])
+        held.hold = "the latest scan is stale"
+        arb.step(held)
+    else:
+        assert arb.step(context(now=0.5))[0].goal is not None
+    assert arb.step(context(now=patience + 1.0, targets=[]))[0].done is None  # its patience starts again
+    assert arb.step(context(now=2 * patience + 1.0, targets=[]))[0].done == "explored"
+
+
 def test_a_goal_dropped_from_outside_is_sent_again_on_its_old_clock():
     arb = arbiter()
     assert arb.step(context(now=0.0))[0].goal == (2.0, 0.0, 0.0)

@@ -450,7 +450,8 @@ class Explore(Behaviour):
         self.checked_at = -math.inf
         self.given_up = GivenUp(RetryConfig(config.blacklist_tolerance, config.goal_retries, config.goal_retry_after))
         self.unreached: List[Unreached] = []  # set when the mission ends: targets left, given up for good
-        self.nothing_since: Optional[float] = None
+        self.nothing_since: Optional[float] = None  # start of the unbroken run of acts that found no target
+        self.found_nothing = False  # whether the latest act found no target
         self.goals_sent = 0
         self.last_send = -math.inf  # sim s of the latest send of the current goal
         self.stall_clock = MotionClock(MIN_MOTION)  # the goal under way stalls: restarted at each send
@@ -462,6 +463,9 @@ class Explore(Behaviour):
         return True
 
     def act(self, ctx: Context) -> Command:
+        if not self.found_nothing:
+            self.nothing_since = None  # the patience counts only acts in a row that all found nothing
+        self.found_nothing = False
         if ctx.goal_state == "unavailable":
             return Command(drive=(0.0, 0.0))
         self.back_out.clock.note(ctx.now, ctx.path_length)
@@ -496,8 +500,9 @@ class Explore(Behaviour):
         return targets
 
     def _nothing_left(self, ctx: Context) -> Command:
-        """No target: the mission ends after ``done_patience`` s of it on a map that is being updated."""
-        self.goal = None
+        """No target: the mission ends after ``done_patience`` s of it (acts in a row, no hold or takeover
+        between) on a map that is being updated."""
+        self.goal, self.found_nothing = None, True
         if self.nothing_since is None and math.isfinite(ctx.map_updated_at):
             self.nothing_since = ctx.now
         if self.nothing_since is not None and ctx.now - self.nothing_since >= self.config.done_patience \
@@ -574,6 +579,7 @@ class Explore(Behaviour):
 
     def hold(self) -> None:
         self.back_out.clock.hold()  # a pause is not a wedge: the clock starts again at the next act
+        self.found_nothing = False  # nor a wait for the end: its patience starts again too
 
     @property
     def blacklist(self) -> Blacklist:
@@ -623,6 +629,7 @@ class Explore(Behaviour):
             self._check_goal(ctx)  # counted as when it acts; a hold's or a takeover's cancel comes after
 
     def suppress(self) -> Command:
+        self.found_nothing = False
         self.interrupted = self.interrupted or self.sent
         self.sent = False  # re-send (or re-choose) when resumed
         self.goal = None
