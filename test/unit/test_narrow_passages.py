@@ -191,3 +191,27 @@ def test_a_body_beside_a_wall_asked_to_turn_away_from_it_never_steers_toward_it(
                 assert limited and w_safe <= 0.0, (wall_y, seed, w, v_safe, w_safe)
                 crawled += v_safe > 0.0
     assert crawled >= 18  # of 27: mostly it crawls on, turning away gently or going straight
+
+
+def corridor_of_hard_1(spawn):
+    """hard_1 of the hard set: a corridor 1.45 m wide; a tile on its south wall leaves 0.474 m to its north wall
+    (x 3.19-3.69), and the robot stands at ``spawn`` (x, y, yaw)."""
+    walls = [{"center": [4.6, 0.0], "size": [9.35, 0.15]}, {"center": [3.129, 1.6], "size": [2.942, 0.15]},
+             {"center": [0.48, 1.6], "size": [0.959, 0.15]}, {"center": [5.301, 1.6], "size": [1.401, 0.15]},
+             {"center": [0.0, 2.0], "size": [4.0, 0.15], "yaw": math.pi / 2},
+             {"center": [6.5, 1.0], "size": [2.0, 0.15], "yaw": math.pi / 2},
+             {"center": [3.0, 4.0], "size": [7.0, 0.15]},
+             {"center": [4.6, 2.814], "size": [2.428, 0.15], "yaw": math.pi / 2}]
+    return parse_world({"name": "strip", "robot": {"pose": list(spawn)}, "walls": walls,
+                        "tiles": [{"center": [3.442, 0.573], "size": [0.5, 0.956]}]})
+
+
+@pytest.mark.xfail(strict=True, reason="issue 15, open (session 20): every command but a straight crawl into the "
+                                       "wall is refused, and the goal is aborted")
+def test_a_body_that_entered_a_strip_angled_at_its_wall_gets_out_along_it():
+    """hard_1 seed 2 and hard_11 seeds 1 and 2 (gain_weight 2.7, session 20) ended `stuck` this way: the plan kept
+    0.04 m north of the strip's middle (the explorer's tile and wall cells), the body entered heading 0.15 rad into
+    the wall 0.04 m off it, every turn away swung its rear in, the crawl went straight on, and it stood pressed
+    0.01 m off the wall, laser noise hiding even that, with 1.2 m of corridor beside it."""
+    status, seconds, touches = drive(corridor_of_hard_1((3.6, 1.322, 2.99)), (2.62, 1.18), seed=1)
+    assert (status, touches) == (Status.SUCCEEDED, 0), seconds
