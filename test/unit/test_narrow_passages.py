@@ -206,12 +206,11 @@ def corridor_of_hard_1(spawn):
                         "tiles": [{"center": [3.442, 0.573], "size": [0.5, 0.956]}]})
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15, open (session 20): every command but a straight crawl into the "
-                                       "wall is refused, and the goal is aborted")
 def test_a_body_that_entered_a_strip_angled_at_its_wall_gets_out_along_it():
     """hard_1 seed 2 and hard_11 seeds 1 and 2 (gain_weight 2.7, session 20) ended `stuck` this way: the plan kept
     0.04 m north of the strip's middle (the explorer's tile and wall cells), the body entered heading 0.15 rad into
-    the wall 0.04 m off it, every turn away swung its rear in, the crawl went straight on, and it stood pressed
-    0.01 m off the wall, laser noise hiding even that, with 1.2 m of corridor beside it."""
+    the wall 0.04 m off it, and the laser's noise along the wall (its nearest points 0.02-0.03 m in) refused every
+    turn away: the crawl went straight on until it stood pressed 0.01 m off the wall. The safety check now takes
+    hits on a surface at their neighbours' median range (sensing.smoothed_hits); before, the navigator aborted."""
     status, seconds, touches = drive(corridor_of_hard_1((3.6, 1.322, 2.99)), (2.62, 1.18), seed=1)
     assert (status, touches) == (Status.SUCCEEDED, 0), seconds

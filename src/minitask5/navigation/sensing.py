@@ -15,6 +15,8 @@ from minitask5.scan import FRONT_HALF_ANGLE, ScanPoints, inverse_pose, transform
 
 NEAR_POINTS_RANGE = 1.5  # m: scan points within this range of the robot feed the safety check
 NEAR_KEEPOUT_RANGE = 1.0  # m: tile cells within this range of the robot feed the safety check
+SMOOTH_HALF_WINDOW = 2  # beams each side whose median range a hit is pulled to, on a surface
+SMOOTH_BAND = 0.03  # m: a hit this near its neighbours' median lies on the same surface (3 sigma of Gazebo's noise)
 
 
 def mark_scan(costmap: Costmap, laser_pose: Pose, scan: ScanPoints, raytrace_range: float) -> None:
@@ -30,7 +32,7 @@ def near_points(scan: ScanPoints, scan_in_base: Pose, costmap: Costmap, pose: Op
                 ) -> Tuple[np.ndarray, float]:
     """(points, clearance): the scan's hits and the tile cells near the body (base frame, m), and the distance
     ahead (m) to the nearest hit in the front sector."""
-    in_base = transform_points(scan.hits, *scan_in_base)
+    in_base = transform_points(smoothed_hits(scan), *scan_in_base)
     near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
     ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
     clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
@@ -48,3 +50,22 @@ def keepout_points(costmap: Costmap, pose: Optional[Pose]) -> np.ndarray:
     centres = geometry.centers_of(rows, cols)
     centres = centres[np.hypot(centres[:, 0] - pose[0], centres[:, 1] - pose[1]) <= NEAR_KEEPOUT_RANGE]
     return transform_points(centres, *inverse_pose(*pose))
+
+
+def smoothed_hits(scan: ScanPoints) -> np.ndarray:
+    """The scan's hits (laser frame, m), each on a surface pulled to the median range of its beam and the
+    SMOOTH_HALF_WINDOW beams each side: along a wall the noise's nearest points, which the safety check's
+    clearance takes, come in by ~2.5 sigma and refused every move of a body beside it. A hit farther than
+    SMOOTH_BAND from that median (a chair leg, an edge) is kept as it is, so nothing thin is lost."""
+    ranges, angles = scan.hit_ranges, scan.hit_angles
+    if ranges.size < 3:
+        return scan.hits
+    step = float(np.median(np.diff(angles))) if ranges.size > 1 else 0.0
+    window = []
+    for shift in range(-SMOOTH_HALF_WINDOW, SMOOTH_HALF_WINDOW + 1):
+        index = np.clip(np.arange(ranges.size) + shift, 0, ranges.size - 1)
+        neighbour = np.where(np.abs(angles[index] - angles - shift * step) <= 0.5 * abs(step), ranges[index], np.nan)
+        window.append(neighbour)
+    median = np.nanmedian(np.stack(window), axis=0)
+    smooth = np.where(np.abs(ranges - median) <= SMOOTH_BAND, median, ranges)
+    return np.stack([smooth * np.cos(angles), smooth * np.sin(angles)], axis=1)
