@@ -482,7 +482,6 @@ class Explore(Behaviour):
         targets = self._current_targets(ctx)
         if not targets:
             return self._nothing_left(ctx)
-        self.nothing_since = None
         if self.goal is not None and self.sent and _still_useful(self.goal, targets, self.config.blacklist_tolerance):
             return Command()
         return self._send(targets[0], ctx)

@@ -30,8 +30,8 @@ def mark_scan(costmap: Costmap, laser_pose: Pose, scan: ScanPoints, raytrace_ran
 
 def near_points(scan: ScanPoints, scan_in_base: Pose, costmap: Costmap, pose: Optional[Pose]
                 ) -> Tuple[np.ndarray, float]:
-    """(points, clearance): the scan's hits and the tile cells near the body (base frame, m), and the distance
-    ahead (m) to the nearest hit in the front sector."""
+    """(points, clearance): the scan's hits (surface noise smoothed, :func:`smoothed_hits`) and the tile cells near
+    the body (base frame, m), and the distance ahead (m) to the nearest hit in the front sector."""
     in_base = transform_points(smoothed_hits(scan), *scan_in_base)
     near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
     ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
@@ -60,7 +60,7 @@ def smoothed_hits(scan: ScanPoints) -> np.ndarray:
     ranges, angles = scan.hit_ranges, scan.hit_angles
     if ranges.size < 3:
         return scan.hits
-    step = float(np.median(np.diff(angles))) if ranges.size > 1 else 0.0
+    step = float(np.median(np.diff(angles)))  # rad between neighbouring beams
     window = []
     for shift in range(-SMOOTH_HALF_WINDOW, SMOOTH_HALF_WINDOW + 1):
         index = np.clip(np.arange(ranges.size) + shift, 0, ranges.size - 1)

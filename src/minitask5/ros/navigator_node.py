@@ -106,7 +106,8 @@ class NavigatorNode:
         self._serving = True
 
     def _inject_faults(self, now: rospy.Time) -> bool:
-        """Apply the injected faults due at ``now``; False when the node is to die."""
+        """Apply the injected start delay and exit due at ``now``; False when the node is to die. (An injected
+        abort is applied in :meth:`_cycle`, after the cycle's goal requests.)"""
         t = now.to_sec()
         self._start_server(now)
         if self.faults.exit_due(t):
