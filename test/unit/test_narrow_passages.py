@@ -16,7 +16,7 @@ from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.safety import SQUEEZE_LOOKAHEAD, SafetyConfig, arc_poses, footprint_clearance, safe_command
-from minitask5.navigation.sensing import near_points
+from minitask5.navigation.sensing import NearPoints
 from minitask5.robot import WAFFLE
 from minitask5.scan import classify_scan
 from minitask5.sim.simulator import SimConfig, Simulator
@@ -61,7 +61,7 @@ def drive(world, goal, seed: int = 1, limit: float = 60.0):
         pose = (sim.body.x, sim.body.y, sim.body.yaw)
         if step % steps_per_scan == 0:
             scan = classify_scan(sim.scan(), laser.angle_min, laser.angle_increment, laser.range_min, laser.range_max)
-            points, clearance = near_points(scan, scan_in_base, costmap, pose)
+            points, clearance = NearPoints()(scan, scan_in_base, costmap, pose)
         if step % steps_per_control == 0:
             out = navigator.update(sim.time, pose, points, clearance)
             sim.command(out.v, out.w)

@@ -49,3 +49,25 @@ def test_beams_either_side_of_a_gap_in_the_returns_are_not_neighbours():
     ranges[7] = 1.02
     radii = np.hypot(*smoothed_hits(scan_of(ranges)).T)
     assert np.isclose(radii[7], 1.0)  # its own side's median (with the far side's 1.03s: 1.02, unchanged)
+
+
+def test_near_points_smooth_a_scan_once_and_take_the_tile_cells_at_each_call_s_pose(monkeypatch):
+    import minitask5.navigation.sensing as sensing
+    from minitask5.common.gridgeom import GridGeometry
+    from minitask5.navigation.costmap import Costmap, CostmapConfig
+
+    costmap = Costmap(CostmapConfig())
+    tiles = np.zeros((40, 40), dtype=np.int8)
+    tiles[20, 25] = 100  # one tile cell at (1.275, 1.025) m
+    costmap.set_static(np.zeros((40, 40), dtype=np.int8), GridGeometry(0.05, 0.0, 0.0, 40, 40))
+    costmap.set_keepout(tiles, GridGeometry(0.05, 0.0, 0.0, 40, 40))
+    calls = []
+    monkeypatch.setattr(sensing, "smoothed_hits", lambda scan: calls.append(scan) or scan.hits)
+    near = sensing.NearPoints()
+    scan = scan_of(wall_ranges(0.5, 21))
+    first, clearance = near(scan, (0.0, 0.0, 0.0), costmap, (1.0, 1.0, 0.0))
+    second, _ = near(scan, (0.0, 0.0, 0.0), costmap, (1.2, 1.0, 0.0))
+    assert len(calls) == 1 and abs(clearance - 0.5) < 1e-9
+    assert np.allclose(first[-1], (0.275, 0.025)) and np.allclose(second[-1], (0.075, 0.025))
+    near(scan_of(wall_ranges(0.4, 21)), (0.0, 0.0, 0.0), costmap, (1.0, 1.0, 0.0))
+    assert len(calls) == 2

@@ -44,7 +44,7 @@ from minitask5.logs import ThrottledLog
 from minitask5.maps import GridMap, rasterize_world
 from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.navigator import Navigator, Status
-from minitask5.navigation.sensing import mark_scan, near_points
+from minitask5.navigation.sensing import NearPoints, mark_scan
 from minitask5.navigation.settings import NAV_PARAMS, navigator_config
 from minitask5.common.params import ParamSpec, read_params
 from minitask5.perception.camera_model import CameraPose, Intrinsics
@@ -129,6 +129,7 @@ class InProcessMission:
         self.p, self.np = explorer_values, navigator_values
         nav_config, costmap_config = navigator_config(navigator_values)
         self.costmap = Costmap(costmap_config)
+        self._near_points = NearPoints()
         self.navigator = Navigator(self.costmap, nav_config, log=log.info)
         self.goal = GoalLink(self.navigator)
         self.navigator_map = navigator_map  # a prebuilt map for the navigator, as navigator_map:= does
@@ -294,7 +295,8 @@ class InProcessMission:
             if self._scan_to_navigator:
                 self._scan_to_navigator = False
                 mark_scan(self.costmap, self._navigator_laser(), scan, self.np["raytrace_range"])
-            points, clearance = near_points(scan, (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0), self.costmap, pose)
+            scan_in_base = (WAFFLE.scan_xyz[0], WAFFLE.scan_xyz[1], 0.0)
+            points, clearance = self._near_points(scan, scan_in_base, self.costmap, pose)
         out = self.navigator.update(now, pose, points, clearance)
         if not self.goal.active or self.goal.status != "active":
             return False

@@ -28,15 +28,34 @@ def mark_scan(costmap: Costmap, laser_pose: Pose, scan: ScanPoints, raytrace_ran
     costmap.update_scan(np.array(laser_pose[:2]), hits, ends)
 
 
-def near_points(scan: ScanPoints, scan_in_base: Pose, costmap: Costmap, pose: Optional[Pose]
-                ) -> Tuple[np.ndarray, float]:
-    """(points, clearance): the scan's hits (surface noise smoothed, :func:`smoothed_hits`) and the tile cells near
-    the body (base frame, m), and the distance ahead (m) to the nearest hit in the front sector."""
+class NearPoints:
+    """The safety check's points: the scan's hits near the body (surface noise smoothed, :func:`smoothed_hits`),
+    worked out once per scan (scans come at 5 Hz, the navigator cycles at 10 Hz), and the tile cells near the
+    body at the pose of each call."""
+
+    def __init__(self) -> None:
+        self._scan: Optional[ScanPoints] = None
+        self._hits = np.zeros((0, 2))
+        self._clearance = NEAR_POINTS_RANGE
+
+    def __call__(self, scan: ScanPoints, scan_in_base: Pose, costmap: Costmap, pose: Optional[Pose]
+                 ) -> Tuple[np.ndarray, float]:
+        """(points, clearance): hits and tile cells near the body (base frame, m), and the distance ahead (m) to
+        the nearest hit in the front sector. ``scan_in_base`` is the laser's fixed mount on the base."""
+        if scan is not self._scan:
+            self._scan = scan
+            self._hits, self._clearance = near_hits(scan, scan_in_base)
+        return np.concatenate([self._hits, keepout_points(costmap, pose)]), self._clearance
+
+
+def near_hits(scan: ScanPoints, scan_in_base: Pose) -> Tuple[np.ndarray, float]:
+    """(hits, clearance): the scan's smoothed hits within NEAR_POINTS_RANGE (base frame, m), and the distance
+    ahead (m) to the nearest of them in the front sector."""
     in_base = transform_points(smoothed_hits(scan), *scan_in_base)
     near = in_base[np.hypot(in_base[:, 0], in_base[:, 1]) <= NEAR_POINTS_RANGE]
     ahead = near[(near[:, 0] > 0) & (np.abs(np.arctan2(near[:, 1], near[:, 0])) < FRONT_HALF_ANGLE)]
     clearance = float(np.min(ahead[:, 0])) if ahead.size else NEAR_POINTS_RANGE
-    return np.concatenate([near, keepout_points(costmap, pose)]), clearance
+    return near, clearance
 
 
 def keepout_points(costmap: Costmap, pose: Optional[Pose]) -> np.ndarray:

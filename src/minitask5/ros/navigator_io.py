@@ -15,7 +15,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from sensor_msgs.msg import LaserScan
 
 from minitask5.navigation.costmap import Costmap
-from minitask5.navigation.sensing import mark_scan, near_points
+from minitask5.navigation.sensing import NearPoints, mark_scan
 from minitask5.ros.conversions import occupancy_msg
 from minitask5.ros.goal_server import GoalServer
 from minitask5.ros.scans import LatestGoodScan
@@ -33,6 +33,7 @@ class ScanIntake:
         self.scans = LatestGoodScan(p["no_return_zero"])
         self._scan_used: Optional[rospy.Time] = None
         self._scan_in_base: Optional[Tuple[float, float, float]] = None
+        self._near_points = NearPoints()
 
     def use(self, scan: Optional[LaserScan], now: rospy.Time, pose: Optional[Pose2]
             ) -> Tuple[np.ndarray, float, bool]:
@@ -60,7 +61,7 @@ class ScanIntake:
             laser_pose, _ = lookup_pose2(self.tf, self.p["global_frame"], scan.header.frame_id, scan.header.stamp)
             if laser_pose is not None:
                 mark_scan(self.costmap, laser_pose, classified, self.p["raytrace_range"])
-        points, clearance = near_points(classified, self._scan_in_base, self.costmap, pose)
+        points, clearance = self._near_points(classified, self._scan_in_base, self.costmap, pose)
         return points, clearance, fresh
 
 
