@@ -56,6 +56,7 @@ class Costmap:
         self._cost: Optional[np.ndarray] = None
         self._cost_untrapped: Optional[np.ndarray] = None
         self._keepout_mask: Optional[np.ndarray] = None
+        self._tile_band: Optional[np.ndarray] = None  # cells within a tile's hard limit (or the tile itself)
         self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
         self.driven: List[Tuple[float, float]] = []  # positions (m) of the robot's centre, one per cell entered
         self._driven_cells: set = set()
@@ -170,6 +171,7 @@ class Costmap:
         res = self.geometry.resolution
         lethal = (self.static >= cfg.lethal_threshold) | self.obstacles
         keepout = self.keepout_mask()
+        self._tile_band = np.zeros(self.geometry.shape, dtype=bool)
         cost = np.zeros(self.geometry.shape, dtype=np.uint8)
         cost[self.static < 0] = NO_INFORMATION
         for mask, radius in ((lethal, cfg.robot_radius), (keepout, cfg.tile_clearance)):
@@ -185,11 +187,24 @@ class Costmap:
             if mask is keepout:
                 driven = driven_mask(self.geometry, self.driven)  # all False when it has driven nowhere
                 inflated[(distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)] = BAND_COST
+                self._tile_band = inflated >= INSCRIBED
             inflated = inflated.astype(np.uint8)
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
         return cost.astype(np.uint8)
+
+    def narrowed(self, rows: np.ndarray, cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """(hard, narrow) per cell (index arrays inside the grid): ``hard`` cells are closed for good (an
+        obstacle, a tile or its hard limit, a trapped spot); ``narrow`` ones only by an obstacle's inscribed
+        radius, which a laser mark one cell nearer (noise across a cell edge) opens and closes from scan to
+        scan at a passage as wide as the robot needs."""
+        cost, untrapped = self.costs(), self.costs(traps=False)
+        assert self._tile_band is not None
+        values, tile = cost[rows, cols], self._tile_band[rows, cols]
+        narrow = (untrapped[rows, cols] == INSCRIBED) & (values == INSCRIBED) & ~tile
+        hard = ((values == LETHAL) | (values == INSCRIBED) | tile) & ~narrow
+        return hard, narrow
 
     def _close_disc(self, cost: np.ndarray, x: float, y: float, radius: float) -> None:
         """Raise the cells whose centres lie within ``radius`` (m) of (x, y) to inscribed cost, in place."""

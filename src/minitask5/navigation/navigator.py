@@ -24,11 +24,11 @@ import numpy as np
 from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
                                              path_heading_error, turn_to)
-from minitask5.navigation.costmap import Costmap
+from minitask5.navigation.costmap import INSCRIBED, NO_INFORMATION, Costmap
 from minitask5.navigation.escape import EscapeConfig, EscapeMove
 from minitask5.navigation.outcome import Output, Status
 from minitask5.navigation.recovery import Recovery
-from minitask5.navigation.planner import Plan, PlannerConfig, path_length, plan_path
+from minitask5.navigation.planner import Plan, PlannerConfig, cell_prices, path_length, plan_path
 from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
 
 __all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
@@ -87,6 +87,7 @@ class _Goal:
     reversing: bool = False  # has backed along the path (logged once per goal)
     closing_until: Optional[float] = None  # s: driving on to the goal point (its turn was blocked) until then
     closed_in: bool = False  # has driven on to the goal point once (tried once per goal)
+    kept: bool = False  # the plan was kept through narrowed cells at the latest re-plan (see Navigator._replan)
 
 
 class Navigator:
@@ -249,6 +250,12 @@ class Navigator:
     # ----------------------------------------------------------------- planning
 
     def _replan(self, goal: _Goal, now: float, pose: Pose) -> bool:
+        """Plan again; True when a new plan was taken. The current plan is kept instead where only narrowed cells
+        (:meth:`Costmap.narrowed`) close it and it costs less than the new one with them priced as the planner
+        prices inscribed cells round the robot: where laser noise opens and closes a passage as wide as the
+        robot needs from scan to scan, a plan through it and one round it took turns, and the robot turned to
+        and fro between them and never got anywhere. Near the passage the planner opens it itself (its escape
+        radius); the safety check on the scan's points decides whether the body passes."""
         goal.planned_at = now
         if self.costmap.geometry is None:
             self.last_plan = Plan(None, math.inf, "no map received yet")
@@ -259,6 +266,14 @@ class Navigator:
         if plan.path is None and self.costmap.traps:  # the only way goes through a trapped spot: take it
             plan = plan_path(self.costmap.costs(traps=False), self.costmap.geometry, pose[:2], (goal.x, goal.y),
                              self.config.planner)
+        kept_cost = self._narrowed_cost(goal, pose)
+        if kept_cost < plan.cost:
+            if not goal.kept:
+                self.log("navigator: the way ahead narrowed; keeping to it (the way round costs more)")
+            goal.kept = True
+            self.last_plan = Plan(goal.plan, kept_cost, "kept through narrowed cells", goal.goal_used)
+            return False
+        goal.kept = False
         self.last_plan = plan
         if plan.path is None:
             goal.plan = None
@@ -266,15 +281,43 @@ class Navigator:
         goal.plan, goal.path_index, goal.no_plan_since, goal.goal_used = plan.path, 0, None, plan.goal_used
         return True
 
+    def _remaining_cells(self, goal: _Goal) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(points, rows, cols) of the current plan from the point after the robot's, clipped to the grid."""
+        assert goal.plan is not None and self.costmap.geometry is not None
+        geometry = self.costmap.geometry
+        ahead = goal.plan[goal.path_index + 1:]
+        rows, cols = geometry.cells_of(ahead)
+        inside = geometry.inside(rows, cols)
+        return ahead[inside], rows[inside], cols[inside]
+
+    def _narrowed_cost(self, goal: _Goal, pose: Pose) -> float:
+        """The cost (planner units) of the rest of the current plan when narrowed cells close it and nothing
+        else does (narrowed cells at the planner's escape price), else inf."""
+        if goal.plan is None or self.costmap.geometry is None:
+            return math.inf
+        ahead, rows, cols = self._remaining_cells(goal)
+        hard, narrow = self.costmap.narrowed(rows, cols)
+        if ahead.size == 0 or hard.any() or not narrow.any():
+            return math.inf
+        config = self.config.planner
+        price = cell_prices(self.costmap.costs()[rows, cols], config)
+        price[narrow] = config.escape_price
+        points = np.vstack([np.asarray(pose[:2], dtype=float), ahead])
+        prices = np.concatenate([price[:1], price])
+        lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        return float(np.sum(lengths * 0.5 * (prices[:-1] + prices[1:])))
+
     def _blocked(self, goal: _Goal) -> bool:
-        """Whether the current plan now crosses a closed cell (a new obstacle or tile; a trap is no block)."""
+        """Whether the current plan now crosses a closed cell (a new obstacle or tile; a trap is no block; the
+        narrowed cells a re-plan kept it through, neither)."""
         if goal.plan is None or self.costmap.geometry is None:
             return False
-        geometry = self.costmap.geometry
-        rows, cols = geometry.cells_of(goal.plan[goal.path_index + 1:])
-        inside = geometry.inside(rows, cols)
-        cost = self.costmap.costs(traps=False)[rows[inside], cols[inside]]
-        return bool(np.any((cost >= 253) & (cost != 255)))
+        _, rows, cols = self._remaining_cells(goal)
+        cost = self.costmap.costs(traps=False)[rows, cols]
+        closed = (cost >= INSCRIBED) & (cost != NO_INFORMATION)
+        if goal.kept:
+            closed &= self.costmap.narrowed(rows, cols)[0]
+        return bool(np.any(closed))
 
     def _no_plan(self, goal: _Goal, now: float) -> Output:
         reason = self.last_plan.reason if self.last_plan else "no plan"
