@@ -470,3 +470,49 @@ def test_a_straight_passage_of_045_m_is_open_to_plans_however_its_walls_fall_on_
     model.seed_map(grid)
     costs, _, _ = model._path_costs((-1.5, 0.0, 0.0))
     assert np.isfinite(costs[model.grid.geometry.cell_of(1.5, 0.0)]), offset  # the explorer calls it reachable
+
+
+def test_a_passage_that_laser_noise_opens_and_closes_is_kept_to_and_driven_through():
+    """hard_15 seed 1: a 0.47 m door beside a tile; the wall end's mark fell one cell into it every other scan
+    (noise across a cell edge), which closed the door to plans; the plan through it and the one round by the
+    far door (three times as long) took turns, the robot turned to and fro between them for 400 s and the
+    mission ran out of time. A plan closed only by such narrowed cells is kept while it is the cheaper."""
+    y_end = 1.52  # the inner wall runs from y = -1.2 to here: a 0.43 m door to the north wall, 0.75 m below
+    _, grid, geometry = room(walls=[(0.0, (y_end - 1.2) / 2, y_end + 1.2, math.pi / 2)])
+    costmap = costmap_of(grid, geometry)
+    mark = geometry.cell_of(0.0, y_end + 0.05)  # one cell into the door beside the wall's end
+    messages = []
+    nav = Navigator(costmap, NavigatorConfig(), log=messages.append)
+    nav.set_goal(-0.8, 1.0, math.pi, now=0.0)
+    pose, t, status, lowest = (0.8, 1.0, math.pi), 0.0, Status.ACTIVE, math.inf
+    while t < 60.0 and status == Status.ACTIVE:
+        costmap.obstacles[mark] = int(t) % 2 == 1  # the mark on every other second
+        costmap._cost = None
+        out = nav.update(t, pose, np.zeros((0, 2)), clearance=3.0)
+        status = out.status
+        pose = integrate_pose(*pose, out.v, out.w, 0.1)
+        lowest = min(lowest, pose[1])
+        t += 0.1
+    assert status == Status.SUCCEEDED and t < 15.0
+    assert lowest > 0.8  # never set off for the far door
+    assert messages.count("navigator: the way ahead narrowed; keeping to it (the way round costs more)") == 1
+
+
+def test_a_plan_is_not_kept_through_a_tile_s_hard_limit_nor_a_trapped_spot():
+    _, grid, geometry = room(walls=[(0.0, 0.0, 1.8, math.pi / 2)])  # a wall from y = -0.9 to 0.9: two doors
+    for close in ("tile", "trap"):
+        costmap = costmap_of(grid, geometry)
+        nav = Navigator(costmap, NavigatorConfig())
+        nav.set_goal(-0.8, 1.3, 0.0, now=0.0)
+        nav.update(0.0, (0.8, 1.3, math.pi), np.zeros((0, 2)), clearance=3.0)
+        assert nav.goal.plan is not None and np.min(nav.goal.plan[:, 1]) > 0.8  # through the 1.05 m north door
+        if close == "tile":
+            tiles = np.zeros(geometry.shape, dtype=np.int8)
+            row, col = geometry.cell_of(0.0, 1.45)
+            tiles[row - 6:row + 6, col - 5:col + 5] = 100  # a tile in the door, 0.25 m to each side
+            costmap.set_keepout(tiles, geometry)
+        else:
+            for y in (1.0, 1.25, 1.5, 1.75):  # spots closed across the door
+                costmap.add_trap(0.0, y, until=100.0)
+        nav.update(2.0, (0.7, 1.3, math.pi), np.zeros((0, 2)), clearance=3.0)
+        assert not nav.goal.kept and np.min(nav.goal.plan[:, 1]) < -1.0, close  # round by the south door

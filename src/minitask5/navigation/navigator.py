@@ -88,6 +88,7 @@ class _Goal:
     closing_until: Optional[float] = None  # s: driving on to the goal point (its turn was blocked) until then
     closed_in: bool = False  # has driven on to the goal point once (tried once per goal)
     kept: bool = False  # the plan was kept through narrowed cells at the latest re-plan (see Navigator._replan)
+    kept_once: bool = False  # a plan was kept so at some re-plan (logged once per goal)
 
 
 class Navigator:
@@ -251,8 +252,8 @@ class Navigator:
 
     def _replan(self, goal: _Goal, now: float, pose: Pose) -> bool:
         """Plan again; True when a new plan was taken. The current plan is kept instead where only narrowed cells
-        (:meth:`Costmap.narrowed`) close it and it costs less than the new one with them priced as the planner
-        prices inscribed cells round the robot: where laser noise opens and closes a passage as wide as the
+        (:meth:`Costmap.narrowed`) close it and it costs less than the new one with them at the dearest passable
+        price: where laser noise opens and closes a passage as wide as the
         robot needs from scan to scan, a plan through it and one round it took turns, and the robot turned to
         and fro between them and never got anywhere. Near the passage the planner opens it itself (its escape
         radius); the safety check on the scan's points decides whether the body passes."""
@@ -268,9 +269,9 @@ class Navigator:
                              self.config.planner)
         kept_cost = self._narrowed_cost(goal, pose)
         if kept_cost < plan.cost:
-            if not goal.kept:
+            if not goal.kept_once:
                 self.log("navigator: the way ahead narrowed; keeping to it (the way round costs more)")
-            goal.kept = True
+            goal.kept = goal.kept_once = True
             self.last_plan = Plan(goal.plan, kept_cost, "kept through narrowed cells", goal.goal_used)
             return False
         goal.kept = False
@@ -292,7 +293,7 @@ class Navigator:
 
     def _narrowed_cost(self, goal: _Goal, pose: Pose) -> float:
         """The cost (planner units) of the rest of the current plan when narrowed cells close it and nothing
-        else does (narrowed cells at the planner's escape price), else inf."""
+        else does (narrowed cells at the dearest passable price, as an inflated cell of cost 252), else inf."""
         if goal.plan is None or self.costmap.geometry is None:
             return math.inf
         ahead, rows, cols = self._remaining_cells(goal)
@@ -301,7 +302,7 @@ class Navigator:
             return math.inf
         config = self.config.planner
         price = cell_prices(self.costmap.costs()[rows, cols], config)
-        price[narrow] = config.escape_price
+        price[narrow] = 1.0 + config.cost_weight
         points = np.vstack([np.asarray(pose[:2], dtype=float), ahead])
         prices = np.concatenate([price[:1], price])
         lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
