@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from minitask5.common.geometry import wrap_angle
-from minitask5.explorer.behaviours import Arbiter, BehaviourConfig, Context, Explore, default_behaviours
+from minitask5.explorer.behaviours import ESCAPE_HOLD, Arbiter, BehaviourConfig, Context, Explore, default_behaviours
 from minitask5.explorer.model import ModelConfig, ObjectInView, Target, WorldModel
 from minitask5.mapping.blacklist import Blacklist
 from minitask5.mapping.occupancy import GridConfig
@@ -442,7 +442,30 @@ def test_a_robot_that_can_neither_turn_nor_back_straight_takes_a_way_out():
     command, behaviour = arb.step(ctx)
     assert behaviour.name == "avoid obstacle" and command.drive == (-0.05, 0.4) and command.escaping
     ctx.escape = lambda: None  # every way blocked: it asks for the turn and waits (the filter holds it)
+    ctx.now = ESCAPE_HOLD  # once the way out it took has had its time
     assert arb.step(ctx)[0].drive[0] == 0.0
+
+
+def test_a_way_out_goes_on_for_a_while_before_another_is_chosen():
+    """hard_4 seed 3: in a door frame the ways out took turns cycle by cycle (back along the path, a short drive
+    forward, a turn either way, the plain turn when its room check came and went) and the body dithered on the
+    spot for 120 s until the mission ended `stuck`."""
+    arb = arbiter()
+    ways = iter([(-0.06, 0.3), (0.06, -0.12), (0.0, 0.5), (0.0, -0.5)] * 10)
+    ctx = context(front=0.25)
+    ctx.turn_room = lambda angle: (False, False)
+    ctx.drive_ok = lambda v, w: False
+    ctx.escape = lambda: next(ways)
+    drives = []
+    for step in range(15):
+        ctx.now = 0.1 * step
+        command, behaviour = arb.step(ctx)
+        assert behaviour.name == "avoid obstacle" and command.escaping
+        drives.append(command.drive)
+    assert drives[:10] == [(-0.06, 0.3)] * 10 and drives[10:] == [(0.06, -0.12)] * 5
+    arb.step(context(front=3.0))  # clear ahead: explore takes over, and the next avoidance starts afresh
+    ctx.now = 1.6
+    assert arb.step(ctx)[0].drive == (0.0, 0.5)
 
 
 def test_the_way_out_backs_along_the_path_it_came_by_even_toward_a_tile():

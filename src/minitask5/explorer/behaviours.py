@@ -27,6 +27,7 @@ NO_WAY_IN = "no way in wide enough for the body"
 PROGRESS_DISTANCE = 0.3  # m: an interrupted target the robot got this much nearer to was no fruitless interruption
 MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at the 0.8 rad/s turn speed)
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
+ESCAPE_HOLD = 1.0  # s an escape move of obstacle avoidance goes on before another is chosen
 MIN_MOTION = 0.1  # m: driving less than this is not moving (a goal stalls, a robot with goals failing is wedged)
 TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
 TILE_HOLD_LIMIT = 20.0  # s with a tile ahead all the while after which avoiding it hands control back
@@ -164,12 +165,19 @@ class AvoidObstacle(Behaviour):
         self.turning = 0.0  # +1 left, -1 right, 0 not avoiding
         self.start_yaw = 0.0  # rad, heading when this side was chosen
         self.switched = False  # the side was switched once in this avoidance: from now on, ease back instead
+        self.escape: Optional[Tuple[float, float]] = None  # (v m/s, w rad/s) of the escape move under way
+        self.escape_until = -math.inf  # s: when it may be replaced
 
     def wants(self, ctx: Context) -> bool:
         limit = self.config.obstacle_distance + (self.config.clear_margin if self.turning else 0.0)
         return ctx.front_range < limit
 
     def act(self, ctx: Context) -> Command:
+        if self.escape is not None and ctx.now < self.escape_until:
+            # chosen afresh each cycle, the moves out of a door frame took turns (back along the path, a short
+            # drive, a turn either way, the turn this side) and the body dithered on the spot until ``stuck``
+            return Command(drive=self.escape, cancel=True, escaping=True)
+        self.escape = None
         yaw = ctx.pose[2] if ctx.pose is not None else 0.0
         if not self.turning:
             self.turning = 1.0 if ctx.left_space >= ctx.right_space else -1.0
@@ -188,11 +196,12 @@ class AvoidObstacle(Behaviour):
             if not room:  # nor to back straight off: back along the way it came, or the first arc that is free
                 way_out = ctx.escape()
                 if way_out is not None:
+                    self.escape, self.escape_until = way_out, ctx.now + ESCAPE_HOLD
                     return Command(drive=way_out, cancel=True, escaping=True)
         return Command(drive=(0.0, self.turning * self.config.turn_speed), cancel=True)
 
     def suppress(self) -> Command:
-        self.turning, self.switched = 0.0, False
+        self.turning, self.switched, self.escape = 0.0, False, None
         return Command(drive=(0.0, 0.0))
 
 
