@@ -301,3 +301,17 @@ def test_missions_started_at_once_never_get_the_same_master_port():
     with ThreadPoolExecutor(max_workers=8) as pool:
         ports = list(pool.map(lambda _: free_port(), range(600)))
     assert len(set(ports)) == len(ports)
+
+
+def test_the_engines_benchmark_compares_missions_and_the_mean_times():
+    from minitask5.bench.engines_bench import compare
+
+    def result(found, time, finished="explored", total=1):
+        return {"objects_found": found, "objects_total": total, "finished": finished, "collisions": 0,
+                "tile_entries": 0, "false_positives": 0, "premature": False, "time_to_all_objects_s": time}
+
+    ros = {("a", 1): result(1, 30.0), ("a", 2): result(1, 20.0), ("b", 1): result(0, None)}
+    inprocess = {("a", 1): result(1, 20.0), ("a", 2): result(1, 20.0), ("b", 1): result(1, 10.0)}
+    lines, ratio, differ = compare(ros, inprocess)
+    assert ratio == 50.0 / 40.0 and differ == 1  # b: found nothing through ROS; its time counts in neither mean
+    assert len(lines) == 5 and lines[-1].endswith("| NO |") and "1/1, explored, 30.0" in lines[2]

@@ -85,6 +85,23 @@ def bench_bags(offsets=(0.0, 0.06, 0.12, 0.18, 0.24)) -> None:
             print(f"| {offset:.2f} | {name} | {a.shared_cells} | {a.agreement:.3f} | {a.occupied_iou:.3f} |")
 
 
+def bench_engines(worlds: List[str], seeds: int, jobs: int, time_limit: float, out: str) -> int:
+    """The same missions through ROS and in process: mission by mission, and the ratio of the means."""
+    from pathlib import Path
+
+    from minitask5.bench.engines_bench import compare, run_engine
+
+    folder = Path(out)
+    ros = run_engine("ros", worlds, seeds, jobs, time_limit, folder / "ros")
+    inprocess = run_engine("inprocess", worlds, seeds, jobs, time_limit, folder / "inprocess")
+    lines, ratio, differ = compare(ros, inprocess)
+    print(f"# engines benchmark: {len(lines) - 2} missions, --jobs {jobs}, results in {folder}")
+    print("\n".join(lines))
+    print("\nmean time to all objects, ROS / in process: " + ("-" if ratio is None else f"{ratio:.2f}")
+          + f"; missions whose finds or success differ: {differ}")
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="benchmark", description="Print benchmark figures.")
     sub = parser.add_subparsers(dest="what", required=True)
@@ -95,6 +112,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     sub.add_parser("core", help="grid update, frontier extraction and blob detection against baselines")
     sub.add_parser("bags", help="half-vs-half map agreement on the real corridor bag, for several time offsets")
     sub.add_parser("localise", help="the explorer's own localiser on real-TurtleBot3 sensors: ms per scan, error")
+    engines = sub.add_parser("engines", help="the same missions through ROS and in process (needs ROS)")
+    engines.add_argument("--world", action="append", default=[], help="world name or path (repeatable; default: "
+                         "the three scenario worlds of test/data/worlds)")
+    engines.add_argument("--seeds", type=int, default=2)
+    engines.add_argument("--jobs", type=int, default=1)
+    engines.add_argument("--time-limit", type=float, default=200.0, help="sim seconds per mission")
+    engines.add_argument("--out", default="out/engines", help="output folder (two evaluate folders)")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
@@ -104,6 +128,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         bench_core()
     elif args.what == "bags":
         bench_bags()
+    elif args.what == "engines":
+        scenarios = [str(package_path("test", "data", "worlds", f"scenario_{name}.yaml"))
+                     for name in ("pocket", "retry", "slit")]
+        return bench_engines(args.world or scenarios, args.seeds, args.jobs, args.time_limit, args.out)
     elif args.what == "localise":
         from minitask5.bench.localise_bench import bench_localise
 

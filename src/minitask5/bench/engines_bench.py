@@ -1,0 +1,54 @@
+"""The two mission engines on the same missions (issue 18): ``evaluate --engine ros`` (the reference) against
+``--engine inprocess``, mission by mission, and the ratio of their mean times to all objects.
+
+The ROS layer should add only transport, so a ratio near 1 (the issue asks for within 15 %) and the same
+objects found and the same success say the in-process engine measures what the nodes would do.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from minitask5.evaluation.results import succeeded
+
+Key = Tuple[str, int]  # (world, seed)
+
+
+def run_engine(engine: str, worlds: Sequence[str], seeds: int, jobs: int, time_limit: float, out: Path,
+               extra: Sequence[str] = ()) -> Dict[Key, Dict[str, Any]]:
+    """Run ``evaluate`` with ``engine`` into ``out``; each mission's result by (world, seed)."""
+    command = ["rosrun", "minitask5", "evaluate", "--engine", engine, "--seeds", str(seeds),
+               "--jobs", str(jobs), "--time-limit", str(time_limit), "--out", str(out), *extra]
+    for world in worlds:
+        command += ["--world", world]
+    subprocess.run(command, check=True)
+    missions = json.loads((out / "summary.json").read_text())["missions"]
+    return {(m["world"], int(m["seed"])): m for m in missions}
+
+
+def compare(ros: Dict[Key, Dict[str, Any]], inprocess: Dict[Key, Dict[str, Any]]
+            ) -> Tuple[List[str], Optional[float], int]:
+    """(markdown lines, ratio of the ROS mean time to all objects to the in-process one or None, missions whose
+    found objects or success differ) over the missions both engines ran."""
+    lines = ["| world | seed | ROS: found, ended, time to all (s) | in process | same |", "|---|---|---|---|---|"]
+    times: List[Tuple[float, float]] = []
+    differ = 0
+    for key in sorted(set(ros) & set(inprocess)):
+        a, b = ros[key], inprocess[key]
+        same = a["objects_found"] == b["objects_found"] and succeeded(a) == succeeded(b)
+        differ += not same
+        if a["time_to_all_objects_s"] is not None and b["time_to_all_objects_s"] is not None:
+            times.append((a["time_to_all_objects_s"], b["time_to_all_objects_s"]))
+        lines.append(f"| {key[0]} | {key[1]} | {_cell(a)} | {_cell(b)} | {'yes' if same else 'NO'} |")
+    ratio = None
+    if times:
+        ratio = sum(t[0] for t in times) / max(sum(t[1] for t in times), 1e-9)
+    return lines, ratio, differ
+
+
+def _cell(result: Dict[str, Any]) -> str:
+    time = result["time_to_all_objects_s"]
+    return (f"{result['objects_found']}/{result['objects_total']}, {result['finished']}, "
+            + ("-" if time is None else f"{time:.1f}"))
