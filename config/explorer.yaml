@@ -107,7 +107,7 @@ frontier_scoring: path_gain
 # Smaller laser frontiers are ignored. [m]
 min_frontier_size: 0.3
 # path_gain scoring: metres of path one square metre of what a target may reveal is worth (unknown area near a frontier, unseen area of a camera target). [m/m^2]
-gain_weight: 2.7
+gain_weight: 1.5
 # path_gain scoring: radius around a frontier goal within which the unknown area in line of sight (not behind mapped walls) counts as its gain. [m]
 gain_radius: 1.5
 # Frontiers that border only enclosed pockets of unknown smaller than this (specks the laser missed, ringed by mapped cells) are ignored. [m^2]

@@ -23,7 +23,7 @@ def test_tune_runs_trials_of_real_missions_and_compares_the_best_on_a_held_out_w
     assert "tune: 2/2 trials, best" in done.stderr
     best = yaml.safe_load((out / "best.yaml").read_text())
     assert set(best) == {"gain_weight", "unseen_join"}
-    assert 1.35 <= best["gain_weight"] <= 5.4 and 0.5 <= best["unseen_join"] <= 1.5  # default 2.7 / 2 .. x 2
+    assert 0.75 <= best["gain_weight"] <= 3.0 and 0.5 <= best["unseen_join"] <= 1.5  # default 1.5 / 2 .. x 2
     for trial in ("0000", "0001"):
         policy = yaml.safe_load((out / "trials" / trial / "policy.yaml").read_text())
         result = json.loads((out / "trials" / trial / "room_red_ahead" / "1" / "result.json").read_text())

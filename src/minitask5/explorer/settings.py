@@ -115,7 +115,7 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     P("frontier_scoring", str, "path_gain", "-", "Frontier choice: path_gain, explore_lite or nearest.",
       choices=("path_gain", "explore_lite", "nearest")),
     P("min_frontier_size", float, 0.3, "m", "Smaller laser frontiers are ignored.", 0.0),
-    P("gain_weight", float, 2.7, "m/m^2", "path_gain scoring: metres of path one square metre of what a target "
+    P("gain_weight", float, 1.5, "m/m^2", "path_gain scoring: metres of path one square metre of what a target "
       "may reveal is worth (unknown area near a frontier, unseen area of a camera target).", 0.0),
     P("gain_radius", float, 1.5, "m", "path_gain scoring: radius around a frontier goal within which the unknown "
       "area in line of sight (not behind mapped walls) counts as its gain.", 0.1),
