@@ -860,9 +860,13 @@ def test_slivers_beyond_sweep_reach_wait_for_the_near_ones_and_then_the_nearest_
         model.near_floor = 0.26
         targets = model.targets((-1.0, 0.8, 0.0), blacklist=Blacklist())
         assert {t.kind for t in targets} == {"sliver"} and all(t.one_try for t in targets)
-        looked_at[reach] = sorted(t.look_at for t in targets)
+        looked_at[reach] = [t.look_at for t in targets]
     corner, east = (-1.0, -1.0), (1.0, 0.0)
-    assert looked_at == {3.0: [corner, east], 0.3: [corner], 0.05: [corner]}  # the corner's view is 0.1 m off
+    assert sorted(looked_at[3.0]) == [corner, east]
+    assert looked_at[0.3] == [corner]  # the corner's view is 0.1 m off: the far one waits
+    # none within reach: all, nearest first, so that the one under way stays offered (offered alone, the nearest
+    # was dropped as soon as another came out nearer: test_mission ping-ponged between two to the time limit)
+    assert looked_at[0.05] == [corner, east]
 
 
 def test_a_sliver_whose_goal_fails_is_given_up_at_once():

@@ -3,6 +3,7 @@ the area a view takes in. Positions in metres in the global frame, headings in r
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import TYPE_CHECKING, List, Optional, Tuple
 
 import cv2
@@ -73,7 +74,9 @@ class CameraTargets:
             # slivers far off wait for the near ones (an end sweep to and fro across the arena ran past 600 s)
             (beyond_reach if views_only and path > self.model.config.sweep_reach else out).append(target)
         if not out and beyond_reach:
-            out.append(min(beyond_reach, key=lambda t: t.path_m))
+            # all of them, nearest first: offered alone, the nearest was dropped the moment another's path came
+            # out shorter or its view was missed for a cycle, and the robot ping-ponged between two to the limit
+            out.extend(replace(t, score=t.path_m) for t in sorted(beyond_reach, key=lambda t: t.path_m))
         return out
 
     def _inside_goal(self, rows: np.ndarray, cols: np.ndarray, allowed: np.ndarray, costs: np.ndarray,
