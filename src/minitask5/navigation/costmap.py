@@ -203,7 +203,7 @@ class Costmap:
         assert self._tile_band is not None
         values, tile = cost[rows, cols], self._tile_band[rows, cols]
         narrow = (untrapped[rows, cols] == INSCRIBED) & (values == INSCRIBED) & ~tile
-        hard = ((values == LETHAL) | (values == INSCRIBED) | tile) & ~narrow
+        hard = ((values == LETHAL) | (values == INSCRIBED)) & ~narrow  # a tile's band is never below inscribed
         return hard, narrow
 
     def _close_disc(self, cost: np.ndarray, x: float, y: float, radius: float) -> None:

@@ -28,7 +28,7 @@ from minitask5.navigation.costmap import INSCRIBED, NO_INFORMATION, Costmap
 from minitask5.navigation.escape import EscapeConfig, EscapeMove
 from minitask5.navigation.outcome import Output, Status
 from minitask5.navigation.recovery import Recovery
-from minitask5.navigation.planner import Plan, PlannerConfig, cell_prices, path_length, plan_path
+from minitask5.navigation.planner import Plan, PlannerConfig, cell_prices, path_length, plan_path, polyline_cost
 from minitask5.navigation.safety import SafetyConfig, is_safe, safe_command
 
 __all__ = ["Navigator", "NavigatorConfig", "Output", "Status"]
@@ -253,9 +253,8 @@ class Navigator:
     def _replan(self, goal: _Goal, now: float, pose: Pose) -> bool:
         """Plan again; True when a new plan was taken. The current plan is kept instead where only narrowed cells
         (:meth:`Costmap.narrowed`) close it and it costs less than the new one with them at the dearest passable
-        price: where laser noise opens and closes a passage as wide as the
-        robot needs from scan to scan, a plan through it and one round it took turns, and the robot turned to
-        and fro between them and never got anywhere. Near the passage the planner opens it itself (its escape
+        price: where laser noise opens and closes a passage as wide as the robot needs from scan to scan, a plan
+        through it and one round it took turns, and the robot turned to and fro between them and got nowhere. Near the passage the planner opens it itself (its escape
         radius); the safety check on the scan's points decides whether the body passes."""
         goal.planned_at = now
         if self.costmap.geometry is None:
@@ -297,16 +296,15 @@ class Navigator:
         if goal.plan is None or self.costmap.geometry is None:
             return math.inf
         ahead, rows, cols = self._remaining_cells(goal)
+        if ahead.size == 0:
+            return math.inf
         hard, narrow = self.costmap.narrowed(rows, cols)
-        if ahead.size == 0 or hard.any() or not narrow.any():
+        if hard.any() or not narrow.any():
             return math.inf
         config = self.config.planner
         price = cell_prices(self.costmap.costs()[rows, cols], config)
         price[narrow] = 1.0 + config.cost_weight
-        points = np.vstack([np.asarray(pose[:2], dtype=float), ahead])
-        prices = np.concatenate([price[:1], price])
-        lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
-        return float(np.sum(lengths * 0.5 * (prices[:-1] + prices[1:])))
+        return polyline_cost(np.vstack([np.asarray(pose[:2], dtype=float), ahead]), np.concatenate([price[:1], price]))
 
     def _blocked(self, goal: _Goal) -> bool:
         """Whether the current plan now crosses a closed cell (a new obstacle or tile; a trap is no block; the

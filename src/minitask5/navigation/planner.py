@@ -105,6 +105,13 @@ def _open_escape(price: np.ndarray, cost: np.ndarray, geometry: GridGeometry, st
     price[r0:r1, c0:c1][escape] = config.escape_price
 
 
+def polyline_cost(points: np.ndarray, prices: np.ndarray) -> float:
+    """Cost of driving along ``points`` (N, 2) m whose cells have ``prices`` (N,) per metre, as the planner's
+    edges price them (gridgraph: length x the mean price of its two ends)."""
+    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    return float(np.sum(lengths * 0.5 * (prices[:-1] + prices[1:])))
+
+
 def path_length(path: np.ndarray) -> float:
     """Length (m) of a polyline (N, 2)."""
     return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))) if len(path) > 1 else 0.0
