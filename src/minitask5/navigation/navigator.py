@@ -254,8 +254,9 @@ class Navigator:
         """Plan again; True when a new plan was taken. The current plan is kept instead where only narrowed cells
         (:meth:`Costmap.narrowed`) close it and it costs less than the new one with them at the dearest passable
         price: where laser noise opens and closes a passage as wide as the robot needs from scan to scan, a plan
-        through it and one round it took turns, and the robot turned to and fro between them and got nowhere. Near the passage the planner opens it itself (its escape
-        radius); the safety check on the scan's points decides whether the body passes."""
+        through it and one round it took turns, and the robot turned to and fro between them and got nowhere.
+        Near the passage the planner opens it itself (its escape radius); the safety check on the scan's points
+        decides whether the body passes."""
         goal.planned_at = now
         if self.costmap.geometry is None:
             self.last_plan = Plan(None, math.inf, "no map received yet")
