@@ -150,6 +150,8 @@ stuck_timeout: 120.0
 goal_hold_time: 0.0
 # > 0: turn a full circle on the spot after driving this far (the original design spun every 5 m). [m]
 spin_every_distance: 0.0
+# > 0: at the start, look round on the spot at this turn rate (all but the camera's field of view of a circle) before the first goal. [rad/s]
+start_spin_speed: 1.5
 # Only frontiers the explorer's own grid shows a way to; false sends the nearest ones regardless and lets move_base fail on them (the original design, whose coarse grid closed doorways). [-]
 reachable_targets_only: true
 # When a blob is an object already found: distance (near a found one of its class) or cardinal (a found one of its class lies in the same cardinal direction, as the original design did). [-]

@@ -571,6 +571,31 @@ def test_original_design_spins_a_full_circle_after_every_five_metres():
     assert arb.step(ctx)[1].name == "explore"  # the next spin comes at 10 m
 
 
+def test_the_start_looks_round_once_before_the_first_goal_and_gives_up_where_it_cannot_turn():
+    from minitask5.explorer.behaviours import START_LOOK_ANGLE
+
+    arb = Arbiter(default_behaviours(BehaviourConfig(start_spin_speed=1.5), lambda text: None))
+    ctx, yaw, steps = context(now=0.0), 0.0, 0
+    while True:
+        ctx.pose, ctx.now = (0.0, 0.0, math.atan2(math.sin(yaw), math.cos(yaw))), steps * 0.1
+        command, behaviour = arb.step(ctx)
+        if behaviour.name != "look around":
+            break
+        assert command.goal is None and command.drive is not None
+        yaw += command.drive[1] * 0.1
+        steps += 1
+    assert behaviour.name == "explore" and command.goal is not None  # the first goal comes after the look
+    assert START_LOOK_ANGLE <= yaw < START_LOOK_ANGLE + 0.3  # all round but the camera's field of view
+    ctx.path_length = 20.0
+    assert arb.step(ctx)[1].name == "explore"  # once only
+
+    arb = Arbiter(default_behaviours(BehaviourConfig(start_spin_speed=1.5), lambda text: None))
+    ctx = context(now=0.0)  # no room to turn: the safety filter holds the body still
+    behaviours = [arb.step(context(now=0.1 * i))[1].name for i in range(120)]
+    assert behaviours[0] == "look around" and behaviours[-1] == "explore"
+    assert behaviours.index("explore") * 0.1 <= 2.0 * START_LOOK_ANGLE / 1.5 + 1.5  # given up after twice its time
+
+
 def test_the_cardinal_rule_takes_a_second_object_in_the_same_direction_for_the_first():
     from minitask5.perception.localise import Sighting
     from minitask5.perception.objects import MemoryConfig
@@ -879,6 +904,30 @@ def test_a_sliver_whose_goal_fails_is_given_up_at_once():
     explore = arb.behaviours[-1]
     assert [(f.x, f.y, f.retry_at) for f in explore.given_up.failed] == [(1.0, 1.0, math.inf)]
     assert not explore.given_up.retry_now(3.0)  # nothing waits: the mission can end
+
+
+def test_a_sliver_view_missed_for_a_check_is_kept_while_its_area_is_still_unseen():
+    """test_mission: the end sweep's view of a near sliver went missing for a cycle, only a far one was offered,
+    the robot turned for it, then back, to and fro until the 600 s limit."""
+    near = Target(1.0, 0.0, 0.0, "sliver", 1.0, path_m=1.0, gain_m2=0.2, look_at=(1.5, 0.5), one_try=True)
+    far = Target(-6.0, 0.0, 3.14, "sliver", 6.0, path_m=6.0, gain_m2=0.2, look_at=(-6.5, 0.5), one_try=True)
+    unseen = {"m2": 0.2}
+
+    def ctx(now, offered):
+        c = context(now=now, goal_state="idle" if now == 0.0 else "active", targets=offered)
+        c.path_length = now  # driving all along
+        c.unseen_m2 = lambda x, y, radius: unseen["m2"] if math.hypot(x - 1.5, y - 0.5) < radius else 0.2
+        return c
+
+    arb = arbiter()
+    assert arb.step(ctx(0.0, [near, far]))[0].goal[:2] == (1.0, 0.0)
+    sent = [arb.step(ctx(2.1 * i, [far]))[0].goal for i in (1, 2)]  # its view missed for two checks
+    assert sent == [None, None]  # kept: its area is still unseen
+    assert arb.step(ctx(6.3, [far]))[0].goal[:2] == (-6.0, 0.0)  # a third: given up for the other
+    arb = arbiter()
+    arb.step(ctx(0.0, [near, far]))
+    unseen["m2"] = 0.05  # seen, all but a corner: gone for good
+    assert arb.step(ctx(2.1, [far]))[0].goal[:2] == (-6.0, 0.0)
 
 
 def test_a_given_up_target_is_never_sent_again_even_if_the_search_offers_it():

@@ -29,6 +29,10 @@ MIN_TURN_CHECK = 0.8  # rad: at least as far as safe_drive checks a turn (1 s at
 EASE_BACK_SPEED = 0.05  # m/s: backing straight off an obstacle too near to turn in front of
 ESCAPE_HOLD = 1.0  # s an escape move of obstacle avoidance goes on before another is chosen
 MIN_MOTION = 0.1  # m: driving less than this is not moving (a goal stalls, a robot with goals failing is wedged)
+# rad of the start's look round: a circle but for the camera's field of view, which takes in the rest
+START_LOOK_ANGLE = 2.0 * math.pi - 1.0
+VIEW_GRACE_CHECKS = 2  # checks in a row a camera goal missing from the targets is kept while its area is still unseen
+VIEW_AREA_RADIUS = 1.0  # m round a camera goal's look_at in which its area's unseen floor is counted
 TILE_TURN_TIME = 10.0  # s with a tile ahead all the while after which avoiding it backs along the path
 TILE_HOLD_LIMIT = 20.0  # s with a tile ahead all the while after which avoiding it hands control back
 TILE_QUIET_TIME = 15.0  # s after that hand-back in which a tile ahead does not take control again
@@ -65,6 +69,8 @@ class Context:
     map_signature: Callable[[float, float], Tuple[int, ...]] = lambda x, y: ()
     # unknown regions seen through gaps no path of the body's passes (kind "closed"), asked at the end only
     closed_regions: Callable[[], List[Target]] = lambda: []
+    # m^2 of reachable floor the camera has not seen within a radius (m) of (x, y) m
+    unseen_m2: Callable[[float, float, float], float] = lambda x, y, radius: 0.0
     # sim s of the latest scan the grid took (-inf: none yet); "nothing left" counts only on a map that is
     # being updated: before the first scan is placed (its transform late) the grid is empty, not explored
     map_updated_at: float = -math.inf
@@ -109,6 +115,7 @@ class BehaviourConfig:
     goal_retry_after: float = 60.0  # s a failed goal is kept out after its first failure (doubled each time)
     goal_hold_time: float = 0.0  # s: > 0 cancels every goal this long after sending it (the original design's loop)
     spin_every_distance: float = 0.0  # m: > 0 turns a full circle on the spot after driving this far
+    start_spin_speed: float = 0.0  # rad/s of one look round on the spot at the start (0: none)
 
 
 class Behaviour:
@@ -367,10 +374,12 @@ class ApproachObject(Behaviour):
 
 
 class LookAround(Behaviour):
-    """Turn a full circle on the spot after every ``spin_every_distance`` m driven (off when 0).
+    """Look round on the spot: once at the start at ``start_spin_speed`` (off when 0), and a full circle after
+    every ``spin_every_distance`` m driven (off when 0).
 
-    The original design's periodic spin, kept as an option so that it can be compared; the camera
-    coverage layer makes it unnecessary by default.
+    The start's look takes in the floor all round the spawn in a few seconds (without it the explorer went for
+    three views of it in turn, 8-12 s of short drives and turns). The periodic spin is the original design's,
+    kept as an option so that it can be compared; the camera coverage layer makes it unnecessary by default.
     """
 
     name = "look around"
@@ -380,20 +389,33 @@ class LookAround(Behaviour):
         self.spun_at_length = 0.0  # path length (m) at the end of the latest spin
         self.turned = 0.0  # rad turned in the current spin
         self.last_yaw: Optional[float] = None
+        self.start_due = config.start_spin_speed > 0.0  # the start's look is still to come (or under way)
+        self.start_began: Optional[float] = None  # s: when the start's look began
 
     def wants(self, ctx: Context) -> bool:
+        if ctx.pose is None:
+            return False
+        if self.start_due:
+            return True
         every = self.config.spin_every_distance
-        return every > 0.0 and ctx.pose is not None and ctx.path_length - self.spun_at_length >= every
+        return every > 0.0 and ctx.path_length - self.spun_at_length >= every
 
     def act(self, ctx: Context) -> Command:
         yaw = ctx.pose[2]
         if self.last_yaw is not None:
             self.turned += abs(wrap_angle(yaw - self.last_yaw))
         self.last_yaw = yaw
-        if self.turned >= 2.0 * math.pi:
-            self.spun_at_length, self.turned, self.last_yaw = ctx.path_length, 0.0, None
+        starting = self.start_due
+        if starting and self.start_began is None:
+            self.start_began = ctx.now
+        angle = START_LOOK_ANGLE if starting else 2.0 * math.pi
+        speed = self.config.start_spin_speed if starting else self.config.turn_speed
+        # a spawn with no room to turn (the safety filter stops the turn) gives the look up after twice its time
+        blocked = starting and ctx.now - self.start_began > 2.0 * angle / speed + 1.0
+        if self.turned >= angle or blocked:
+            self.spun_at_length, self.turned, self.last_yaw, self.start_due = ctx.path_length, 0.0, None, False
             return Command(drive=(0.0, 0.0))
-        return Command(drive=(0.0, self.config.turn_speed), cancel=True)
+        return Command(drive=(0.0, speed), cancel=True)
 
     def suppress(self) -> Command:
         self.last_yaw = None  # resumes, counting what is left of the circle
@@ -467,6 +489,7 @@ class Explore(Behaviour):
         self.length_at_send = 0.0  # path length (m) at the latest send
         self.yaw_at_send = 0.0  # heading (rad) at the latest send
         self.back_out = BackOut(config, log)
+        self.view_misses = 0  # checks in a row the camera goal under way was missing from the targets
 
     def wants(self, ctx: Context) -> bool:
         return True
@@ -491,9 +514,25 @@ class Explore(Behaviour):
         targets = self._current_targets(ctx)
         if not targets:
             return self._nothing_left(ctx)
-        if self.goal is not None and self.sent and _still_useful(self.goal, targets, self.config.blacklist_tolerance):
+        if self.goal is not None and self.sent and self._keeps_goal(targets, ctx):
             return Command()
         return self._send(targets[0], ctx)
+
+    def _keeps_goal(self, targets: Sequence[Target], ctx: Context) -> bool:
+        """Whether the goal under way stays: the targets still offer it, or it is a camera goal missing from
+        them for at most VIEW_GRACE_CHECKS checks in a row while half its area is still unseen. The end sweep's view of a
+        sliver is missed now and then (a cycle's path estimate, a view just under the area it must take in);
+        dropped at once, the robot turned for another sliver and back, to and fro until the time limit."""
+        assert self.goal is not None
+        if _still_useful(self.goal, targets, self.config.blacklist_tolerance):
+            self.view_misses = 0
+            return True
+        look_at = self.goal.look_at
+        if look_at is None or self.view_misses >= VIEW_GRACE_CHECKS \
+                or ctx.unseen_m2(look_at[0], look_at[1], VIEW_AREA_RADIUS) < self.goal.gain_m2 / 2.0:
+            return False
+        self.view_misses += 1
+        return True
 
     def _current_targets(self, ctx: Context) -> List[Target]:
         """The targets to choose from: failed goals whose surroundings changed come back, and the ones waiting
@@ -537,7 +576,7 @@ class Explore(Behaviour):
                 self.last_target, self.interrupted = None, False
                 return self._give_up(None, ctx)
         self.interrupted, self.distance_at_send = False, distance
-        self.goal, self.sent, self.last_send = chosen, True, ctx.now
+        self.goal, self.sent, self.last_send, self.view_misses = chosen, True, ctx.now, 0
         self.stall_clock.restart(ctx.now, ctx.path_length)
         self.length_at_send = ctx.path_length
         self.yaw_at_send = ctx.pose[2] if ctx.pose is not None else 0.0

@@ -211,6 +211,7 @@ class Mission:
             turn_room=lambda angle: model.safety.turn_room(pose, angle), path_length=model.path_length,
             drive_ok=lambda v, w: model.safety.drive_ok(pose, v, w), escape=lambda: model.safety.escape_command(pose),
             map_signature=model.map_signature, closed_regions=lambda: model.closed_regions(pose),
+            unseen_m2=model.unseen_near,
             map_updated_at=model.grid_stamp, hold=hold)
 
     def grid_points(self, ranges: Sequence[float], angle_min: float, angle_increment: float, range_min: float,

@@ -267,14 +267,9 @@ class WorldModel:
 
     def map_signature(self, x: float, y: float, radius: float = 1.0) -> Tuple[int, int, int]:
         """Cells observed, occupied and tiles within the square of half-side ``radius`` m round (x, y)."""
-        geometry = self.grid.geometry
-        row, col = geometry.cell_of(x, y)
-        reach = int(np.ceil(radius / geometry.resolution))
-        r0, r1 = max(0, row - reach), min(geometry.height, row + reach + 1)
-        c0, c1 = max(0, col - reach), min(geometry.width, col + reach + 1)
-        if r0 >= r1 or c0 >= c1:
+        window = self._square(x, y, radius)
+        if window is None:
             return (0, 0, 0)
-        window = (slice(r0, r1), slice(c0, c1))
         return (int(np.count_nonzero(self.grid.observed[window])), int(np.count_nonzero(self.grid.occupied()[window])),
                 int(np.count_nonzero(self.keepout.mask()[window])))
 
@@ -287,6 +282,25 @@ class WorldModel:
             return self._drivable() & ~self.floor_seen()
         costs, drivable, _ = reached
         return self.unseen_floor(drivable, costs, self.floor_seen())
+
+    def unseen_near(self, x: float, y: float, radius: float) -> float:
+        """Area (m^2) of the drivable floor the camera has not seen (nor the body covered) within the square of
+        half-side ``radius`` m round (x, y) m: whether a camera goal's area is still there when the targets miss
+        it for a cycle."""
+        window = self._square(x, y, radius)
+        if window is None:
+            return 0.0
+        unseen = self._drivable()[window] & ~self.floor_seen()[window]
+        return float(np.count_nonzero(unseen)) * self.grid.geometry.resolution ** 2
+
+    def _square(self, x: float, y: float, radius: float) -> Optional[Tuple[slice, slice]]:
+        """The grid window (rows, cols) of the square of half-side ``radius`` m round (x, y) m; None off the grid."""
+        geometry = self.grid.geometry
+        row, col = geometry.cell_of(x, y)
+        reach = int(np.ceil(radius / geometry.resolution))
+        r0, r1 = max(0, row - reach), min(geometry.height, row + reach + 1)
+        c0, c1 = max(0, col - reach), min(geometry.width, col + reach + 1)
+        return None if r0 >= r1 or c0 >= c1 else (slice(r0, r1), slice(c0, c1))
 
     @staticmethod
     def unseen_floor(drivable: np.ndarray, costs: np.ndarray, seen: np.ndarray) -> np.ndarray:

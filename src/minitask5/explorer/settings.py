@@ -157,6 +157,8 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
       "again (the original design ran move_base for 1 s at a time).", 0.0),
     P("spin_every_distance", float, 0.0, "m", "> 0: turn a full circle on the spot after driving this far "
       "(the original design spun every 5 m).", 0.0),
+    P("start_spin_speed", float, 1.5, "rad/s", "> 0: at the start, look round on the spot at this turn rate (all "
+      "but the camera's field of view of a circle) before the first goal.", 0.0, 1.82),
     P("reachable_targets_only", bool, True, "-", "Only frontiers the explorer's own grid shows a way to; false "
       "sends the nearest ones regardless and lets move_base fail on them (the original design, whose coarse "
       "grid closed doorways)."),
@@ -236,4 +238,5 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
         back_out_distance=p["back_out_distance"], goal_max_interruptions=p["goal_max_interruptions"],
         done_patience=p["done_patience"], blacklist_tolerance=p["blacklist_tolerance"],
         goal_retries=p["goal_retries"], goal_retry_after=p["goal_retry_after"],
-        goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"])
+        goal_hold_time=p["goal_hold_time"], spin_every_distance=p["spin_every_distance"],
+        start_spin_speed=p["start_spin_speed"])
