@@ -520,8 +520,8 @@ class Explore(Behaviour):
 
     def _keeps_goal(self, targets: Sequence[Target], ctx: Context) -> bool:
         """Whether the goal under way stays: the targets still offer it, or it is a camera goal missing from
-        them for at most VIEW_GRACE_CHECKS checks in a row while half its area is still unseen. The end sweep's view of a
-        sliver is missed now and then (a cycle's path estimate, a view just under the area it must take in);
+        them for at most VIEW_GRACE_CHECKS checks in a row while half its area is still unseen. The end sweep's view
+        of a sliver is missed now and then (a cycle's path estimate, a view just under the area it must take in);
         dropped at once, the robot turned for another sliver and back, to and fro until the time limit."""
         assert self.goal is not None
         if _still_useful(self.goal, targets, self.config.blacklist_tolerance):
