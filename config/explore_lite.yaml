@@ -12,3 +12,4 @@ goal_reselect_period: 3.0      # s
 goal_stall_time: 30.0          # s
 goal_max_interruptions: 1000000  # explore_lite gives up on progress timeouts only
 min_unknown_pocket: 0.0        # every frontier counts, however small the unknown behind it
+start_spin_speed: 0.0          # explore_lite sends its first goal at once, no look round

@@ -13,6 +13,7 @@ min_blob_area: 0.0              # no minimum blob size
 frontier_scoring: nearest       # the nearest frontier in a straight line
 goal_hold_time: 1.0             # s: move_base runs for 1 s, then the goal is cancelled and chosen again
 spin_every_distance: 5.0        # m: a full turn on the spot after every 5 m
+start_spin_speed: 0.0           # no look round at the start: its spins came every 5 m of driving
 known_object_rule: cardinal     # an object in the same cardinal direction as a found one is that one
 min_sightings: 1                # announced on first sight
 approach_found_objects: true    # drives on to stop at 0.5 m in front of each object
