@@ -100,6 +100,33 @@ def test_a_tile_projects_onto_its_true_cells_within_one_cell():
     assert layer.to_int8().max() == 100
 
 
+def test_a_tile_whose_corner_was_marked_less_is_kept_out_whole_but_two_tiles_in_an_l_are_not_joined():
+    """hard_11 seed 3: a tile's corner, seen at a glancing angle, stayed 0.1 m short of marks; turning on the spot
+    beside it, the body's rear corner swept over the tile."""
+    geometry = GridGeometry(0.05, 0.0, 0.0, 40, 40)
+    layer = KeepoutLayer(geometry, TileConfig(min_hits=1))
+    rows, cols = np.mgrid[0:40, 0:40]
+    centres = geometry.centers_of(rows.ravel(), cols.ravel())
+    square = (np.abs(centres[:, 0] - 0.8) < 0.25) & (np.abs(centres[:, 1] - 0.8) < 0.25)
+    notched = square & ~((centres[:, 0] < 0.65) & (centres[:, 1] < 0.65))  # its south-west corner unmarked
+    layer.add(centres[notched])
+    assert np.array_equal(layer.mask().ravel(), square)  # the whole tile, and nothing beyond it
+    yawed = KeepoutLayer(geometry, TileConfig(min_hits=1))
+    c, s = math.cos(0.5), math.sin(0.5)
+    dx, dy = centres[:, 0] - 1.0, centres[:, 1] - 1.0
+    along, across = c * dx + s * dy, -s * dx + c * dy
+    turned = (np.abs(along) < 0.3) & (np.abs(across) < 0.3)
+    marked = turned & ~((along < -0.12) & (across < -0.12))
+    yawed.add(centres[marked])
+    filled = yawed.mask().ravel()
+    assert marked[turned].mean() < 0.93 and filled[turned].mean() > 0.95  # a yawed tile's corner filled too
+    assert not filled[(np.abs(along) > 0.35) | (np.abs(across) > 0.35)].any()
+    two = KeepoutLayer(geometry, TileConfig(min_hits=1))
+    l_shape = ((centres[:, 0] < 0.5) & (centres[:, 1] < 1.5)) | ((centres[:, 0] < 1.5) & (centres[:, 1] < 0.5))
+    two.add(centres[l_shape])
+    assert np.array_equal(two.mask().ravel(), l_shape)  # not filled to a 1.5 m square
+
+
 def test_a_tile_against_a_wall_is_placed_up_to_a_few_centimetres_from_the_wall():
     """hard_11 seed 3: a tile whose edge lay 0.02 m from a wall's face kept a 0.1 m strip in front of the wall
     unplaced (floor points had to lie 0.15 m nearer than the laser's hit), and the body turned onto it."""

@@ -14,12 +14,18 @@ extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Tuple
 
 import cv2
 import numpy as np
 
 from minitask5.common.gridgeom import GridGeometry
 from minitask5.perception.camera_model import CameraPose, Intrinsics, floor_points
+
+# a patch of keepout that covers this share of its least rectangle is a tile seen in part, and fills that rectangle:
+# a corner seen at a glancing angle gets fewer marks than the rest (hard_11 left a 0.1 m square of a tile's corner
+# out, and a turn on the spot beside it swept the body's rear corner over the tile); two tiles in an L cover less
+RECTANGLE_SHARE = 0.85
 
 
 @dataclass(frozen=True)
@@ -73,6 +79,8 @@ class KeepoutLayer:
         self.config = config
         self.hits = np.zeros(geometry.shape, dtype=np.uint16)
         self.version = 0
+        self._mask = np.zeros(geometry.shape, dtype=bool)
+        self._mask_key: Tuple[int, int] = (-1, 0)  # (version, hits' id) the mask was made from
 
     def regrid(self, geometry: GridGeometry) -> None:
         if geometry.same_as(self.geometry):
@@ -89,19 +97,66 @@ class KeepoutLayer:
         rows, cols = self.geometry.cells_of(points)
         keep = self.geometry.inside(rows, cols)
         flat = np.unique(rows[keep] * self.geometry.width + cols[keep])
-        before = int(np.count_nonzero(self.mask()))
+        before = int(np.count_nonzero(self._marked()))
         self.hits.flat[flat] = np.minimum(self.hits.flat[flat].astype(np.int64) + 1, 65535)
-        added = int(np.count_nonzero(self.mask())) - before
+        added = int(np.count_nonzero(self._marked())) - before
         if added:
             self.version += 1
         return added
 
     def mask(self) -> np.ndarray:
+        """Keepout cells (bool grid): those with ``min_hits`` marks, each patch that is nearly a rectangle filled
+        to it (RECTANGLE_SHARE); recomputed only when the layer changes."""
+        key = (self.version, id(self.hits))
+        if self._mask_key != key:
+            self._mask, self._mask_key = _rectangles_filled(self._marked()), key
+        return self._mask
+
+    def _marked(self) -> np.ndarray:
         return self.hits >= self.config.min_hits
 
     def to_int8(self) -> np.ndarray:
         """OccupancyGrid data for a costmap's static layer: 100 on tiles, 0 elsewhere."""
         return np.where(self.mask(), 100, 0).astype(np.int8)
+
+
+def _rectangles_filled(marked: np.ndarray) -> np.ndarray:
+    """``marked`` (bool grid) with each 8-connected patch that covers RECTANGLE_SHARE of its least (rotated)
+    rectangle filled to that rectangle."""
+    out = marked.copy()
+    if not marked.any():
+        return out
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(marked.astype(np.uint8), connectivity=8)
+    for label in range(1, count):
+        x, y, w, h, area = (int(v) for v in stats[label])
+        if area < 4:
+            continue
+        rows, cols = np.nonzero(labels[y:y + h, x:x + w] == label)
+        # the least rectangle round the cells' centres, grown by a quarter cell a side: every cell whose centre it
+        # holds is filled, and a yawed tile's staircase of cells does not make it larger than the tile
+        (cx, cy), (rw, rh), angle = cv2.minAreaRect(np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float32))
+        rectangle = ((cx, cy), (rw + 0.5, rh + 0.5), angle)  # in the window's cell-corner units
+        if area < RECTANGLE_SHARE * rectangle[1][0] * rectangle[1][1]:
+            continue
+        patch = np.zeros((h + 2, w + 2), dtype=np.uint8)
+        # cells whose centre lies inside the rectangle (shifted by one for the padding)
+        inside = _centres_inside(cv2.boxPoints(rectangle), patch.shape)
+        patch[inside] = 1
+        y0, x0 = y - 1, x - 1
+        r0, c0 = max(0, y0), max(0, x0)
+        r1, c1 = min(out.shape[0], y0 + patch.shape[0]), min(out.shape[1], x0 + patch.shape[1])
+        out[r0:r1, c0:c1] |= patch[r0 - y0:r1 - y0, c0 - x0:c1 - x0].astype(bool)
+    return out
+
+
+def _centres_inside(box: np.ndarray, shape: Tuple[int, int]) -> np.ndarray:
+    """Which cells of a window of ``shape`` (one cell of padding round the patch) have their centre inside the
+    rectangle ``box`` (4 corners in the patch's cell-corner units)."""
+    rows, cols = np.mgrid[0:shape[0], 0:shape[1]]
+    centres = np.stack([cols - 0.5, rows - 0.5], axis=-1).reshape(-1, 2).astype(np.float32)
+    contour = box.reshape(-1, 1, 2).astype(np.float32)
+    inside = np.array([cv2.pointPolygonTest(contour, (float(cx), float(cy)), False) >= 0 for cx, cy in centres])
+    return inside.reshape(shape)
 
 
 def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int = 360):
