@@ -65,7 +65,8 @@ def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clea
     explorer = start_room(nodes, "room_tile_ahead.yaml", n, tmp_path / "report.json", camera_topic=f"/gate_{n}/image")
     assert wait_for(lambda: goals.snapshot(), 60), nodes.output(explorer)[-2000:]
     assert wait_for(lambda: any(GoalStatus.ACTIVE in s for s in statuses.snapshot()), 20)
-    assert behaviours.snapshot() == ["explore"]
+    assert behaviours.snapshot()[-1] == "explore"  # after the start's look round, if any
+    assert "avoid blue tile" not in behaviours.snapshot()
     gate_open.set()
     drive = ros_client.Publisher("/cmd_vel", Twist, queue_size=2)
     forward = Twist()
