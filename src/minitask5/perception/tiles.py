@@ -13,6 +13,7 @@ extent, not a centroid; a cell becomes keepout after ``min_hits`` marks.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Tuple
 
@@ -135,28 +136,16 @@ def _rectangles_filled(marked: np.ndarray) -> np.ndarray:
         # the least rectangle round the cells' centres, grown by a quarter cell a side: every cell whose centre it
         # holds is filled, and a yawed tile's staircase of cells does not make it larger than the tile
         (cx, cy), (rw, rh), angle = cv2.minAreaRect(np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float32))
-        rectangle = ((cx, cy), (rw + 0.5, rh + 0.5), angle)  # in the window's cell-corner units
-        if area < RECTANGLE_SHARE * rectangle[1][0] * rectangle[1][1]:
+        half_w, half_h = (rw + 0.5) / 2.0, (rh + 0.5) / 2.0
+        if area < RECTANGLE_SHARE * 4.0 * half_w * half_h:
             continue
-        patch = np.zeros((h + 2, w + 2), dtype=np.uint8)
-        # cells whose centre lies inside the rectangle (shifted by one for the padding)
-        inside = _centres_inside(cv2.boxPoints(rectangle), patch.shape)
-        patch[inside] = 1
-        y0, x0 = y - 1, x - 1
-        r0, c0 = max(0, y0), max(0, x0)
-        r1, c1 = min(out.shape[0], y0 + patch.shape[0]), min(out.shape[1], x0 + patch.shape[1])
-        out[r0:r1, c0:c1] |= patch[r0 - y0:r1 - y0, c0 - x0:c1 - x0].astype(bool)
+        # a yawed rectangle's corners reach past the patch's bounding box: a cell round it is looked at too
+        r0, r1, c0, c1 = max(0, y - 1), min(out.shape[0], y + h + 1), max(0, x - 1), min(out.shape[1], x + w + 1)
+        centre_rows, centre_cols = np.mgrid[r0 - y:r1 - y, c0 - x:c1 - x] + 0.5
+        c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+        dx, dy = centre_cols - cx, centre_rows - cy
+        out[r0:r1, c0:c1] |= (np.abs(c * dx + s * dy) <= half_w) & (np.abs(-s * dx + c * dy) <= half_h)
     return out
-
-
-def _centres_inside(box: np.ndarray, shape: Tuple[int, int]) -> np.ndarray:
-    """Which cells of a window of ``shape`` (one cell of padding round the patch) have their centre inside the
-    rectangle ``box`` (4 corners in the patch's cell-corner units)."""
-    rows, cols = np.mgrid[0:shape[0], 0:shape[1]]
-    centres = np.stack([cols - 0.5, rows - 0.5], axis=-1).reshape(-1, 2).astype(np.float32)
-    contour = box.reshape(-1, 1, 2).astype(np.float32)
-    inside = np.array([cv2.pointPolygonTest(contour, (float(cx), float(cy)), False) >= 0 for cx, cy in centres])
-    return inside.reshape(shape)
 
 
 def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int = 360):
