@@ -65,7 +65,9 @@ def test_a_tile_ahead_preempts_the_active_move_base_goal(nodes, ros_client, clea
     explorer = start_room(nodes, "room_tile_ahead.yaml", n, tmp_path / "report.json", camera_topic=f"/gate_{n}/image")
     assert wait_for(lambda: goals.snapshot(), 60), nodes.output(explorer)[-2000:]
     assert wait_for(lambda: any(GoalStatus.ACTIVE in s for s in statuses.snapshot()), 20)
-    assert behaviours.snapshot()[-1] == "explore"  # after the start's look round, if any
+    # after the start's look round, if any (~behaviour comes from the explorer, the status from move_base: either
+    # may arrive first)
+    assert wait_for(lambda: behaviours.snapshot()[-1:] == ["explore"], 10), behaviours.snapshot()
     assert "avoid blue tile" not in behaviours.snapshot()
     gate_open.set()
     drive = ros_client.Publisher("/cmd_vel", Twist, queue_size=2)
