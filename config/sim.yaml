@@ -100,8 +100,8 @@ fault_error_every: 0.0
 stats_path: ''
 # std_msgs/Header heartbeat topics of the nodes that sim time must not outrun (each node's decision cycle). [-]
 sync_topics: []
-# How far sim time may run ahead of the slowest heartbeat; must exceed the synced nodes' cycle period, or the simulator waits for a cycle that is not due yet. [s]
-sync_lag: 0.25
+# How far sim time may run ahead of the slowest heartbeat (raised to a node's cycle period + 0.02 s where that is more); a little over the nodes' period keeps them in lockstep with sim time, more runs faster but lets each command act up to this late. [s]
+sync_lag: 0.12
 # A heartbeat silent this long is no longer waited for. [s (wall)]
 sync_timeout: 2.0
 # How long to wait for a synced node's first heartbeat. [s (wall)]

@@ -50,6 +50,6 @@ fault_slip_factor: 0.3
 fault_error_every: 0.0
 stats_path: ''
 sync_topics: []
-sync_lag: 0.25
+sync_lag: 0.12
 sync_timeout: 2.0
 sync_startup_timeout: 30.0

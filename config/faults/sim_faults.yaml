@@ -28,7 +28,7 @@ localization: perfect
 localization_period: 2.0
 stats_path: ''
 sync_topics: []
-sync_lag: 0.25
+sync_lag: 0.12
 sync_timeout: 2.0
 sync_startup_timeout: 30.0
 fault_scan_drop: 0.05

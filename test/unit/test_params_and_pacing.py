@@ -6,7 +6,7 @@ import pytest
 from ros_modules import ros_module
 
 from minitask5.common.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
-from minitask5.sim.pacing import Pacer
+from minitask5.sim.pacing import PERIOD_MARGIN, Pacer
 from minitask5.sim.settings import SIM_PARAMS, sim_config
 
 REPO = Path(__file__).resolve().parents[2]
@@ -86,6 +86,31 @@ def test_sync_blocks_on_lagging_heartbeats_until_they_time_out():
     assert pacer.blocking(1.12, wall_now=10.1) == ["/explorer/heartbeat"]
     assert pacer.blocking(1.2, wall_now=10.1) == ["/explorer/heartbeat", "/navigator/heartbeat"]
     assert pacer.blocking(1.2, wall_now=12.5) == []  # both silent for 2.5 s: not waited for
+
+
+def test_sync_waits_for_a_node_slower_than_the_lag_no_longer_than_its_period():
+    """A 5 Hz node under a 0.12 s lag: its next cycle is due 0.2 s after its beat, so the bound is its period
+    (+ PERIOD_MARGIN), or the simulator would wait for a cycle that cannot come until the timeout."""
+    pacer = Pacer(speed=0.0, lag=0.12, timeout=2.0)
+    for k in range(4):
+        pacer.beat("/slow/heartbeat", 0.2 * k, wall_time=float(k))
+    pacer.beat("/fast/heartbeat", 0.65, wall_time=3.0)
+    pacer.beat("/fast/heartbeat", 0.75, wall_time=3.0)
+    assert pacer.heartbeats["/slow/heartbeat"].period() == pytest.approx(0.2)
+    assert pacer.blocking(0.6 + 0.2 + PERIOD_MARGIN - 1e-6, wall_now=3.0) == []
+    assert pacer.blocking(0.6 + 0.2 + PERIOD_MARGIN + 1e-6, wall_now=3.0) == ["/slow/heartbeat"]
+    assert pacer.blocking(0.75 + 0.12 + 1e-6, wall_now=3.0) == ["/fast/heartbeat", "/slow/heartbeat"]  # the lag
+
+
+def test_the_wall_time_beats_before_a_first_cycle_leave_no_period_behind_a_late_start():
+    pacer = Pacer(speed=0.0, lag=0.12, timeout=2.0)
+    pacer.expect("/explorer/heartbeat", 0.0, wall_time=0.0)
+    pacer.beat("/explorer/heartbeat", 0.0, wall_time=0.1)  # beats at sim time 0 while starting
+    pacer.beat("/explorer/heartbeat", 0.0, wall_time=0.2)
+    assert pacer.heartbeats["/explorer/heartbeat"].period() == 0.0
+    assert pacer.blocking(0.13, wall_now=0.3) == ["/explorer/heartbeat"]
+    pacer.beat("/explorer/heartbeat", 3.0, wall_time=0.4)  # one long gap (a stall) is not a period
+    assert pacer.blocking(3.13, wall_now=0.5) == ["/explorer/heartbeat"]
 
 
 def test_expected_nodes_hold_sim_time_from_the_start_until_startup_timeout():

@@ -116,15 +116,17 @@ class ExplorerNode:
 
     def _cycle(self, _event) -> None:
         now = rospy.Time.now()
-        self.heartbeat.beat(now)
-        self.map_frame.publish(now)
-        if self.over:
-            return
-        self.injected_errors.check(now.to_sec())
-        scan, image, info = self._take_latest()
-        inp = self._cycle_input(now, scan, image, info)
-        self.guard.working_on = "choosing what to do"
-        self._act(self.mission.step(inp), now.to_sec())
+        try:
+            self.map_frame.publish(now)
+            if self.over:
+                return
+            self.injected_errors.check(now.to_sec())
+            scan, image, info = self._take_latest()
+            inp = self._cycle_input(now, scan, image, info)
+            self.guard.working_on = "choosing what to do"
+            self._act(self.mission.step(inp), now.to_sec())
+        finally:  # last, once the cycle's commands are out: a synced sim does not run on while they are made
+            self.heartbeat.beat(now)
 
     def _take_latest(self) -> Tuple[Optional[LaserScan], object, Optional[CameraInfo]]:
         """The latest scan, image (taken: each is used once) and CameraInfo; live parameter changes and a

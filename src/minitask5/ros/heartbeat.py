@@ -1,4 +1,5 @@
-"""A node's ``~heartbeat`` (std_msgs/Header): the sim time of each decision cycle it finished.
+"""A node's ``~heartbeat`` (std_msgs/Header): the sim time of each decision cycle it finished, sent once the
+cycle's commands are out (a simulator in lockstep with its nodes steps on only then).
 
 The embedded simulator does not let sim time run more than its sync lag ahead of a synced node's
 latest heartbeat. A node's first cycle is due one period after its timer was made; when the

@@ -131,7 +131,13 @@ class NavigatorNode:
         now = rospy.Time.now()
         if not self._inject_faults(now):
             return
-        self.heartbeat.beat(now)  # first: a cycle that fails further on has still run
+        try:
+            self._control(now)
+        finally:  # last, once the cycle's command is out: a synced sim does not run on while it is made
+            self.heartbeat.beat(now)
+
+    def _control(self, now: rospy.Time) -> None:
+        """One control cycle at sim time ``now``: goal requests, the scan, the plan and the command."""
         self.injected_errors.check(now.to_sec())
         self.watched_subscribers.check()
         scan, simple = self._take_latest()

@@ -2,19 +2,30 @@
 
 With a real-time factor ``speed`` > 0, sim time t is due at wall time start + t / speed.
 With ``speed`` 0 the simulator runs as fast as it can, but never more than ``lag`` seconds
-of sim time ahead of the last heartbeat of any synced node (a node reports the sim time
-of each decision cycle it finished). ``lag`` must exceed the longest cycle period of a synced
-node: a node's next cycle is only due once sim time has reached it, so a smaller lag would
-make the simulator wait for a cycle that cannot come. A node expected but not heard yet counts
-as having reported sim time 0, so sim time waits for it from the start, for up to
-``startup_timeout`` wall seconds (nodes take a few seconds to start). A heartbeat silent for
-``timeout`` wall seconds is no longer waited for until it speaks again, so a dead node cannot
-freeze the simulation.
+of sim time ahead of the last heartbeat of any synced node (a node reports the sim time of
+each decision cycle once the cycle's commands are out). A node's next cycle is only due once
+sim time has reached it, so the bound is raised to a node's cycle period (the median spacing
+of its recent beats) plus ``PERIOD_MARGIN``: a node slower than ``lag`` allows is not waited
+for forever. With ``lag`` a little over the nodes' period (the default 0.12 s for 10 Hz nodes)
+the nodes run in lockstep with sim time: each cycle sees the world of its own time and its
+command acts within a physics step or two, as the nodes of a real robot keeping up with real
+time do; a larger ``lag`` lets the physics run on while the nodes think (faster in wall time,
+but each command acts up to ``lag`` late). A node expected but not heard yet counts as having
+reported sim time 0, so sim time waits for it from the start, for up to ``startup_timeout``
+wall seconds (nodes take a few seconds to start). A heartbeat silent for ``timeout`` wall
+seconds is no longer waited for until it speaks again, so a dead node cannot freeze the
+simulation.
 """
 from __future__ import annotations
 
+import statistics
+from collections import deque
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Deque, Dict, List, Optional
+
+PERIOD_MARGIN = 0.02  # s of sim time past a node's next cycle that the bound allows (two physics steps)
+SPACINGS_KEPT = 5  # beats' spacings the period is the median of
+SPACINGS_NEEDED = 3  # fewer say nothing yet (one long gap is a stall, not a period)
 
 
 @dataclass
@@ -24,6 +35,11 @@ class Heartbeat:
     sim_time: float
     wall_time: float
     heard: bool = True
+    spacings: Deque[float] = field(default_factory=lambda: deque(maxlen=SPACINGS_KEPT))  # s between beats
+
+    def period(self) -> float:
+        """The node's cycle period (s of sim time) as its recent beats show it (0 until SPACINGS_NEEDED)."""
+        return statistics.median(self.spacings) if len(self.spacings) >= SPACINGS_NEEDED else 0.0
 
 
 @dataclass
@@ -31,7 +47,7 @@ class Pacer:
     """Decides how long the simulator should wait before stepping to a sim time."""
 
     speed: float
-    lag: float = 0.25
+    lag: float = 0.12
     timeout: float = 2.0
     startup_timeout: float = 30.0
     heartbeats: Dict[str, Heartbeat] = field(default_factory=dict)
@@ -44,7 +60,13 @@ class Pacer:
 
     def beat(self, name: str, sim_time: float, wall_time: float) -> None:
         """Record that node ``name`` finished its cycle for ``sim_time``."""
-        self.heartbeats[name] = Heartbeat(sim_time, wall_time)
+        beat = self.heartbeats.get(name)
+        if beat is None:
+            self.heartbeats[name] = Heartbeat(sim_time, wall_time)
+            return
+        if beat.heard and sim_time > beat.sim_time:
+            beat.spacings.append(sim_time - beat.sim_time)
+        beat.sim_time, beat.wall_time, beat.heard = sim_time, wall_time, True
 
     def realtime_wait(self, sim_time: float, wall_now: float) -> float:
         """Wall seconds to sleep before ``sim_time`` is due at the real-time factor (0 if due)."""
@@ -56,7 +78,8 @@ class Pacer:
         return max(0.0, due - wall_now)
 
     def blocking(self, sim_time: float, wall_now: float) -> List[str]:
-        """Synced nodes that ``sim_time`` would outrun by more than ``lag`` (empty: free to step)."""
+        """Synced nodes that ``sim_time`` would outrun by more than ``lag``, or than their own period and
+        ``PERIOD_MARGIN`` where that is more (empty: free to step)."""
         return [name for name, beat in sorted(self.heartbeats.items())
-                if sim_time > beat.sim_time + self.lag
+                if sim_time > beat.sim_time + max(self.lag, beat.period() + PERIOD_MARGIN)
                 and wall_now - beat.wall_time < (self.timeout if beat.heard else self.startup_timeout)]

@@ -83,8 +83,9 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
     P("stats_path", str, "", "-", "Where to write the final statistics JSON on shutdown ('' for nowhere)."),
     P("sync_topics", list, [], "-", "std_msgs/Header heartbeat topics of the nodes that sim time must not "
       "outrun (each node's decision cycle)."),
-    P("sync_lag", float, 0.25, "s", "How far sim time may run ahead of the slowest heartbeat; must exceed "
-      "the synced nodes' cycle period, or the simulator waits for a cycle that is not due yet.", 0.0),
+    P("sync_lag", float, 0.12, "s", "How far sim time may run ahead of the slowest heartbeat (raised to a "
+      "node's cycle period + 0.02 s where that is more); a little over the nodes' period keeps them in "
+      "lockstep with sim time, more runs faster but lets each command act up to this late.", 0.0),
     P("sync_timeout", float, 2.0, "s (wall)", "A heartbeat silent this long is no longer waited for.", 0.1),
     P("sync_startup_timeout", float, 30.0, "s (wall)", "How long to wait for a synced node's first heartbeat.",
       0.1),
