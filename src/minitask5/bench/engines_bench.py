@@ -17,13 +17,14 @@ Key = Tuple[str, int]  # (world, seed)
 
 
 def run_engine(engine: str, worlds: Sequence[str], seeds: int, jobs: int, time_limit: float, out: Path,
-               extra: Sequence[str] = ()) -> Dict[Key, Dict[str, Any]]:
-    """Run ``evaluate`` with ``engine`` into ``out``; each mission's result by (world, seed)."""
+               extra: Sequence[str] = (), timeout: Optional[float] = None) -> Dict[Key, Dict[str, Any]]:
+    """Run ``evaluate`` with ``engine`` into ``out`` (failing after ``timeout`` wall s if given); each mission's
+    result by (world, seed)."""
     command = ["rosrun", "minitask5", "evaluate", "--engine", engine, "--seeds", str(seeds),
                "--jobs", str(jobs), "--time-limit", str(time_limit), "--out", str(out), *extra]
     for world in worlds:
         command += ["--world", world]
-    subprocess.run(command, check=True)
+    subprocess.run(command, check=True, timeout=timeout)
     missions = json.loads((out / "summary.json").read_text())["missions"]
     return {(m["world"], int(m["seed"])): m for m in missions}
 
