@@ -384,3 +384,32 @@ def test_the_laser_coverage_marks_the_floor_the_beams_crossed_and_not_what_lies_
     sim.coverage.seen[:] = False
     sim._mark_coverage(sim.scan())  # at the same pose: not marked again (a still robot adds nothing)
     assert not sim.coverage.seen.any()
+
+
+def test_the_clearance_shortcut_gives_the_exact_tests_answers_along_random_walks():
+    """BodyContacts skips the exact overlap tests while the footprint's centre has moved less than its last
+    measured gap; along random walks through the training arena (walls, boxes, hydrants, tiles) every answer is
+    the exact tests' own."""
+    from minitask5.sim.collision import rectangle_overlaps_circles
+    from minitask5.sim.contacts import BodyContacts, _footprint_center
+
+    scene = build_scene(open_world("comp4034_training"))
+    contacts = BodyContacts(scene)
+    solids = OrientedBoxes.from_corners(scene.box_corners)
+    tiles = OrientedBoxes.from_corners(scene.tile_corners)
+    half = np.array([WAFFLE.length / 2.0, WAFFLE.width / 2.0])
+    rng = np.random.default_rng(7)
+    low, high = scene.box_corners.reshape(-1, 2).min(axis=0), scene.box_corners.reshape(-1, 2).max(axis=0)
+    touched = 0
+    for _ in range(12):
+        x, y, yaw = rng.uniform(low[0], high[0]), rng.uniform(low[1], high[1]), rng.uniform(-math.pi, math.pi)
+        for _ in range(150):
+            x, y, yaw = x + rng.normal(0, 0.02), y + rng.normal(0, 0.02), yaw + rng.normal(0, 0.1)
+            margin = float(rng.choice([0.0, 0.002, 0.05]))
+            center = _footprint_center(x, y, yaw)
+            exact = rectangle_overlaps_boxes(center, half, yaw, solids, margin).any() or \
+                rectangle_overlaps_circles(center, half, yaw, scene.circles, margin).any()
+            assert (contacts.solid_touched(x, y, yaw, margin) is not None) == exact
+            touched += exact
+            assert np.array_equal(contacts.tiles_touched(x, y, yaw), rectangle_overlaps_boxes(center, half, yaw, tiles))
+    assert 0 < touched < 1800  # walks that touch and walks that do not
