@@ -177,6 +177,37 @@ class NodeRunner:
     def end_all(self) -> None:
         for proc in reversed(self.procs):
             end_process(proc)
+        if self.procs:
+            forget_ended_nodes()
+
+
+ROSOUT_PARAMETER = "/rosout_disable_topics_generation"
+
+
+def forget_ended_nodes() -> None:
+    """Unregister from the session's master every node but this process's client and rosout (each test's nodes
+    end with it). A node killed stays registered; when a later test's node takes its name (``move_base``), the
+    master sends a shutdown to the old node's XML-RPC port, which the OS may have handed to a live node since:
+    CI saw a test's simulator shut down that way."""
+    from xmlrpc.client import ServerProxy
+
+    import rosgraph
+    import rosnode
+
+    master = rosgraph.Master("/pytest_cleanup")
+    try:
+        publishers, subscribers, services = master.getSystemState()
+    except (OSError, rosgraph.MasterException):
+        return  # no master (a test that runs its own): nothing to forget
+    names = {node for _, registered in publishers + subscribers + services for node in registered}
+    stale = sorted(n for n in names if n != "/rosout" and not n.startswith("/pytest_client"))
+    for name in stale:  # rospy's rosout handler subscribes to this parameter: the node is known till it goes
+        try:
+            ServerProxy(master.getUri()).unsubscribeParam(name, master.lookupNode(name), ROSOUT_PARAMETER)
+        except (OSError, rosgraph.MasterException):
+            pass
+    if stale:
+        rosnode.cleanup_master_blacklist(master, stale)
 
 
 @pytest.fixture
