@@ -201,9 +201,10 @@ def forget_ended_nodes() -> None:
         return  # no master (a test that runs its own): nothing to forget
     names = {node for _, registered in publishers + subscribers + services for node in registered}
     stale = sorted(n for n in names if n != "/rosout" and not n.startswith("/pytest_client"))
+    params = ServerProxy(master.getUri())
     for name in stale:  # rospy's rosout handler subscribes to this parameter: the node is known till it goes
         try:
-            ServerProxy(master.getUri()).unsubscribeParam(name, master.lookupNode(name), ROSOUT_PARAMETER)
+            params.unsubscribeParam(name, master.lookupNode(name), ROSOUT_PARAMETER)
         except (OSError, rosgraph.MasterException):
             pass
     if stale:

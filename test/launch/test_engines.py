@@ -8,7 +8,7 @@ seconds' turns away from it go decides the route (18 to 53 s to the hydrant betw
 """
 from pathlib import Path
 
-from minitask5.bench.engines_bench import compare, run_engine
+from minitask5.bench.engines_bench import compare, run_both
 from test_evaluate import leftover_processes
 
 WORLDS = [str(Path(__file__).resolve().parents[1] / "data" / "worlds" / f"scenario_{name}.yaml")
@@ -17,8 +17,7 @@ AGREEMENT = 0.15  # the issue's bound on the ratio of the mean times to all obje
 
 
 def test_the_ros_and_in_process_engines_agree_on_six_missions(tmp_path):
-    ros = run_engine("ros", WORLDS, 3, 2, 200.0, tmp_path / "ros", timeout=900)
-    inprocess = run_engine("inprocess", WORLDS, 3, 2, 200.0, tmp_path / "inprocess", timeout=600)
+    ros, inprocess = run_both(WORLDS, 3, 2, 200.0, tmp_path, timeout=600)
     lines, ratio, differ = compare(ros, inprocess)
     table = "\n".join(lines)
     assert len(ros) == len(inprocess) == 6, table

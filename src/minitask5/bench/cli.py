@@ -89,11 +89,10 @@ def bench_engines(worlds: List[str], seeds: int, jobs: int, time_limit: float, o
     """The same missions through ROS and in process: mission by mission, and the ratio of the means."""
     from pathlib import Path
 
-    from minitask5.bench.engines_bench import compare, run_engine
+    from minitask5.bench.engines_bench import compare, run_both
 
     folder = Path(out)
-    ros = run_engine("ros", worlds, seeds, jobs, time_limit, folder / "ros")
-    inprocess = run_engine("inprocess", worlds, seeds, jobs, time_limit, folder / "inprocess")
+    ros, inprocess = run_both(worlds, seeds, jobs, time_limit, folder)
     lines, ratio, differ = compare(ros, inprocess)
     print(f"# engines benchmark: {len(lines) - 2} missions, --jobs {jobs}, results in {folder}")
     print("\n".join(lines))

@@ -29,6 +29,14 @@ def run_engine(engine: str, worlds: Sequence[str], seeds: int, jobs: int, time_l
     return {(m["world"], int(m["seed"])): m for m in missions}
 
 
+def run_both(worlds: Sequence[str], seeds: int, jobs: int, time_limit: float, out: Path,
+             timeout: Optional[float] = None) -> Tuple[Dict[Key, Dict[str, Any]], Dict[Key, Dict[str, Any]]]:
+    """The same missions through ROS into ``out``/ros, then in process into ``out``/inprocess (each run failing
+    after ``timeout`` wall s if given): (ROS results, in-process results)."""
+    return (run_engine("ros", worlds, seeds, jobs, time_limit, out / "ros", timeout=timeout),
+            run_engine("inprocess", worlds, seeds, jobs, time_limit, out / "inprocess", timeout=timeout))
+
+
 def compare(ros: Dict[Key, Dict[str, Any]], inprocess: Dict[Key, Dict[str, Any]]
             ) -> Tuple[List[str], Optional[float], int]:
     """(markdown lines, ratio of the ROS mean time to all objects to the in-process one or None, missions whose
