@@ -160,52 +160,54 @@ class Camera:
         if layers == 0:
             return
         order = np.argsort(depth, axis=1)[:, :layers]  # nearest first, (W, L)
-        cols = np.arange(cfg.width)[:, None]
-        layer_depth = depth[cols, order]
+        layer_depth = np.take_along_axis(depth, order, axis=1)
         tops = cfg.cy - cfg.fx * (self.heights[order] - z) / layer_depth
         bottoms = cfg.cy + cfg.fx * z / layer_depth
-        hides_all_behind = (tops <= 0.0) & np.isfinite(layer_depth)
-        first_full = np.where(hides_all_behind.any(axis=1), hides_all_behind.argmax(axis=1), layers)
-        visible = np.isfinite(layer_depth) & (np.arange(layers)[None, :] <= first_full[:, None])
-        colors = self._shaded_colors(origin, directions, distances[cols, order], order)  # (W, L, 3)
-        layer_of_pixel = np.full((cfg.height, cfg.width), -1, dtype=np.int16)
         # Pixel centres (row + 0.5) within [top, bottom] are covered; as integer rows that is
-        # ceil(top - 0.5) .. floor(bottom - 0.5). Each covered run is drawn as a vertical line.
+        # ceil(top - 0.5) .. floor(bottom - 0.5).
         first_rows = np.clip(np.ceil(np.nan_to_num(tops, nan=np.inf) - 0.5), 0, cfg.height).astype(np.int32)
         last_rows = np.clip(np.floor(np.nan_to_num(bottoms, nan=-np.inf) - 0.5), -1, cfg.height - 1).astype(np.int32)
-        drawn = visible & (first_rows <= last_rows)
-        for layer in range(layers - 1, -1, -1):  # far to near: nearer layers overwrite
-            columns = np.flatnonzero(drawn[:, layer])
-            if columns.size == 0:
-                continue
-            runs = np.empty((columns.size, 2, 2), dtype=np.int32)
-            runs[:, :, 0] = columns[:, None]
-            runs[:, 0, 1] = first_rows[columns, layer]
-            runs[:, 1, 1] = last_rows[columns, layer]
-            cv2.polylines(layer_of_pixel, runs, False, layer, lineType=cv2.LINE_8)
-        painted = (layer_of_pixel >= 0).view(np.uint8)
-        # index = column * L + layer; colours packed as one uint32 (RGB + a pad byte), which np.take
-        # gathers several times faster than 3-byte rows
-        lookup = np.zeros((cfg.width * layers, 4), dtype=np.uint8)
-        lookup[:, :3] = np.clip(colors, 0, 255).astype(np.uint8).reshape(-1, 3)
-        index = np.arange(cfg.width, dtype=np.int32)[None, :] * layers + np.maximum(layer_of_pixel, 0)
+        drawn = np.isfinite(layer_depth) & (first_rows <= last_rows)
+        # A nearer hit meets the floor lower in the image, so a hit shows only above the first row of every
+        # nearer one (none behind one that reaches the top): each column's shown runs are disjoint
+        firsts_drawn = np.where(drawn, first_rows, cfg.height)
+        nearer_first = np.empty_like(firsts_drawn)
+        nearer_first[:, 0] = cfg.height
+        np.minimum.accumulate(firsts_drawn[:, :-1], axis=1, out=nearer_first[:, 1:])
+        last_shown = np.minimum(last_rows, nearer_first - 1)
+        shown = drawn & (first_rows <= last_shown)
+        columns, layer_of_run = np.nonzero(shown)
+        hits = order[columns, layer_of_run]
+        colors = self._shaded_colors(origin, directions[columns], distances[columns, hits], hits)  # (runs, 3)
+        # A column's rows are painted by a running sum of each run's start (+code) and end (-code), code =
+        # 1 + the run's number (0: not painted)
+        code = np.arange(1, columns.size + 1, dtype=np.int32)
+        edges = np.zeros((cfg.width, cfg.height + 1), dtype=np.int32)  # a column per row: the sum runs along rows
+        edges[columns, first_rows[shown]] = code
+        edges[columns, last_shown[shown] + 1] -= code
+        index = cv2.transpose(np.cumsum(edges, axis=1, dtype=np.int32)[:, :cfg.height])
+        painted = (index > 0).view(np.uint8)
+        # colours packed as one uint32 (RGB + a pad byte), which np.take gathers several times faster than
+        # 3-byte rows
+        lookup = np.zeros((columns.size + 1, 4), dtype=np.uint8)
+        lookup[1:, :3] = np.clip(colors, 0, 255).astype(np.uint8)
         gathered = np.take(lookup.view(np.uint32).ravel(), index).view(np.uint8).reshape(cfg.height, cfg.width, 4)
         cv2.copyTo(cv2.cvtColor(gathered, cv2.COLOR_RGBA2RGB), painted, image)
 
     def _shaded_colors(self, origin: np.ndarray, directions: np.ndarray, distances: np.ndarray,
-                       order: np.ndarray) -> np.ndarray:
-        """Colour (W, L, 3) of each painted hit, shaded by the angle between ray and surface normal."""
+                       hits: np.ndarray) -> np.ndarray:
+        """Colour (N, 3) of ``hits`` (shape numbers: segments, then circles) ``distances`` (N,) m along ``directions``
+        (N, 2) from ``origin``, shaded by the angle between ray and surface normal."""
         n_segments = self.segments.shape[0]
-        is_segment = order < n_segments
-        normals = np.zeros(order.shape + (2,))
-        normals[is_segment] = self.segment_normals[order[is_segment]]
-        finite = np.where(np.isfinite(distances), distances, 0.0)
-        hit_points = origin[None, None, :] + directions[:, None, :] * finite[..., None]
-        circle_index = np.clip(order - n_segments, 0, max(self.circles.shape[0] - 1, 0))
-        if self.circles.shape[0]:
-            radial = hit_points - self.circles[circle_index, :2]
+        is_segment = hits < n_segments
+        normals = np.zeros((hits.size, 2))
+        normals[is_segment] = self.segment_normals[hits[is_segment]]
+        on_circle = ~is_segment
+        if on_circle.any():
+            points = origin[None, :] + directions[on_circle] * distances[on_circle, None]
+            radial = points - self.circles[hits[on_circle] - n_segments, :2]
             radial /= np.maximum(np.linalg.norm(radial, axis=-1, keepdims=True), 1e-12)
-            normals[~is_segment] = radial[~is_segment]
-        incidence = np.abs(np.sum(normals * directions[:, None, :], axis=-1))
+            normals[on_circle] = radial
+        incidence = np.abs(np.sum(normals * directions, axis=-1))
         shade = 0.45 + 0.55 * incidence
-        return (self.colors[order] * shade[..., None]).astype(np.float32)
+        return (self.colors[hits] * shade[:, None]).astype(np.float32)
