@@ -22,7 +22,7 @@ from minitask5.perception.blobs import DEFAULT_CLASSES, Blob, BlobConfig, class_
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise, seen_apart
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
-from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, tile_points, wall_margin
+from minitask5.perception.tiles import KeepoutLayer, TileConfig, ranges_by_bearing, sampled_tile_points, wall_margin
 from minitask5.driven import TILE_CLEARANCE, driven_mask
 from minitask5.explorer.reach import Reachability
 from minitask5.explorer.safety import MotionSafety
@@ -141,10 +141,10 @@ class WorldModel:
         """Detect objects and tiles in an rgb8/bgr8 image taken from ``camera``; update coverage."""
         cfg = self.config
         in_view: List[ObjectInView] = []
-        hsv = to_hsv(image, encoding)
+        coarse = to_hsv(np.ascontiguousarray(image[::2, ::2]), encoding)  # every other pixel each way
         ranges = ranges_by_bearing(self.laser_points, camera)
         self._frame += 1
-        blobs = detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), hsv=hsv)
+        blobs = detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), coarse_hsv=coarse)
         for sighting, apart_from in self._sightings(blobs, intrinsics, camera, ranges):
             known = self._is_found(sighting, camera, apart_from)
             if not known or self.config.known_object_rule == "distance":
@@ -153,8 +153,10 @@ class WorldModel:
             in_view.append(ObjectInView(sighting.cls, sighting.bearing, sighting.range, sighting.x, sighting.y,
                                         known or self._is_found(sighting, camera, apart_from)))
         self.objects_in_view = in_view
-        blue = class_mask(hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
-        self.blue_points = tile_points(blue, intrinsics, camera, ranges, cfg.tiles)
+        step = cfg.tiles.pixel_step
+        tile_hsv = coarse if step == 2 else to_hsv(np.ascontiguousarray(image[::step, ::step]), encoding)
+        blue = class_mask(tile_hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
+        self.blue_points = sampled_tile_points(blue, intrinsics, camera, ranges, cfg.tiles)
         self.keepout.add(self.blue_points)
         self.near_floor = nearest_floor(intrinsics, camera.height)
         tiles = cfg.tiles

@@ -88,6 +88,14 @@ def _kernel(width: int, config: BlobConfig) -> np.ndarray:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (side, side))
 
 
+def _opens_to_nothing_without_squares(kernel: np.ndarray) -> bool:
+    """Whether an opening by ``kernel`` leaves nothing of a mask holding no 2 x 2 square of pixels: the kernel's
+    middle 3 x 3 is full (then, at any pixel of an image, the part of the kernel inside the image holds one).
+    Every 2 x 2 square holds a pixel of image[::2, ::2], so a class with none there has no blob."""
+    middle = kernel.shape[0] // 2
+    return bool(kernel[middle - 1:middle + 2, middle - 1:middle + 2].all())
+
+
 def _could_stand(x: int, y: int, w: int, h: int, area: int, image_height: int, config: BlobConfig) -> bool:
     """Whether a blob's shape fits a standing object rather than a marking on the floor."""
     if area / float(w * h) < config.min_fill or h / float(w) < config.min_aspect:
@@ -115,18 +123,24 @@ def to_hsv(image: np.ndarray, encoding: str = "rgb8") -> np.ndarray:
 
 
 def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
-                 classes: Sequence[str] = (), hsv: Optional[np.ndarray] = None) -> List[Blob]:
+                 classes: Sequence[str] = (), hsv: Optional[np.ndarray] = None,
+                 coarse_hsv: Optional[np.ndarray] = None) -> List[Blob]:
     """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first.
-    ``hsv``: the image's :func:`to_hsv`, when the caller has it already."""
-    if hsv is None:
-        hsv = to_hsv(image, encoding)
+    ``hsv``: the image's :func:`to_hsv`, when the caller has it already; ``coarse_hsv``: that of
+    ``image[::2, ::2]``, which tells the classes with no blob at a quarter of the cost (the full-size HSV and
+    masks are then made only for the others)."""
     height, width = image.shape[:2]
     min_area = config.min_area_fraction * height * width
     kernel = _kernel(width, config)
+    skip_absent = coarse_hsv is not None and not config.one_per_class and _opens_to_nothing_without_squares(kernel)
     blobs: List[Blob] = []
     for name, color in config.classes.items():
         if classes and name not in classes:
             continue
+        if skip_absent and not class_mask(coarse_hsv, color).any():
+            continue
+        if hsv is None:
+            hsv = to_hsv(image, encoding)
         mask = class_mask(hsv, color)
         if cv2.countNonZero(mask) < max(min_area, 1.0):
             continue  # nothing of this class big enough: skip the clean-up and labelling

@@ -29,19 +29,19 @@ class FrameCheckConfig:
 
 
 class FrameCheck:
-    """Remembers the latest picture's fingerprint and where it was first seen from."""
+    """Remembers the latest picture's bytes and where it was first seen from."""
 
     def __init__(self, config: FrameCheckConfig = FrameCheckConfig()):
         self.config = config
-        self._fingerprint: Optional[int] = None
+        self._picture: Optional[bytes] = None  # a copy: comparing two costs less than hashing one
         self._seen_from: Optional[CameraPose] = None
 
     def check(self, pixels: np.ndarray, camera: CameraPose) -> str:
         """FRESH, REPEAT, FROZEN or DARK for an (H, W, 3) uint8 frame taken (so the stamp says) from ``camera``."""
-        fingerprint = hash(pixels.tobytes())
-        repeated = fingerprint == self._fingerprint
+        picture = pixels.tobytes()
+        repeated = picture == self._picture
         if not repeated:
-            self._fingerprint, self._seen_from = fingerprint, camera
+            self._picture, self._seen_from = picture, camera
         elif self._moved(camera):
             return FROZEN
         if float(pixels[::4, ::4].mean()) < self.config.min_brightness:

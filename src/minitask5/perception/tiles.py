@@ -43,7 +43,16 @@ def tile_points(blue_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose,
                 config: TileConfig = TileConfig()) -> np.ndarray:
     """Map points (N, 2) of blue floor pixels. ``laser_range_at(bearings) -> ranges`` (m, inf if none)."""
     step = config.pixel_step
-    sampled = np.ascontiguousarray(blue_mask[::step, ::step]).astype(np.uint8)
+    return sampled_tile_points(blue_mask[::step, ::step], intrinsics, pose, laser_range_at, config)
+
+
+def sampled_tile_points(sampled_mask: np.ndarray, intrinsics: Intrinsics, pose: CameraPose, laser_range_at,
+                        config: TileConfig = TileConfig()) -> np.ndarray:
+    """As :func:`tile_points`, of the blue mask's every ``pixel_step``-th pixel in each direction."""
+    step = config.pixel_step
+    if not sampled_mask.any():
+        return np.zeros((0, 2))
+    sampled = np.ascontiguousarray(sampled_mask).astype(np.uint8)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(sampled, connectivity=8)
     # a blue region that reaches the horizon stands up (a postbox, a blue wall): none of it is floor
     horizon_row = (intrinsics.cy + config.horizon_margin) / step
