@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 import pytest
 
-from minitask5.perception.blobs import BlobConfig, detect_blobs
+from minitask5.perception.blobs import BlobConfig, detect_blobs, every_other_pixel, to_hsv
 from minitask5.sim.camera import CameraConfig
 from minitask5.sim.simulator import SimConfig, Simulator
 from minitask5.world import open_world
@@ -119,3 +119,43 @@ def test_one_blob_per_class_puts_one_centroid_between_two_objects_as_the_origina
     assert merged[0].area >= sum(b.area for b in separate) + speck
     x, y, w, h = merged[0].bbox
     assert x + w >= 517 and y + h >= 327  # the speck widens it
+
+
+def scattered_shapes(rng, height=480, width=640):
+    """An image of grey floor with filled boxes and ellipses, thin lines and specks in the class colours and a brick
+    red, some cut by the image's edges."""
+    colours = [(200, 10, 10), (20, 180, 30), (10, 20, 200), (120, 60, 40)]
+    image = np.full((height, width, 3), 170, np.uint8)
+    for _ in range(int(rng.integers(0, 12))):
+        colour = colours[int(rng.integers(0, 4))]
+        kind = int(rng.integers(0, 4))
+        x, y = int(rng.integers(-20, width)), int(rng.integers(-20, height))
+        if kind == 0:
+            cv2.rectangle(image, (x, y), (x + int(rng.integers(1, 60)), y + int(rng.integers(1, 90))), colour, -1)
+        elif kind == 1:
+            cv2.ellipse(image, (x, y), (int(rng.integers(1, 30)), int(rng.integers(1, 40))), 0, 0, 360, colour, -1)
+        elif kind == 2:
+            end = (x + int(rng.integers(-80, 80)), y + int(rng.integers(-80, 80)))
+            cv2.line(image, (x, y), end, colour, int(rng.integers(1, 4)))
+        else:
+            count = int(rng.integers(1, 400))
+            image[rng.integers(0, height, count), rng.integers(0, width, count)] = colour
+    return image
+
+
+def test_the_coarse_image_gives_the_blobs_of_the_whole_one():
+    """detect_blobs with the HSV of every other pixel skips classes and crops to where a class may be: the blobs,
+    areas and centroids are those of the whole image, on scattered shapes (small ones near the area threshold and
+    the clean-up's kernel) and on the real Gazebo frames."""
+    rng = np.random.default_rng(11)
+    images = [scattered_shapes(rng) for _ in range(300)] + [cv2.imread(str(IMAGES / name))[:, :, ::-1].copy()
+                                                            for name in sorted(EXPECTED)]
+    found = 0
+    for image in images:
+        coarse = to_hsv(every_other_pixel(image))
+        assert np.array_equal(every_other_pixel(image), image[::2, ::2])
+        for config in (BlobConfig(), BlobConfig(min_area_fraction=0.0001)):
+            whole = detect_blobs(image, config)
+            assert detect_blobs(image, config, coarse_hsv=coarse) == whole
+            found += len(whole)
+    assert found > 300  # the shapes make blobs, not only misses

@@ -32,6 +32,10 @@ CONFIG_DIR = package_path("config")
 POLICY_FILES = {"default": None, "original": CONFIG_DIR / "original_design.yaml",
                 "explore_lite": CONFIG_DIR / "explore_lite.yaml", "tuned": CONFIG_DIR / "tuned.yaml"}
 PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map: the navigator gets the world's
+# glibc hands large freed blocks (images, grids: a mission's nodes make such arrays every cycle) back to the kernel,
+# and the next one of that size is faulted in again page by page: about a tenth of an in-process mission's time.
+# A mission's processes keep them instead (the same results; a little more memory held).
+ALLOCATOR_ENV = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
 _running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
 _ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
 _running_lock = threading.Lock()
@@ -249,7 +253,8 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     """Run, score and picture one mission; ``result.json`` and ``map.png`` go to ``spec.folder``."""
     spec.folder.mkdir(parents=True, exist_ok=True)
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_LOG_DIR=str(spec.folder.resolve() / "log"))
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_LOG_DIR=str(spec.folder.resolve() / "log"),
+               **ALLOCATOR_ENV)
     started = time.monotonic()
     error = None
     with open(spec.folder / "mission.log", "wb") as log:

@@ -18,7 +18,8 @@ from minitask5.mapping.coverage import CoverageConfig, CoverageLayer, FloorCheck
 from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
-from minitask5.perception.blobs import DEFAULT_CLASSES, Blob, BlobConfig, class_mask, detect_blobs, to_hsv
+from minitask5.perception.blobs import (DEFAULT_CLASSES, Blob, BlobConfig, class_mask, detect_blobs,
+                                        every_other_pixel, to_hsv)
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise, seen_apart
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
@@ -141,7 +142,7 @@ class WorldModel:
         """Detect objects and tiles in an rgb8/bgr8 image taken from ``camera``; update coverage."""
         cfg = self.config
         in_view: List[ObjectInView] = []
-        coarse = to_hsv(np.ascontiguousarray(image[::2, ::2]), encoding)  # every other pixel each way
+        coarse = to_hsv(every_other_pixel(image), encoding)
         ranges = ranges_by_bearing(self.laser_points, camera)
         self._frame += 1
         blobs = detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), coarse_hsv=coarse)

@@ -56,6 +56,7 @@ class Costmap:
         self._cost: Optional[np.ndarray] = None
         self._cost_untrapped: Optional[np.ndarray] = None
         self._keepout_mask: Optional[np.ndarray] = None
+        self._keepout_centres: Tuple[Optional[np.ndarray], np.ndarray] = (None, np.zeros((0, 2)))  # (of mask, N x 2)
         self._tile_band: Optional[np.ndarray] = None  # cells within a tile's hard limit (or the tile itself)
         self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
         self.driven: List[Tuple[float, float]] = []  # positions (m) of the robot's centre, one per cell entered
@@ -117,6 +118,15 @@ class Costmap:
                 resampled = resample_nearest(self._keepout, self._keepout_geometry, self.geometry, fill=0)
                 self._keepout_mask = resampled >= 100
         return self._keepout_mask
+
+    def keepout_centres(self) -> np.ndarray:
+        """Centres (N, 2) m of the forbidden cells, worked out again only when :meth:`keepout_mask` is."""
+        assert self.geometry is not None
+        mask = self.keepout_mask()
+        if self._keepout_centres[0] is not mask:
+            rows, cols = np.nonzero(mask)
+            self._keepout_centres = (mask, self.geometry.centers_of(rows, cols).reshape(-1, 2))
+        return self._keepout_centres[1]
 
     def update_scan(self, origin: np.ndarray, hits: np.ndarray, no_return_ends: np.ndarray) -> None:
         """Clear marks along every beam from ``origin`` (2,), then mark ``hits`` (N, 2) within range.

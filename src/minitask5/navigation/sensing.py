@@ -63,10 +63,9 @@ def keepout_points(costmap: Costmap, pose: Optional[Pose]) -> np.ndarray:
     geometry = costmap.geometry
     if geometry is None or pose is None:
         return np.zeros((0, 2))
-    rows, cols = np.nonzero(costmap.keepout_mask())
-    if rows.size == 0:
+    centres = costmap.keepout_centres()
+    if centres.shape[0] == 0:
         return np.zeros((0, 2))
-    centres = geometry.centers_of(rows, cols)
     centres = centres[np.hypot(centres[:, 0] - pose[0], centres[:, 1] - pose[1]) <= NEAR_KEEPOUT_RANGE]
     return transform_points(centres, *inverse_pose(*pose))
 
@@ -85,6 +84,18 @@ def smoothed_hits(scan: ScanPoints) -> np.ndarray:
         index = np.clip(np.arange(ranges.size) + shift, 0, ranges.size - 1)
         neighbour = np.where(np.abs(angles[index] - angles - shift * step) <= 0.5 * abs(step), ranges[index], np.nan)
         window.append(neighbour)
-    median = np.nanmedian(np.stack(window), axis=0)
+    median = nan_median_of_rows(np.stack(window))
     smooth = np.where(np.abs(ranges - median) <= SMOOTH_BAND, median, ranges)
     return np.stack([smooth * np.cos(angles), smooth * np.sin(angles)], axis=1)
+
+
+def nan_median_of_rows(stack: np.ndarray) -> np.ndarray:
+    """np.nanmedian(stack, axis=0) of a (K >= 1, N) array, value for value, without its overhead on small K: NaNs
+    sort last, so a column's median is its middle sorted value (of an even count, the mean of the middle two)."""
+    ordered = np.sort(stack, axis=0)
+    count = np.count_nonzero(~np.isnan(stack), axis=0)
+    columns = np.arange(stack.shape[1])
+    upper = ordered[count // 2, columns]
+    lower = ordered[np.maximum(count // 2 - 1, 0), columns]
+    median = np.where(count % 2 == 1, upper, (lower + upper) / 2)
+    return np.where(count == 0, np.nan, median)

@@ -122,47 +122,85 @@ def to_hsv(image: np.ndarray, encoding: str = "rgb8") -> np.ndarray:
     return cv2.cvtColor(image, cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV)
 
 
+def every_other_pixel(image: np.ndarray) -> np.ndarray:
+    """``image[::2, ::2]`` as a contiguous array (OpenCV's nearest-pixel halving gives the same pixels several times
+    faster than numpy's copy of the strided view, where the sides are even)."""
+    height, width = image.shape[:2]
+    if height % 2 or width % 2:
+        return np.ascontiguousarray(image[::2, ::2])
+    return cv2.resize(image, (width // 2, height // 2), interpolation=cv2.INTER_NEAREST)
+
+
+def _region_round(coarse_mask: np.ndarray, kernel: np.ndarray, width: int, height: int) -> Tuple[int, int, int, int]:
+    """(x0, y0, x1, y1) px of the image round the pixels of ``coarse_mask`` (a class mask of image[::2, ::2]) outside
+    which the clean-up leaves nothing. A pixel kept by the opening lies in a kernel inside the mask, which holds a
+    coarse pixel, and the closing reaches a kernel's radius further: a margin of 4 radii + 3 px also keeps the
+    morphology's border (taken as in the mask by the erosions) out of reach of all that (the same result, byte for
+    byte, as on the whole image)."""
+    x, y, w, h = cv2.boundingRect(coarse_mask)
+    margin = 4 * (kernel.shape[0] // 2) + 3
+    return (max(0, 2 * x - margin), max(0, 2 * y - margin), min(width, 2 * (x + w - 1) + 1 + margin),
+            min(height, 2 * (y + h - 1) + 1 + margin))
+
+
 def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding: str = "rgb8",
                  classes: Sequence[str] = (), hsv: Optional[np.ndarray] = None,
                  coarse_hsv: Optional[np.ndarray] = None) -> List[Blob]:
     """Blobs of every class (or only ``classes``) in an rgb8 or bgr8 image (H, W, 3), largest first.
     ``hsv``: the image's :func:`to_hsv`, when the caller has it already; ``coarse_hsv``: that of
-    ``image[::2, ::2]``, which tells the classes with no blob at a quarter of the cost (the full-size HSV and
-    masks are then made only for the others)."""
+    ``image[::2, ::2]``, which tells the classes with no blob at a quarter of the cost and where the others'
+    may be (the full-size HSV and masks are then made only there)."""
     height, width = image.shape[:2]
-    min_area = config.min_area_fraction * height * width
+    min_area = max(config.min_area_fraction * height * width, 1.0)
     kernel = _kernel(width, config)
-    skip_absent = coarse_hsv is not None and not config.one_per_class and _opens_to_nothing_without_squares(kernel)
+    use_coarse = coarse_hsv is not None and not config.one_per_class and _opens_to_nothing_without_squares(kernel)
     blobs: List[Blob] = []
     for name, color in config.classes.items():
         if classes and name not in classes:
             continue
-        if skip_absent and not class_mask(coarse_hsv, color).any():
-            continue
-        if hsv is None:
-            hsv = to_hsv(image, encoding)
-        mask = class_mask(hsv, color)
-        if cv2.countNonZero(mask) < max(min_area, 1.0):
+        region = (0, 0, width, height)
+        if use_coarse:
+            coarse_mask = class_mask(coarse_hsv, color)
+            if not coarse_mask.any():
+                continue  # no 2 x 2 square of the class anywhere: no blob
+            region = _region_round(coarse_mask, kernel, width, height)
+        x0, y0, x1, y1 = region
+        mask = class_mask(hsv[y0:y1, x0:x1] if hsv is not None else to_hsv(image[y0:y1, x0:x1], encoding), color)
+        if cv2.countNonZero(mask) < min_area and region != (0, 0, width, height):
+            x0 = y0 = 0  # the count over the whole image decides whether to clean up, as without the region
+            if hsv is None:
+                hsv = to_hsv(image, encoding)
+            mask = class_mask(hsv, color)
+        if cv2.countNonZero(mask) < min_area:
             continue  # nothing of this class big enough: skip the clean-up and labelling
         if config.one_per_class:
             blobs.append(mask_centroid(name, mask))
             continue
-        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
-        mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
-        x0, y0, roi_w, roi_h = cv2.boundingRect(mask)  # label only the region that holds the class
-        if roi_w == 0:
-            continue
-        count, _, stats, centroids = cv2.connectedComponentsWithStats(mask[y0:y0 + roi_h, x0:x0 + roi_w],
-                                                                      connectivity=8)
-        stats[:, 0] += x0
-        stats[:, 1] += y0
-        centroids += (x0, y0)
-        for i in range(1, count):
-            x, y, w, h, area = (int(v) for v in stats[i])
-            if area < min_area:
-                continue
-            if name in config.standing_classes and not _could_stand(x, y, w, h, area, height, config):
-                continue
-            blobs.append(Blob(name, area, (float(centroids[i][0]), float(centroids[i][1])), (x, y, w, h)))
+        blobs.extend(_cleaned_blobs(name, mask, (x0, y0), kernel, min_area, height, config))
     blobs.sort(key=lambda b: -b.area)
+    return blobs
+
+
+def _cleaned_blobs(name: str, mask: np.ndarray, offset: Tuple[int, int], kernel: np.ndarray, min_area: float,
+                   image_height: int, config: BlobConfig) -> List[Blob]:
+    """The blobs of one class's ``mask`` (a part of the image whose top left corner is at ``offset`` px) after an
+    opening and a closing by ``kernel``: large enough, and of a standing object's shape for standing classes."""
+    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
+    bx, by, roi_w, roi_h = cv2.boundingRect(mask)  # label only the region that holds the class
+    if roi_w == 0:
+        return []
+    count, _, stats, centroids = cv2.connectedComponentsWithStats(mask[by:by + roi_h, bx:bx + roi_w], connectivity=8)
+    x_shift, y_shift = offset[0] + bx, offset[1] + by
+    stats[:, 0] += x_shift
+    stats[:, 1] += y_shift
+    centroids += (x_shift, y_shift)
+    blobs = []
+    for i in range(1, count):
+        x, y, w, h, area = (int(v) for v in stats[i])
+        if area < min_area:
+            continue
+        if name in config.standing_classes and not _could_stand(x, y, w, h, area, image_height, config):
+            continue
+        blobs.append(Blob(name, area, (float(centroids[i][0]), float(centroids[i][1])), (x, y, w, h)))
     return blobs
