@@ -22,6 +22,7 @@ from minitask5.sim.scene import Scene
 
 MAX_LAYERS = 8  # nearest hits painted per column; farther ones are behind a tall one in practice
 NEAR_PLANE = 0.02  # m: floor polygons are clipped at this depth before projection
+VIEW_MARGIN = 1e-6  # rad: the view's wedge is widened by this when segments out of view are left out
 
 
 def encode_jpeg(pixels: np.ndarray, quality: int) -> bytes:
@@ -29,6 +30,12 @@ def encode_jpeg(pixels: np.ndarray, quality: int) -> bytes:
     compressed publisher and raspicam_node write it), at ``quality`` (1-100)."""
     _, encoded = cv2.imencode(".jpg", cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
     return encoded.tobytes()
+
+
+def _turned(vector: np.ndarray, angle: float) -> np.ndarray:
+    """A 2-D vector turned counterclockwise by ``angle`` (rad)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([vector[0] * c - vector[1] * s, vector[0] * s + vector[1] * c])
 
 
 def _clip_near(polygon: np.ndarray, near: float) -> np.ndarray:
@@ -152,16 +159,19 @@ class Camera:
         cfg = self.config
         directions = forward[None, :] + self.col_slope[:, None] * right[None, :]
         directions *= self.col_cos[:, None]
-        distances = np.concatenate([ray_segment_distances(origin, directions, self.segments),
+        in_view = self._segments_in_view(origin, directions[-1], directions[0])
+        shapes = np.concatenate([in_view, self.segments.shape[0] + np.arange(self.circles.shape[0])])  # of columns
+        distances = np.concatenate([ray_segment_distances(origin, directions, self.segments[in_view]),
                                     ray_circle_distances(origin, directions, self.circles)], axis=1)
         depth = distances * self.col_cos[:, None]  # (W, P)
         depth[depth > cfg.max_depth] = np.inf
         layers = min(MAX_LAYERS, depth.shape[1])
         if layers == 0:
             return
-        order = np.argsort(depth, axis=1)[:, :layers]  # nearest first, (W, L)
+        # nearest first, (W, L); of equal depths (faces that meet or coincide) the shape listed first
+        order = np.argsort(depth, axis=1, kind="stable")[:, :layers]
         layer_depth = np.take_along_axis(depth, order, axis=1)
-        tops = cfg.cy - cfg.fx * (self.heights[order] - z) / layer_depth
+        tops = cfg.cy - cfg.fx * (self.heights[shapes][order] - z) / layer_depth
         bottoms = cfg.cy + cfg.fx * z / layer_depth
         # Pixel centres (row + 0.5) within [top, bottom] are covered; as integer rows that is
         # ceil(top - 0.5) .. floor(bottom - 0.5).
@@ -177,8 +187,9 @@ class Camera:
         last_shown = np.minimum(last_rows, nearer_first - 1)
         shown = drawn & (first_rows <= last_shown)
         columns, layer_of_run = np.nonzero(shown)
-        hits = order[columns, layer_of_run]
-        colors = self._shaded_colors(origin, directions[columns], distances[columns, hits], hits)  # (runs, 3)
+        hit_columns = order[columns, layer_of_run]
+        colors = self._shaded_colors(origin, directions[columns], distances[columns, hit_columns],
+                                     shapes[hit_columns])  # (runs, 3)
         # A column's rows are painted by a running sum of each run's start (+code) and end (-code), code =
         # 1 + the run's number (0: not painted)
         code = np.arange(1, columns.size + 1, dtype=np.int32)
@@ -193,6 +204,19 @@ class Camera:
         lookup[1:, :3] = np.clip(colors, 0, 255).astype(np.uint8)
         gathered = np.take(lookup.view(np.uint32).ravel(), index).view(np.uint8).reshape(cfg.height, cfg.width, 4)
         cv2.copyTo(cv2.cvtColor(gathered, cv2.COLOR_RGBA2RGB), painted, image)
+
+    def _segments_in_view(self, origin: np.ndarray, right_ray: np.ndarray, left_ray: np.ndarray) -> np.ndarray:
+        """Numbers (ascending) of the segments that meet the wedge between the rightmost and the leftmost column's
+        rays (unit vectors; widened by a hair against rounding): no column's ray can hit the others. A segment meets
+        the wedge if an end lies in it or it crosses one of its two edges."""
+        right, left = _turned(right_ray, -VIEW_MARGIN), _turned(left_ray, VIEW_MARGIN)
+
+        def inside(points: np.ndarray) -> np.ndarray:  # counterclockwise of the right edge, clockwise of the left
+            rel = points - origin
+            return (right[0] * rel[:, 1] - right[1] * rel[:, 0] >= 0.0) & \
+                (rel[:, 0] * left[1] - rel[:, 1] * left[0] >= 0.0)
+        crossing = np.isfinite(ray_segment_distances(origin, np.stack([right, left]), self.segments)).any(axis=0)
+        return np.flatnonzero(inside(self.segments[:, 0]) | inside(self.segments[:, 1]) | crossing)
 
     def _shaded_colors(self, origin: np.ndarray, directions: np.ndarray, distances: np.ndarray,
                        hits: np.ndarray) -> np.ndarray:

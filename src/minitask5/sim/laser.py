@@ -47,6 +47,7 @@ class LaserConfig:
 
 
 GRAZING_START = math.radians(60.0)  # incidence beyond which returns start to be lost
+RANGE_MARGIN = 1e-6  # m: segments farther than range_max by more than this are left out of the ray casts
 
 
 def reflectance(colors: np.ndarray) -> np.ndarray:
@@ -75,7 +76,10 @@ class Laser:
         shape hit (index into segments then circles; -1 for none) and the beams' directions (N, 2)."""
         origin = np.array([x, y], dtype=float)
         directions = unit_vectors(self.beam_angles + yaw)
-        distances, which = first_hits(origin, directions, self.segments, self.circles, self.config.range_min)
+        near = np.flatnonzero(_segment_distances(origin, self.segments) <= self.config.range_max + RANGE_MARGIN)
+        distances, which = first_hits(origin, directions, self.segments[near], self.circles, self.config.range_min)
+        shapes = np.concatenate([near, len(self.segments) + np.arange(len(self.circles))])
+        which = shapes[which] if shapes.size else which  # the segments out of range have no hit within it
         missed = distances > self.config.range_max
         distances[missed] = np.inf
         which = np.where(missed, -1, which)
@@ -118,3 +122,11 @@ class Laser:
         incidence = np.arccos(np.clip(np.abs(np.sum(directions * normals, axis=1)), 0.0, 1.0))
         grazing = np.clip((incidence - GRAZING_START) / (math.pi / 2 - GRAZING_START), 0.0, 1.0)
         return np.clip(cfg.dropout + cfg.dark_dropout * dark + cfg.grazing_dropout * grazing, 0.0, 1.0)
+
+
+def _segment_distances(point: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Distance (m) from ``point`` (2,) to each of ``segments`` (S, 2, 2)."""
+    a, edge = segments[:, 0], segments[:, 1] - segments[:, 0]
+    length2 = np.maximum(np.sum(edge * edge, axis=1), 1e-18)
+    t = np.clip(np.sum((point - a) * edge, axis=1) / length2, 0.0, 1.0)
+    return np.hypot(*(a + edge * t[:, None] - point).T)
