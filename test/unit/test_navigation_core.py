@@ -104,6 +104,46 @@ def test_keepout_is_lethal_closed_to_half_a_body_and_inflated_beyond_like_an_obs
     assert beyond[0] == int(252 * math.exp(-config.cost_scaling_factor * (0.25 - config.tile_clearance)))
 
 
+def test_a_costmap_that_lived_through_changes_costs_as_one_made_from_its_final_layers():
+    """The keepout's inflation is kept while the tiles stay and the driven cells are added one by one: after any
+    history of maps (some grown), tiles, driven cells and scans, the costs and the tiles' hard limit are those of a
+    costmap given the final layers at once."""
+    rng = np.random.default_rng(4)
+    for _ in range(15):
+        lived, geometry = Costmap(), GridGeometry(RES, -2.0, -2.0, 80, 70)
+        static = keepout = None
+        for step in range(40):
+            action = int(rng.integers(0, 5)) if step else 0
+            if action == 0:
+                if rng.random() < 0.3:
+                    geometry = GridGeometry(RES, geometry.origin_x - RES * int(rng.integers(0, 3)), geometry.origin_y,
+                                            geometry.width + 3, geometry.height + 2)
+                static = np.where(rng.random(geometry.shape) < 0.03, 100,
+                                  np.where(rng.random(geometry.shape) < 0.2, -1, 0)).astype(np.int8)
+                lived.set_static(static, geometry)
+            elif action == 1:
+                keepout = np.zeros(geometry.shape, dtype=np.int8)
+                for _ in range(int(rng.integers(0, 3))):
+                    r, c = int(rng.integers(0, geometry.height - 8)), int(rng.integers(0, geometry.width - 8))
+                    keepout[r:r + int(rng.integers(1, 8)), c:c + int(rng.integers(1, 8))] = 100
+                lived.set_keepout(keepout, geometry)
+            elif action in (2, 3):
+                for x, y in rng.uniform(-2.2, 2.2, (5, 2)):
+                    lived.add_driven(x, y)
+            else:
+                origin = rng.uniform(-1, 1, 2)
+                lived.update_scan(origin, origin + rng.uniform(-2, 2, (30, 2)), np.zeros((0, 2)))
+            made = Costmap()
+            for x, y in lived.driven:
+                made.driven.append((x, y))
+            made.set_static(static, geometry)
+            made.obstacles = lived.obstacles.copy()
+            if keepout is not None:
+                made.set_keepout(keepout, lived._keepout_geometry)
+            assert np.array_equal(lived.costs(), made.costs())
+            assert np.array_equal(lived._tile_band, made._tile_band)
+
+
 # ----------------------------------------------------------------------------- planner
 
 def test_planner_goes_around_a_wall_on_the_shortest_side():

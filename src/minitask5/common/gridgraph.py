@@ -40,12 +40,22 @@ def _edges(height: int, width: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray,
     return indptr, src, dst, length
 
 
+@lru_cache(maxsize=4)
+def _half_lengths(height: int, width: int, resolution: float) -> Tuple[np.ndarray, np.ndarray]:
+    """Per edge of :func:`_edges`, half its length (m), and the number of edges leaving each cell."""
+    indptr, _, _, length = _edges(height, width)
+    half = length * resolution * 0.5
+    half.setflags(write=False)
+    return half, np.diff(indptr)
+
+
 def grid_graph(price: np.ndarray, resolution: float) -> csr_matrix:
     """The 8-connected graph of a grid: edge weight = length (m) x the mean price of its two cells."""
     height, width = price.shape
-    indptr, src, dst, length = _edges(height, width)
+    indptr, _, dst, _ = _edges(height, width)
+    half, degree = _half_lengths(height, width, resolution)
     flat = price.ravel()
-    weights = length * resolution * 0.5 * (flat[src] + flat[dst])
+    weights = half * (np.repeat(flat, degree) + flat[dst])  # sources come in order, degree edges each
     return csr_matrix((weights, dst, indptr), shape=(height * width, height * width))
 
 

@@ -16,18 +16,28 @@ costmap's frame.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import List, NamedTuple, Optional, Tuple
 
 import cv2
 import numpy as np
 
-from minitask5.driven import TILE_CLEARANCE, clear_of_tiles, driven_mask
+from minitask5.driven import DRIVEN_TILE_CLEARANCE, TILE_CLEARANCE, driven_mask
 from minitask5.common.gridgeom import GridGeometry, ray_cells, resample_nearest
 from minitask5.robot import INSCRIBED_RADIUS
 
 FREE, INSCRIBED, LETHAL, NO_INFORMATION = 0, 253, 254, 255
 BAND_COST = 252  # a tile's hard limit where it yields on a driven cell: the dearest passable
 TRAP_RADIUS = 0.15  # m: a spot the robot got stuck in is closed this far round (more than a narrow band's width)
+
+
+class _TileInflation(NamedTuple):
+    """What the keepout layer's cost takes from the tiles alone (grids on the costmap's geometry)."""
+
+    mask: np.ndarray  # the forbidden cells it was worked out from
+    cost: np.ndarray  # uint8 inflated cost, before the hard limit yields on driven cells
+    band: np.ndarray  # within the hard limit (inscribed or more)
+    beyond_clearance: np.ndarray  # within the hard limit's radius but beyond tile_clearance
+    beyond_driven_clearance: np.ndarray  # within that radius but beyond DRIVEN_TILE_CLEARANCE
 
 
 @dataclass(frozen=True)
@@ -61,6 +71,8 @@ class Costmap:
         self.traps: List[Tuple[float, float, float]] = []  # (x m, y m, until s): spots closed to plans for a while
         self.driven: List[Tuple[float, float]] = []  # positions (m) of the robot's centre, one per cell entered
         self._driven_cells: set = set()
+        self._driven_grid: Optional[np.ndarray] = None  # driven_mask of self.driven on self.geometry, kept up
+        self._tile_inflation: Optional[_TileInflation] = None  # of the latest keepout mask
 
     # ----------------------------------------------------------------- layers
 
@@ -72,6 +84,7 @@ class Costmap:
             self.obstacles = np.zeros(geometry.shape, dtype=bool)
         if self.geometry is None or not self.geometry.same_as(geometry):
             self._driven_cells = {geometry.cell_of(x, y) for x, y in self.driven}
+            self._driven_grid = driven_mask(geometry, self.driven)
         self.geometry = geometry
         self.static = np.asarray(data, dtype=np.int8).reshape(geometry.shape)
         self._cost = None
@@ -99,6 +112,9 @@ class Costmap:
         if cell not in self._driven_cells:
             self._driven_cells.add(cell)
             self.driven.append((x, y))
+            if self._driven_grid is not None and self.geometry.inside(np.array(cell[0]), np.array(cell[1])):
+                row, col = cell  # driven_mask grows each cell by one: its 3 x 3 block
+                self._driven_grid[max(0, row - 1):row + 2, max(0, col - 1):col + 2] = True
             if self._keepout is not None:
                 self._cost = None
 
@@ -178,7 +194,6 @@ class Costmap:
     def _combine(self) -> np.ndarray:
         assert self.static is not None and self.obstacles is not None and self.geometry is not None
         cfg = self.config
-        res = self.geometry.resolution
         lethal = (self.static >= cfg.lethal_threshold) | self.obstacles
         keepout = self.keepout_mask()
         self._tile_band = np.zeros(self.geometry.shape, dtype=bool)
@@ -187,22 +202,49 @@ class Costmap:
         for mask, radius in ((lethal, cfg.robot_radius), (keepout, cfg.tile_clearance)):
             if not mask.any():
                 continue
-            distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-            # to an obstacle cell's edge; to a tile cell's centre, since the tile layer marks every cell a
-            # tile point fell in and so is wider than the tile by half a cell on average
-            distance = np.maximum(distance * res - (res / 2.0 if mask is lethal else 0.0), 0.0)
-            inflated = np.where(distance <= radius, INSCRIBED,
-                                252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
-            inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
             if mask is keepout:
-                driven = driven_mask(self.geometry, self.driven)  # all False when it has driven nowhere
-                inflated[(distance <= radius) & clear_of_tiles(distance, driven, cfg.tile_clearance)] = BAND_COST
-                self._tile_band = inflated >= INSCRIBED
-            inflated = inflated.astype(np.uint8)
+                inflated = self._tiles_inflated(keepout)
+            else:
+                inflated = self._inflated(mask, radius, to_edge=True)[1].astype(np.uint8)
             known = cost != NO_INFORMATION
             cost = np.where(known, np.maximum(cost, inflated), np.where(inflated >= INSCRIBED, inflated, cost))
             cost[mask] = LETHAL
         return cost.astype(np.uint8)
+
+    def _inflated(self, mask: np.ndarray, radius: float, to_edge: bool) -> Tuple[np.ndarray, np.ndarray]:
+        """(distance m, cost as float) of every cell from ``mask``'s cells: inscribed within ``radius``, then
+        decaying to 0 beyond the inflation radius (widened by what ``radius`` exceeds the robot's)."""
+        assert self.geometry is not None
+        cfg, res = self.config, self.geometry.resolution
+        distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        # to an obstacle cell's edge; to a tile cell's centre, since the tile layer marks every cell a
+        # tile point fell in and so is wider than the tile by half a cell on average
+        distance = np.maximum(distance * res - (res / 2.0 if to_edge else 0.0), 0.0)
+        inflated = np.where(distance <= radius, INSCRIBED,
+                            252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
+        inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
+        return distance, inflated
+
+    def _tiles_inflated(self, keepout: np.ndarray) -> np.ndarray:
+        """The keepout layer's uint8 cost, its hard limit yielding on driven cells (sets ``_tile_band``). What
+        depends on the tiles alone is kept until they change; the driven cells change as the robot moves."""
+        assert self.geometry is not None
+        cached = self._tile_inflation
+        if cached is None or cached.mask.shape != keepout.shape or not np.array_equal(cached.mask, keepout):
+            radius = self.config.tile_clearance
+            distance, inflated = self._inflated(keepout, radius, to_edge=False)
+            within = distance <= radius
+            cached = self._tile_inflation = _TileInflation(
+                keepout.copy(), inflated.astype(np.uint8), inflated >= INSCRIBED,
+                within & (distance > radius), within & (distance > DRIVEN_TILE_CLEARANCE))
+        if self._driven_grid is None or self._driven_grid.shape != keepout.shape:
+            self._driven_grid = driven_mask(self.geometry, self.driven)
+        # clear_of_tiles within the hard limit: beyond the clearance, or beyond the driven one on a driven cell
+        yielding = cached.beyond_clearance | (self._driven_grid & cached.beyond_driven_clearance)
+        inflated = cached.cost.copy()
+        inflated[yielding] = BAND_COST
+        self._tile_band = cached.band & ~yielding
+        return inflated
 
     def narrowed(self, rows: np.ndarray, cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """(hard, narrow) per cell (index arrays inside the grid): ``hard`` cells are closed for good (an
