@@ -47,6 +47,26 @@ def test_the_same_seed_gives_the_same_mission_byte_for_byte(tmp_path):
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
 
 
+def test_a_mission_forked_from_the_engine_server_is_the_mission_run_here_and_ends_by_its_group(tmp_path):
+    """evaluate forks in-process missions from a server that has the engine imported (forked.py): the same files
+    byte for byte as main() in this process, the log in the mission's file, and end_launch ends one by its group."""
+    from minitask5.evaluation.forked import ForkedMission
+    from minitask5.evaluation.runner import end_launch
+
+    argv = ["--world", str(ROOM), "--seed", "3", "--time-limit", "8"]
+    assert main(argv + ["--folder", str(tmp_path / "here")]) == 0
+    forked = ForkedMission(argv + ["--folder", str(tmp_path / "forked")], str(tmp_path / "forked.log"))
+    assert forked.wait(120) == 0 and forked.returncode == 0
+    for file in ("report.json", "stats.json"):
+        assert (tmp_path / "here" / file).read_bytes() == (tmp_path / "forked" / file).read_bytes(), file
+    assert "mission over" in (tmp_path / "forked.log").read_text()
+    long = ForkedMission(["--world", "comp4034_training", "--folder", str(tmp_path / "long"), "--time-limit", "600"],
+                         str(tmp_path / "long.log"))
+    assert long.poll() is None
+    end_launch(long, 0)
+    assert long.poll() is not None and long.poll() != 0
+
+
 def test_the_real_turtlebot3_profile_runs_in_process_with_the_explorers_own_localiser(tmp_path):
     # tb3_real: LDS-01 zeros, a JPEG camera, odometry 2 % long and 3 % over-turning, nobody publishing
     # map -> odom; the explorer's scan matching must hold the pose that odometry loses

@@ -3,7 +3,8 @@
 
 Each mission gets its own roscore on a free port, its own log folder, a wall-time bound, and is
 ended by PID: roslaunch's process group first (SIGINT, as Ctrl-C), then every process left that
-talks to that master. Subprocesses only: nothing here imports rospy.
+talks to that master. An in-process mission is a child forked from a server that has the engine
+imported (forked.py), ended by its process group likewise. Nothing here imports rospy.
 """
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ from typing import Any, Callable, Dict, List, Optional, Set
 
 import cv2
 
+from minitask5.evaluation.forked import ForkedMission
 from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import mission_result
 from minitask5.common.files import package_path, write_atomic
@@ -36,7 +38,7 @@ PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map
 # and the next one of that size is faulted in again page by page: about a tenth of an in-process mission's time.
 # A mission's processes keep them instead (the same results; a little more memory held).
 ALLOCATOR_ENV = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
-_running: Dict[int, subprocess.Popen] = {}  # port -> roslaunch, for ending everything on Ctrl-C
+_running: Dict[int, Any] = {}  # port -> roslaunch (Popen) or a ForkedMission, for ending everything on Ctrl-C
 _ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
 _running_lock = threading.Lock()
 _ports_given: Set[int] = set()  # masters' ports handed out by free_port
@@ -175,19 +177,32 @@ def _processes_of_master(port: int) -> List[int]:
     return found
 
 
-def end_launch(proc: subprocess.Popen, port: int) -> None:
-    """End a roslaunch started on its own master at ``port`` (SIGINT, then SIGKILL) and whatever it left."""
+def end_launch(proc: Any, port: int) -> None:
+    """End a roslaunch started on its own master at ``port`` (SIGINT, then SIGKILL) and whatever it left, or a
+    :class:`ForkedMission` likewise."""
     if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGINT)
+        _signal_group(proc.pid, signal.SIGINT)
         try:
             proc.wait(30)
         except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
+            _signal_group(proc.pid, signal.SIGKILL)
             proc.wait(10)
     for pid in _processes_of_master(port):  # anything roslaunch left behind
         try:
             os.kill(pid, signal.SIGKILL)
         except OSError:
+            pass
+
+
+def _signal_group(pid: int, signum: int) -> None:
+    """Send ``signum`` to the process group that ``pid`` leads, or to ``pid`` alone if it leads none yet (a forked
+    mission in its first instants)."""
+    try:
+        os.killpg(pid, signum)
+    except ProcessLookupError:
+        try:
+            os.kill(pid, signum)
+        except ProcessLookupError:
             pass
 
 
@@ -260,8 +275,11 @@ def run_mission(spec: MissionSpec, oracle_s: Optional[float]) -> Dict[str, Any]:
     with open(spec.folder / "mission.log", "wb") as log:
         if spec.until_found and spec.engine != "inprocess":
             raise ValueError("until_found: only the in-process engine ends a mission once every object is found")
-        command = inprocess_command(spec) if spec.engine == "inprocess" else launch_command(spec, port)
-        proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        if spec.engine == "inprocess":  # forked from a server that has the engine imported (forked.py)
+            proc: Any = ForkedMission(inprocess_command(spec)[3:], log.name)
+        else:
+            proc = subprocess.Popen(launch_command(spec, port), stdout=log, stderr=subprocess.STDOUT, env=env,
+                                    start_new_session=True)
         with _running_lock:
             _running[port] = proc
         try:

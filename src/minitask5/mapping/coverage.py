@@ -57,20 +57,28 @@ def sight_and_check(occupied: np.ndarray, geometry: GridGeometry, x: float, y: f
     cols = np.floor((px - geometry.origin_x) / geometry.resolution).astype(np.int64)
     rows = np.floor((py - geometry.origin_y) / geometry.resolution).astype(np.int64)
     inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
-    r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
-    blocked = occupied[r, c] & inside
+    flat = np.where(inside, rows * geometry.width + cols, 0)  # samples outside the grid read cell 0, masked out
+    blocked = np.take(occupied, flat) & inside
     # everything after the first occupied sample of a ray is hidden
     hidden = np.cumsum(blocked, axis=1) - blocked > 0
     near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[:, None]
-    reached = inside & ~hidden & where[r, c] & (t[None, :] >= near)
-    seen = np.unique(r[reached] * geometry.width + c[reached])
+    reached = inside & ~hidden & np.take(where, flat) & (t[None, :] >= near)
+    seen = _distinct(flat[reached])
     if check is None:
         return seen, np.zeros(0, dtype=np.int64)
     first_blocked = np.where(blocked.any(axis=1), t[np.argmax(blocked, axis=1)], np.inf)[:, None]
     # the occupied sample lies up to half a cell inside the wall: its face is that much nearer
     face = first_blocked - 0.5 * geometry.resolution
     vouched = reached & (t[None, :] <= check.max_range) & (t[None, :] < face - check.margin(t)[None, :])
-    return seen, np.unique(r[vouched] * geometry.width + c[vouched])
+    return seen, _distinct(flat[vouched])
+
+
+def _distinct(cells: np.ndarray) -> np.ndarray:
+    """np.unique of flat cell indices taken ray by ray (a ray's samples, half a cell apart, repeat cells in runs:
+    those are dropped before the sort)."""
+    if cells.size > 1:
+        cells = cells[np.concatenate([[True], cells[1:] != cells[:-1]])]
+    return np.unique(cells)
 
 
 def seen_cells(occupied: np.ndarray, known: np.ndarray, geometry: GridGeometry, camera: tuple,

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Tuple
+from typing import List, Tuple
 
 import cv2
 import numpy as np
@@ -104,6 +104,8 @@ class KeepoutLayer:
 
     def add(self, points: np.ndarray) -> int:
         """Mark the cells under ``points``; returns how many cells became keepout."""
+        if len(points) == 0:
+            return 0
         rows, cols = self.geometry.cells_of(points)
         keep = self.geometry.inside(rows, cols)
         flat = np.unique(rows[keep] * self.geometry.width + cols[keep])
@@ -158,7 +160,21 @@ def _rectangles_filled(marked: np.ndarray) -> np.ndarray:
 
 
 def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int = 360):
-    """A function from bearings (rad, relative to the camera) to the nearest laser hit (m) in that direction."""
+    """A function from bearings (rad, relative to the camera) to the nearest laser hit (m) in that direction (its
+    table is made at the first call: most images hold nothing to look up)."""
+    table: List[np.ndarray] = []
+
+    def lookup(bearings: np.ndarray) -> np.ndarray:
+        if not table:
+            table.append(_nearest_by_bearing(laser_points_map, pose, bins))
+        index = ((np.asarray(bearings) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
+        return table[0][index]
+
+    return lookup
+
+
+def _nearest_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int) -> np.ndarray:
+    """The nearest laser hit (m) in each of ``bins`` bearing bins round the camera (inf: none)."""
     table = np.full(bins, np.inf)
     if laser_points_map.size:
         dx, dy = laser_points_map[:, 0] - pose.x, laser_points_map[:, 1] - pose.y
@@ -168,9 +184,4 @@ def ranges_by_bearing(laser_points_map: np.ndarray, pose: CameraPose, bins: int 
         # each bin takes the nearest hit within two bins either side: no gap between beams, and a blue
         # pixel at a standing object's edge is judged by the object, not by the floor beside it
         table = np.min(np.stack([np.roll(table, k) for k in range(-2, 3)]), axis=0)
-
-    def lookup(bearings: np.ndarray) -> np.ndarray:
-        index = ((np.asarray(bearings) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
-        return table[index]
-
-    return lookup
+    return table

@@ -56,11 +56,12 @@ class LaserCoverage:
         along = np.arange(0.0, float(lengths[looked].max()) + step, step)  # (S,) m from the laser
         reach = np.minimum(along[None, :], lengths[looked, None])  # (B, S): past a beam's end, its end again
         heading = angles[looked] + pose[2]
-        xs = pose[0] + np.cos(heading)[:, None] * reach
-        ys = pose[1] + np.sin(heading)[:, None] * reach
-        rows, cols = self.geometry.cells_of(np.stack([xs.ravel(), ys.ravel()], axis=1))
-        inside = self.geometry.inside(rows, cols)
-        self.seen[rows[inside], cols[inside]] = True
+        g = self.geometry
+        # cells_of per axis, without stacking the (B x S, 2) points
+        cols = np.floor((pose[0] + np.cos(heading)[:, None] * reach - g.origin_x) / g.resolution).astype(np.int64)
+        rows = np.floor((pose[1] + np.sin(heading)[:, None] * reach - g.origin_y) / g.resolution).astype(np.int64)
+        inside = g.inside(rows, cols)
+        self.seen.flat[rows[inside] * g.width + cols[inside]] = True
 
     def as_dict(self) -> Dict[str, Any]:
         """JSON-ready: the geometry and the seen cells as runs (start, length) over the row-major cells."""
