@@ -156,22 +156,44 @@ class Camera:
 
     def _paint_solids(self, image: np.ndarray, origin: np.ndarray, z: float,
                       forward: np.ndarray, right: np.ndarray) -> None:
-        cfg = self.config
+        """Paint every column's solids, nearest over farther, onto ``image`` from a camera at ``origin`` (m) and
+        ``z`` m up, looking along ``forward`` (``right`` its right-hand side)."""
         directions = forward[None, :] + self.col_slope[:, None] * right[None, :]
         directions *= self.col_cos[:, None]
+        hits = self._nearest_hits(origin, directions)
+        if hits is None:
+            return
+        shapes, distances, depth, order = hits
+        columns, layer_of_run, first_rows, last_rows = self._shown_runs(depth, order, self.heights[shapes], z)
+        hit_columns = order[columns, layer_of_run]
+        colors = self._shaded_colors(origin, directions[columns], distances[columns, hit_columns],
+                                     shapes[hit_columns])  # (runs, 3)
+        self._paint_runs(image, columns, first_rows, last_rows, colors)
+
+    def _nearest_hits(self, origin: np.ndarray, directions: np.ndarray
+                      ) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+        """(shapes, distances, depths, order): the shapes in view (numbers: segments, then circles), each column's
+        ray's distance (W, P) m to each and its depth along the optical axis (inf beyond max_depth), and per column
+        the nearest MAX_LAYERS of them (W, L), nearest first (of equal depths, faces that meet or coincide, the shape
+        listed first); None when there is nothing to hit."""
         in_view = self._segments_in_view(origin, directions[-1], directions[0])
-        shapes = np.concatenate([in_view, self.segments.shape[0] + np.arange(self.circles.shape[0])])  # of columns
+        shapes = np.concatenate([in_view, self.segments.shape[0] + np.arange(self.circles.shape[0])])
         distances = np.concatenate([ray_segment_distances(origin, directions, self.segments[in_view]),
                                     ray_circle_distances(origin, directions, self.circles)], axis=1)
         depth = distances * self.col_cos[:, None]  # (W, P)
-        depth[depth > cfg.max_depth] = np.inf
+        depth[depth > self.config.max_depth] = np.inf
         layers = min(MAX_LAYERS, depth.shape[1])
         if layers == 0:
-            return
-        # nearest first, (W, L); of equal depths (faces that meet or coincide) the shape listed first
-        order = np.argsort(depth, axis=1, kind="stable")[:, :layers]
+            return None
+        return shapes, distances, depth, np.argsort(depth, axis=1, kind="stable")[:, :layers]
+
+    def _shown_runs(self, depth: np.ndarray, order: np.ndarray, heights: np.ndarray, z: float
+                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(columns, layers, first rows, last rows) of the runs of pixels each column shows of its nearest hits
+        (``order`` into ``depth`` (W, P) m, of shapes ``heights`` (P,) m tall, from a camera ``z`` m up)."""
+        cfg = self.config
         layer_depth = np.take_along_axis(depth, order, axis=1)
-        tops = cfg.cy - cfg.fx * (self.heights[shapes][order] - z) / layer_depth
+        tops = cfg.cy - cfg.fx * (heights[order] - z) / layer_depth
         bottoms = cfg.cy + cfg.fx * z / layer_depth
         # Pixel centres (row + 0.5) within [top, bottom] are covered; as integer rows that is
         # ceil(top - 0.5) .. floor(bottom - 0.5).
@@ -186,16 +208,19 @@ class Camera:
         np.minimum.accumulate(firsts_drawn[:, :-1], axis=1, out=nearer_first[:, 1:])
         last_shown = np.minimum(last_rows, nearer_first - 1)
         shown = drawn & (first_rows <= last_shown)
-        columns, layer_of_run = np.nonzero(shown)
-        hit_columns = order[columns, layer_of_run]
-        colors = self._shaded_colors(origin, directions[columns], distances[columns, hit_columns],
-                                     shapes[hit_columns])  # (runs, 3)
-        # A column's rows are painted by a running sum of each run's start (+code) and end (-code), code =
+        columns, layers = np.nonzero(shown)
+        return columns, layers, first_rows[shown], last_shown[shown]
+
+    def _paint_runs(self, image: np.ndarray, columns: np.ndarray, first_rows: np.ndarray, last_rows: np.ndarray,
+                    colors: np.ndarray) -> None:
+        """Paint disjoint vertical runs (a column's rows ``first_rows``..``last_rows``) in ``colors`` (N, 3)."""
+        cfg = self.config
+        # A column's rows are numbered by a running sum of each run's start (+code) and end (-code), code =
         # 1 + the run's number (0: not painted)
         code = np.arange(1, columns.size + 1, dtype=np.int32)
         edges = np.zeros((cfg.width, cfg.height + 1), dtype=np.int32)  # a column per row: the sum runs along rows
-        edges[columns, first_rows[shown]] = code
-        edges[columns, last_shown[shown] + 1] -= code
+        edges[columns, first_rows] = code
+        edges[columns, last_rows + 1] -= code
         index = cv2.transpose(np.cumsum(edges, axis=1, dtype=np.int32)[:, :cfg.height])
         painted = (index > 0).view(np.uint8)
         # colours packed as one uint32 (RGB + a pad byte), which np.take gathers several times faster than
