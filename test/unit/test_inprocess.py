@@ -114,3 +114,15 @@ def test_an_lds_laser_that_sends_zeros_maps_drives_on_and_finds_in_process(tmp_p
     stats = json.loads((tmp_path / "stats.json").read_text())
     assert report["finished"] == "time_limit" and report["path_length_m"] > 5.0 and len(report["objects"]) >= 2
     assert stats["collisions"] == 0 and stats["tile_entries"] == 0
+
+
+def test_the_mission_benchmark_times_every_part_of_the_engine(capsys):
+    """`benchmark mission`: the parts the engine steps are timed, and they account for nearly all the wall time."""
+    from minitask5.bench.mission_bench import bench_mission
+
+    figures = bench_mission(str(ROOM), 4.0, 1)
+    parts = {name: value for name, value in figures.items() if name not in ("wall_s", "sim_s")}
+    assert set(parts) == {"physics_s", "odom_s", "scan_s", "camera_s", "explorer_s", "navigator_s"}
+    assert all(value > 0 for value in parts.values()) and sum(parts.values()) <= figures["wall_s"]
+    assert 4.0 <= figures["sim_s"] <= 4.5
+    assert "the target of 10 s" in capsys.readouterr().out

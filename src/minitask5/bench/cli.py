@@ -107,6 +107,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     sim = sub.add_parser("sim", help="simulator real-time factor at 640x480 and 320x240")
     sim.add_argument("--world", default="comp4034_training")
     sim.add_argument("--seconds", type=float, default=20.0, help="sim seconds per case (default 20)")
+    mission = sub.add_parser("mission", help="one in-process mission's wall time, part by part")
+    mission.add_argument("--world", default="comp4034_training")
+    mission.add_argument("--seconds", type=float, default=240.0, help="sim seconds (default 240)")
+    mission.add_argument("--seed", type=int, default=2)
     sub.add_parser("nav", help="planning time for long paths against a pure-Python A* baseline")
     sub.add_parser("core", help="grid update, frontier extraction and blob detection against baselines")
     sub.add_parser("bags", help="half-vs-half map agreement on the real corridor bag, for several time offsets")
@@ -121,6 +125,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
+    elif args.what == "mission":
+        from minitask5.bench.mission_bench import bench_mission
+
+        bench_mission(args.world, args.seconds, args.seed)
     elif args.what == "nav":
         bench_nav()
     elif args.what == "core":

@@ -153,6 +153,7 @@ class InProcessMission:
         self._explorer_drove = self._navigator_drove = False
         self._keepout_version = -1
         self._last_map = -math.inf
+        self.spent: Dict[str, float] = {"physics": 0.0}  # wall s per part (`benchmark mission` prints them)
 
     def run(self, time_limit: float, wall_limit: float = math.inf, until_found: bool = False
             ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
@@ -169,17 +170,23 @@ class InProcessMission:
         if until_found:
             periods["truth"], handlers["truth"] = 1.0, self._all_found
         due = {name: 0.0 for name in periods}
+        spent = self.spent
+        spent.update({name: spent.get(name, 0.0) for name in handlers})
         started, over = time.monotonic(), False
         while not over and self.sim.time < time_limit + 5.0 and time.monotonic() - started < wall_limit:
             if self._command is not None:
                 self.sim.command(*self._command)
                 self._command = None
+            tick = time.perf_counter()
             self.sim.step()
+            spent["physics"] += time.perf_counter() - tick
             self.clock = now = self.sim.time
             for name, handler in handlers.items():
                 if now + 1e-9 >= due[name]:
                     due[name] += periods[name] * max(1, math.floor((now + 1e-9 - due[name]) / periods[name]) + 1)
+                    tick = time.perf_counter()
                     over = handler(now) or over
+                    spent[name] += time.perf_counter() - tick
         if self.mission.finished is None:
             self.mission.finished = "time_limit" if self.sim.time >= time_limit else "shutdown"
         return self.mission.report_data(self.clock), self.sim.stats()
@@ -319,12 +326,12 @@ def jpeg_round_trip(pixels: np.ndarray, quality: int) -> np.ndarray:
 def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed: int, time_limit: float,
                   wall_limit: float = math.inf, sim_params: Optional[Path] = None,
                   navigator_params: Optional[Path] = None, navigator_map: bool = False,
-                  profile: str = "gazebo", prebuilt_map: bool = False, until_found: bool = False) -> None:
+                  profile: str = "gazebo", prebuilt_map: bool = False, until_found: bool = False) -> InProcessMission:
     """One mission in this process, as mission.launch would run it (``profile`` gazebo or tb3_real, as its
     ``profile:=``; tb3_real starts the explorer's own localiser at the spawn, as the evaluation's ROS engine
     does), or as mission_map.launch with ``prebuilt_map`` (the world's map for the navigator and the
     explorer's grid); writes ``report.json`` (+ PNG and map) and ``stats.json`` into ``folder``, as the nodes
-    do. ``until_found``: ended once every object is found (see :meth:`InProcessMission.run`)."""
+    do. ``until_found``: ended once every object is found (see :meth:`InProcessMission.run`). Returns the mission."""
     folder.mkdir(parents=True, exist_ok=True)
     profile_params = CONFIG_DIR / ("sim_tb3_real.yaml" if profile == "tb3_real" else "sim.yaml")
     sim_values = load_values(SIM_PARAMS, sim_params or profile_params, world=str(world.source),
@@ -344,6 +351,7 @@ def run_inprocess(world: World, folder: Path, policy_file: Optional[Path], seed:
     stats = {**mission.sim.stats(with_coverage=True), "errors": {"count": 0, "last": None},
              "localisation_error": mission.frames.error_stats()}
     write_atomic(folder / "stats.json", json.dumps(stats, indent=2) + "\n")
+    return mission
 
 
 def main(argv: Optional[List[str]] = None) -> int:
