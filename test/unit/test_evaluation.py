@@ -315,3 +315,24 @@ def test_the_engines_benchmark_compares_missions_and_the_mean_times():
     lines, ratio, differ = compare(ros, inprocess)
     assert ratio == 50.0 / 40.0 and differ == 1  # b: found nothing through ROS; its time counts in neither mean
     assert len(lines) == 5 and lines[-1].endswith("| NO |") and "1/1, explored, 30.0" in lines[2]
+
+
+def test_two_runs_of_a_table_compare_policy_by_policy_over_the_missions_both_hold(tmp_path):
+    from minitask5.bench.engines_bench import compare_tables
+
+    def write(folder, world, policy, seed, found, time):
+        path = tmp_path / folder / world / policy / str(seed)
+        path.mkdir(parents=True)
+        path.joinpath("result.json").write_text(json.dumps({
+            "world": world, "policy": policy, "seed": seed, "objects_found": found, "objects_total": 1,
+            "finished": "explored", "collisions": 0, "tile_entries": 0, "false_positives": 0, "premature": False,
+            "time_to_all_objects_s": time}))
+
+    for seed, ros_time in ((1, 30.0), (2, 20.0), (3, 40.0)):  # the ROS run was cut short: no seed 3 in process
+        write("ros", "w", "default", seed, 1, ros_time)
+    for seed in (1, 2):
+        write("inprocess", "w", "default", seed, 1, 25.0)
+    write("inprocess", "w", "original", 1, 1, 25.0)  # a policy only one run holds is left out
+    lines = compare_tables(tmp_path / "ros", tmp_path / "inprocess")
+    assert lines[0] == "## default: 2 missions in both" and not any("original" in line for line in lines)
+    assert "success: ROS 2/2, in process 2/2; mean time to all objects, ROS / in process: 1.00" in lines[2]

@@ -122,6 +122,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     engines.add_argument("--jobs", type=int, default=1)
     engines.add_argument("--time-limit", type=float, default=200.0, help="sim seconds per mission")
     engines.add_argument("--out", default="out/engines", help="output folder (two evaluate folders)")
+    engines.add_argument("--compare", nargs=2, metavar=("ROS_OUT", "INPROCESS_OUT"),
+                         help="run nothing: compare two evaluate folders of the same table, policy by policy")
     args = parser.parse_args(argv)
     if args.what == "sim":
         bench_sim(args.world, args.seconds)
@@ -135,6 +137,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         bench_core()
     elif args.what == "bags":
         bench_bags()
+    elif args.what == "engines" and args.compare:
+        from pathlib import Path
+
+        from minitask5.bench.engines_bench import compare_tables
+
+        print("\n".join(compare_tables(Path(args.compare[0]), Path(args.compare[1]))))
     elif args.what == "engines":
         scenarios = [str(package_path("test", "data", "worlds", f"scenario_{name}.yaml"))
                      for name in ("pocket", "retry", "slit")]

@@ -57,6 +57,32 @@ def compare(ros: Dict[Key, Dict[str, Any]], inprocess: Dict[Key, Dict[str, Any]]
     return lines, ratio, differ
 
 
+def table_results(folder: Path) -> Dict[str, Dict[Key, Dict[str, Any]]]:
+    """An ``evaluate`` folder's results (its missions' result.json, those of a run cut short too) by policy, then
+    by (world, seed)."""
+    by_policy: Dict[str, Dict[Key, Dict[str, Any]]] = {}
+    for path in sorted(folder.glob("*/*/*/result.json")):
+        result = json.loads(path.read_text())
+        by_policy.setdefault(result["policy"], {})[(result["world"], int(result["seed"]))] = result
+    return by_policy
+
+
+def compare_tables(ros_folder: Path, inprocess_folder: Path) -> List[str]:
+    """Markdown comparing two ``evaluate`` runs of the same table (say the 99 missions), policy by policy, over
+    the missions both hold: success, the mean time to all objects (ROS / in process), then mission by mission."""
+    ros, inprocess = table_results(ros_folder), table_results(inprocess_folder)
+    lines: List[str] = []
+    for policy in sorted(set(ros) & set(inprocess)):
+        rows, ratio, differ = compare(ros[policy], inprocess[policy])
+        both = sorted(set(ros[policy]) & set(inprocess[policy]))
+        wins = [sum(succeeded(results[key]) for key in both) for results in (ros[policy], inprocess[policy])]
+        lines += [f"## {policy}: {len(both)} missions in both", "",
+                  f"success: ROS {wins[0]}/{len(both)}, in process {wins[1]}/{len(both)}; mean time to all objects, "
+                  f"ROS / in process: {'-' if ratio is None else f'{ratio:.2f}'}; finds or success differ in "
+                  f"{differ}", "", *rows, ""]
+    return lines
+
+
 def _cell(result: Dict[str, Any]) -> str:
     time = result["time_to_all_objects_s"]
     return (f"{result['objects_found']}/{result['objects_total']}, {result['finished']}, "
