@@ -18,7 +18,7 @@ from typing import List, Optional
 
 ENGINE_MODULE = "minitask5.evaluation.inprocess"
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
-KEEP_FREED = 1 << 30  # bytes: as runner.ALLOCATOR_ENV (freed large blocks are kept for the next)
+KEEP_FREED = 1 << 30  # bytes: mmap and trim thresholds (freed large blocks kept); runner.ALLOCATOR_ENV too
 
 _context: Optional[multiprocessing.context.BaseContext] = None
 

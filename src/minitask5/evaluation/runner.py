@@ -23,7 +23,7 @@ from typing import Any, Callable, Dict, List, Optional, Set
 
 import cv2
 
-from minitask5.evaluation.forked import ForkedMission
+from minitask5.evaluation.forked import KEEP_FREED, ForkedMission
 from minitask5.evaluation.picture import mission_picture
 from minitask5.evaluation.results import mission_result
 from minitask5.common.files import package_path, write_atomic
@@ -37,7 +37,7 @@ PREBUILT_MAP_POLICIES = ("original",)  # its move_base planned on a prebuilt map
 # glibc hands large freed blocks (images, grids: a mission's nodes make such arrays every cycle) back to the kernel,
 # and the next one of that size is faulted in again page by page: about a tenth of an in-process mission's time.
 # A mission's processes keep them instead (the same results; a little more memory held).
-ALLOCATOR_ENV = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
+ALLOCATOR_ENV = {"MALLOC_MMAP_THRESHOLD_": str(KEEP_FREED), "MALLOC_TRIM_THRESHOLD_": str(KEEP_FREED)}
 _running: Dict[int, Any] = {}  # port -> roslaunch (Popen) or a ForkedMission, for ending everything on Ctrl-C
 _ended: Set[int] = set()  # ports of missions end_all_running ended under way: no results
 _running_lock = threading.Lock()

@@ -36,8 +36,7 @@ class _TileInflation(NamedTuple):
     mask: np.ndarray  # the forbidden cells it was worked out from
     cost: np.ndarray  # uint8 inflated cost, before the hard limit yields on driven cells
     band: np.ndarray  # within the hard limit (inscribed or more)
-    beyond_clearance: np.ndarray  # within the hard limit's radius but beyond tile_clearance
-    beyond_driven_clearance: np.ndarray  # within that radius but beyond DRIVEN_TILE_CLEARANCE
+    beyond_driven_clearance: np.ndarray  # within the hard limit (tile_clearance) but beyond DRIVEN_TILE_CLEARANCE
 
 
 @dataclass(frozen=True)
@@ -233,14 +232,13 @@ class Costmap:
         if cached is None or cached.mask.shape != keepout.shape or not np.array_equal(cached.mask, keepout):
             radius = self.config.tile_clearance
             distance, inflated = self._inflated(keepout, radius, to_edge=False)
-            within = distance <= radius
             cached = self._tile_inflation = _TileInflation(
                 keepout.copy(), inflated.astype(np.uint8), inflated >= INSCRIBED,
-                within & (distance > radius), within & (distance > DRIVEN_TILE_CLEARANCE))
+                (distance <= radius) & (distance > DRIVEN_TILE_CLEARANCE))
         if self._driven_grid is None or self._driven_grid.shape != keepout.shape:
             self._driven_grid = driven_mask(self.geometry, self.driven)
-        # clear_of_tiles within the hard limit: beyond the clearance, or beyond the driven one on a driven cell
-        yielding = cached.beyond_clearance | (self._driven_grid & cached.beyond_driven_clearance)
+        # clear_of_tiles within the hard limit (whose radius is the clearance): beyond the driven one on a driven cell
+        yielding = self._driven_grid & cached.beyond_driven_clearance
         inflated = cached.cost.copy()
         inflated[yielding] = BAND_COST
         self._tile_band = cached.band & ~yielding
