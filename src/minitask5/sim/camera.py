@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 
 from minitask5.robot import WAFFLE
+from minitask5.sim import kernels
 from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
 from minitask5.sim.scene import Scene
 
@@ -163,37 +164,42 @@ class Camera:
         hits = self._nearest_hits(origin, directions)
         if hits is None:
             return
-        shapes, distances, depth, order = hits
-        columns, layer_of_run, first_rows, last_rows = self._shown_runs(depth, order, self.heights[shapes], z)
-        hit_columns = order[columns, layer_of_run]
-        colors = self._shaded_colors(origin, directions[columns], distances[columns, hit_columns],
-                                     shapes[hit_columns])  # (runs, 3)
+        shapes, distances, depths = hits
+        columns, layer_of_run, first_rows, last_rows = self._shown_runs(depths, self.heights[shapes], z)
+        colors = self._shaded_colors(origin, directions[columns], distances[columns, layer_of_run],
+                                     shapes[columns, layer_of_run])  # (runs, 3)
         self._paint_runs(image, columns, first_rows, last_rows, colors)
 
     def _nearest_hits(self, origin: np.ndarray, directions: np.ndarray
-                      ) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
-        """(shapes, distances, depths, order): the shapes in view (numbers: segments, then circles), each column's
-        ray's distance (W, P) m to each and its depth along the optical axis (inf beyond max_depth), and per column
-        the nearest MAX_LAYERS of them (W, L), nearest first (of equal depths, faces that meet or coincide, the shape
-        listed first); None when there is nothing to hit."""
+                      ) -> Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """(shapes, distances, depths), each (W, L): per column ray, the nearest MAX_LAYERS shapes it hits (numbers:
+        segments, then circles), nearest first, their distances (m) and depths along the optical axis (m, inf
+        beyond max_depth; of equal depths, faces that meet or coincide, the shape listed first); None when there
+        is nothing to hit."""
         in_view = self._segments_in_view(origin, directions[-1], directions[0])
         shapes = np.concatenate([in_view, self.segments.shape[0] + np.arange(self.circles.shape[0])])
-        distances = np.concatenate([ray_segment_distances(origin, directions, self.segments[in_view]),
-                                    ray_circle_distances(origin, directions, self.circles)], axis=1)
-        depth = distances * self.col_cos[:, None]  # (W, P)
-        depth[depth > self.config.max_depth] = np.inf
-        layers = min(MAX_LAYERS, depth.shape[1])
+        layers = min(MAX_LAYERS, shapes.size)
         if layers == 0:
             return None
-        return shapes, distances, depth, np.argsort(depth, axis=1, kind="stable")[:, :layers]
+        segments, max_depth = self.segments[in_view], self.config.max_depth
+        circle_distances = ray_circle_distances(origin, directions, self.circles)
+        if kernels.COMPILED:
+            order, distances, depths = kernels.nearest_layers(origin, directions, self.col_cos, segments,
+                                                              circle_distances, max_depth, layers)
+            return shapes[order], distances, depths
+        distance = np.concatenate([ray_segment_distances(origin, directions, segments), circle_distances], axis=1)
+        depth = distance * self.col_cos[:, None]  # (W, P)
+        depth[depth > max_depth] = np.inf
+        order = np.argsort(depth, axis=1, kind="stable")[:, :layers]
+        return (shapes[order], np.take_along_axis(distance, order, axis=1),
+                np.take_along_axis(depth, order, axis=1))
 
-    def _shown_runs(self, depth: np.ndarray, order: np.ndarray, heights: np.ndarray, z: float
+    def _shown_runs(self, layer_depth: np.ndarray, heights: np.ndarray, z: float
                     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(columns, layers, first rows, last rows) of the runs of pixels each column shows of its nearest hits
-        (``order`` into ``depth`` (W, P) m, of shapes ``heights`` (P,) m tall, from a camera ``z`` m up)."""
+        (``layer_depth`` (W, L) m, nearest first, of shapes ``heights`` (W, L) m tall, from a camera ``z`` m up)."""
         cfg = self.config
-        layer_depth = np.take_along_axis(depth, order, axis=1)
-        tops = cfg.cy - cfg.fx * (heights[order] - z) / layer_depth
+        tops = cfg.cy - cfg.fx * (heights - z) / layer_depth
         bottoms = cfg.cy + cfg.fx * z / layer_depth
         # Pixel centres (row + 0.5) within [top, bottom] are covered; as integer rows that is
         # ceil(top - 0.5) .. floor(bottom - 0.5).
@@ -215,6 +221,10 @@ class Camera:
                     colors: np.ndarray) -> None:
         """Paint disjoint vertical runs (a column's rows ``first_rows``..``last_rows``) in ``colors`` (N, 3)."""
         cfg = self.config
+        rgb = np.clip(colors, 0, 255).astype(np.uint8)
+        if kernels.COMPILED:
+            kernels.paint_runs(image, columns, first_rows, last_rows, rgb)
+            return
         # A column's rows are numbered by a running sum of each run's start (+code) and end (-code), code =
         # 1 + the run's number (0: not painted)
         code = np.arange(1, columns.size + 1, dtype=np.int32)
@@ -226,7 +236,7 @@ class Camera:
         # colours packed as one uint32 (RGB + a pad byte), which np.take gathers several times faster than
         # 3-byte rows
         lookup = np.zeros((columns.size + 1, 4), dtype=np.uint8)
-        lookup[1:, :3] = np.clip(colors, 0, 255).astype(np.uint8)
+        lookup[1:, :3] = rgb
         gathered = np.take(lookup.view(np.uint32).ravel(), index).view(np.uint8).reshape(cfg.height, cfg.width, 4)
         cv2.copyTo(cv2.cvtColor(gathered, cv2.COLOR_RGBA2RGB), painted, image)
 

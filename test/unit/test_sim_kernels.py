@@ -1,0 +1,122 @@
+"""The simulator's compiled kernels (sim/kernels.py) give the numpy code's arrays exactly: the nearest layers per
+column ray, painted runs, and whole camera images. Where numba is absent (the Noetic tier) the kernels' Python
+loops are checked on small cases; with numba, the compiled ones on large cases and on images of the worlds."""
+import math
+
+import numpy as np
+import pytest
+
+from minitask5.sim import kernels
+from minitask5.sim.camera import MAX_LAYERS, Camera, CameraConfig
+from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
+from minitask5.sim.scene import build_scene
+from minitask5.evaluation.worldgen import generate_world
+from minitask5.world import open_world
+
+needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
+                                 "loops are checked (apt install python3-numba)")
+
+
+def python_loops(kernel):
+    """The kernel as plain Python (numba keeps it as py_func)."""
+    return getattr(kernel, "py_func", kernel)
+
+
+def numpy_layers(origin, directions, col_cos, segments, circles, max_depth, layers):
+    """The camera's numpy code for the nearest layers (camera._nearest_hits without numba)."""
+    distance = np.concatenate([ray_segment_distances(origin, directions, segments),
+                               ray_circle_distances(origin, directions, circles)], axis=1)
+    depth = distance * col_cos[:, None]
+    depth[depth > max_depth] = np.inf
+    order = np.argsort(depth, axis=1, kind="stable")[:, :layers]
+    return order, np.take_along_axis(distance, order, axis=1), np.take_along_axis(depth, order, axis=1)
+
+
+def random_scene(rng, segment_count, circle_count):
+    """Segments (some sharing ends, some coinciding, some parallel to the rays, one of zero length) and circles
+    round the origin; rays across a 1.085 rad view."""
+    segments = rng.uniform(-4.0, 4.0, (segment_count, 2, 2))
+    segments[1::5, 0] = segments[0::5, 1][:segments[1::5].shape[0]]  # meeting ends
+    segments[2::7] = segments[3::7][:segments[2::7].shape[0]]  # coinciding faces: equal depths
+    segments[-1, 1] = segments[-1, 0]
+    circles = np.column_stack([rng.uniform(-4.0, 4.0, (circle_count, 2)), rng.uniform(0.05, 0.5, circle_count)])
+    origin = rng.uniform(-1.0, 1.0, 2)
+    yaw = rng.uniform(-math.pi, math.pi)
+    slope = np.linspace(-0.6, 0.6, 64 if segment_count < 40 else 640)
+    cos = 1.0 / np.sqrt(1.0 + slope ** 2)
+    forward, right = np.array([math.cos(yaw), math.sin(yaw)]), np.array([math.sin(yaw), -math.cos(yaw)])
+    directions = (forward[None, :] + slope[:, None] * right[None, :]) * cos[:, None]
+    directions[5] = (segments[4, 1] - segments[4, 0]) / max(np.linalg.norm(segments[4, 1] - segments[4, 0]), 1e-12)
+    return origin, directions, cos, segments, circles
+
+
+def assert_layers_equal(kernel, seed, segment_count, circle_count, max_depth, layers):
+    rng = np.random.default_rng(seed)
+    origin, directions, cos, segments, circles = random_scene(rng, segment_count, circle_count)
+    circle_distances = ray_circle_distances(origin, directions, circles)
+    got = kernel(origin, directions, cos, segments, circle_distances, max_depth, layers)
+    want = numpy_layers(origin, directions, cos, segments, circles, max_depth, layers)
+    for name, a, b in zip(("order", "distances", "depths"), got, want):
+        assert a.dtype == b.dtype and np.array_equal(a, b), f"{name} differ (seed {seed})"
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_nearest_layers_loops_order_hits_as_a_stable_sort(seed):
+    assert_layers_equal(python_loops(kernels.nearest_layers), seed, 12, 2, 3.0 + seed, min(MAX_LAYERS, 3 + seed))
+
+
+@needs_numba
+@pytest.mark.parametrize("seed", range(20))
+def test_compiled_nearest_layers_equal_the_numpy_code(seed):
+    assert_layers_equal(kernels.nearest_layers, seed, 120, 6, 30.0 if seed % 2 else 4.0, MAX_LAYERS)
+
+
+def random_runs(rng, width, height):
+    """Disjoint vertical runs in random columns, with random colours."""
+    columns, firsts, lasts = [], [], []
+    for column in range(width):
+        edges = np.sort(rng.choice(height + 1, size=2 * rng.integers(0, 4), replace=False))
+        for first, end in edges.reshape(-1, 2):
+            columns.append(column)
+            firsts.append(first)
+            lasts.append(end - 1)
+    colors = rng.integers(0, 256, (len(columns), 3)).astype(np.uint8)
+    return (np.array(columns, dtype=np.int64), np.array(firsts, dtype=np.int32), np.array(lasts, dtype=np.int32),
+            colors)
+
+
+def painted_by_numpy(background, columns, firsts, lasts, colors):
+    image = background.copy()
+    for column, first, last, color in zip(columns, firsts, lasts, colors):
+        image[first:last + 1, column] = color
+    return image
+
+
+@pytest.mark.parametrize("kernel_of", [python_loops, pytest.param(lambda k: k, marks=needs_numba)])
+def test_painted_runs_cover_exactly_their_rows(kernel_of):
+    rng = np.random.default_rng(3)
+    width, height = (24, 16) if kernel_of is python_loops else (640, 480)
+    background = rng.integers(0, 256, (height, width, 3)).astype(np.uint8)
+    columns, firsts, lasts, colors = random_runs(rng, width, height)
+    image = background.copy()
+    kernel_of(kernels.paint_runs)(image, columns, firsts, lasts, colors)
+    assert np.array_equal(image, painted_by_numpy(background, columns, firsts, lasts, colors))
+
+
+def world_named(name):
+    return generate_world(3)[0] if name == "generated_3" else open_world(name)
+
+
+@needs_numba
+@pytest.mark.parametrize("name", ["comp4034_training", "generated_3"])
+def test_images_with_the_kernels_are_the_numpy_images_byte_for_byte(name, monkeypatch):
+    world = world_named(name)
+    camera = Camera(build_scene(world), CameraConfig())
+    rng = np.random.default_rng(11)
+    xmin, ymin, xmax, ymax = world.bounds(0.0)
+    poses = [(rng.uniform(xmin, xmax), rng.uniform(ymin, ymax), rng.uniform(0.05, 0.4), rng.uniform(-math.pi, math.pi))
+             for _ in range(60)]
+    compiled = [camera.render(*pose, rng) for pose in poses]
+    monkeypatch.setattr(kernels, "COMPILED", False)
+    for pose, image in zip(poses, compiled):
+        assert np.array_equal(camera.render(*pose, rng), image), f"the image from {pose} differs"
