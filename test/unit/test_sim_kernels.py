@@ -120,3 +120,43 @@ def test_images_with_the_kernels_are_the_numpy_images_byte_for_byte(name, monkey
     monkeypatch.setattr(kernels, "COMPILED", False)
     for pose, image in zip(poses, compiled):
         assert np.array_equal(camera.render(*pose, rng), image), f"the image from {pose} differs"
+
+
+def numpy_first_hits(origin, directions, segments, circles, t_min):
+    both = np.concatenate([ray_segment_distances(origin, directions, segments, t_min),
+                           ray_circle_distances(origin, directions, circles, t_min)], axis=1)
+    which = np.argmin(both, axis=1)
+    return both[np.arange(both.shape[0]), which], which
+
+
+@pytest.mark.parametrize("compiled, seed", [(False, seed) for seed in range(4)] +
+                         [pytest.param(True, seed, marks=needs_numba) for seed in range(12)])
+def test_first_hits_per_beam_are_the_numpy_argmin(compiled, seed):
+    rng = np.random.default_rng(seed)
+    origin, directions, _, segments, circles = random_scene(rng, 120 if compiled else 12, 6)
+    kernel = kernels.first_hits if compiled else python_loops(kernels.first_hits)
+    t_min = 0.12 * (seed % 2)
+    got = kernel(origin, directions, segments, ray_circle_distances(origin, directions, circles, t_min), t_min)
+    for a, b in zip(got, numpy_first_hits(origin, directions, segments, circles, t_min)):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
+def test_laser_coverage_marks_the_cells_of_the_numpy_code(compiled, monkeypatch):
+    from minitask5.common.gridgeom import GridGeometry
+    from minitask5.sim.coverage import LaserCoverage
+    geometry = GridGeometry(0.05, -3.0, -2.5, 110 if compiled else 30, 90 if compiled else 25)
+    beams = 360 if compiled else 24
+    angles = np.linspace(-math.pi, math.pi, beams, endpoint=False)
+    layers = {}
+    for use_kernel in (True, False):
+        monkeypatch.setattr(kernels, "COMPILED", use_kernel)
+        if not compiled:
+            monkeypatch.setattr(kernels, "mark_beams", python_loops(kernels.mark_beams))
+        coverage = LaserCoverage(geometry)
+        draw = np.random.default_rng(9)
+        for _ in range(20):  # beams that end inside and beyond the grid, and beams that saw nothing
+            lengths = np.where(draw.random(beams) < 0.2, 0.0, draw.uniform(0.1, 3.5, beams))
+            coverage.add((draw.uniform(-3.5, 3.0), draw.uniform(-3.0, 2.5), draw.uniform(-3.0, 3.0)), angles, lengths)
+        layers[use_kernel] = coverage.seen
+    assert layers[True].any() and np.array_equal(layers[True], layers[False])

@@ -18,6 +18,7 @@ import numpy as np
 
 from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.common.gridgeom import GridGeometry
+from minitask5.sim import kernels
 from minitask5.world import World
 
 RESOLUTION = 0.05  # m, the evaluation's true map
@@ -54,9 +55,13 @@ class LaserCoverage:
         self._marked_at = pose
         step = self.geometry.resolution / 2.0
         along = np.arange(0.0, float(lengths[looked].max()) + step, step)  # (S,) m from the laser
-        reach = np.minimum(along[None, :], lengths[looked, None])  # (B, S): past a beam's end, its end again
         heading = angles[looked] + pose[2]
         g = self.geometry
+        if kernels.COMPILED:
+            kernels.mark_beams(self.seen, pose[0], pose[1], np.cos(heading), np.sin(heading), lengths[looked], along,
+                               g.origin_x, g.origin_y, g.resolution)
+            return
+        reach = np.minimum(along[None, :], lengths[looked, None])  # (B, S): past a beam's end, its end again
         # cells_of per axis, without stacking the (B x S, 2) points
         cols = np.floor((pose[0] + np.cos(heading)[:, None] * reach - g.origin_x) / g.resolution).astype(np.int64)
         rows = np.floor((pose[1] + np.sin(heading)[:, None] * reach - g.origin_y) / g.resolution).astype(np.int64)

@@ -1,7 +1,7 @@
-"""Compiled inner loops of the simulator's camera (numba), used where numba is installed.
+"""Compiled inner loops of the simulator's camera, laser and laser coverage (numba), used where numba is installed.
 
-Each kernel gives exactly the arrays of the numpy code it stands in for (sim/camera.py keeps that code;
-test_sim_kernels compares the two, bytes and all, on random scenes and the worlds): the same floating-point
+Each kernel gives exactly the arrays of the numpy code it stands in for (sim/camera.py, raycast.py and coverage.py keep
+that code; test_sim_kernels compares the two, bytes and all, on random scenes and the worlds): the same floating-point
 operations in the same order, one rounding each, and the same tie order as a stable sort. Without numba
 (or with the environment variable MINITASK5_NUMPY_SIM=1) the simulator runs the numpy code. The kernels are
 plain Python loops underneath, so the tests can check their logic where numba is absent too, on small cases.
@@ -29,6 +29,22 @@ def _compile(function: F) -> F:
 
 
 @_compile
+def ray_segment(x: float, y: float, dx: float, dy: float, segment: np.ndarray, t_min: float) -> float:
+    """Distance (m) from (``x``, ``y``) m along the unit vector (``dx``, ``dy``) to ``segment`` (2, 2) m, inf for
+    a miss or a hit nearer than ``t_min`` m: raycast.ray_segment_distances for one ray and one segment."""
+    ax, ay = segment[0, 0], segment[0, 1]
+    ex, ey = segment[1, 0] - ax, segment[1, 1] - ay
+    ox, oy = ax - x, ay - y
+    denom = dx * ey - dy * ex
+    if abs(denom) > DENOM_EPS:
+        t = (ox * ey - oy * ex) / denom
+        u = (ox * dy - oy * dx) / denom
+        if t >= t_min and u >= 0.0 and u <= 1.0:
+            return t
+    return np.inf
+
+
+@_compile
 def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarray, segments: np.ndarray,
                    circle_distances: np.ndarray, max_depth: float, layers: int
                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -46,16 +62,7 @@ def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarr
         filled = 0
         for p in range(count):
             if p < segments.shape[0]:
-                ax, ay = segments[p, 0, 0], segments[p, 0, 1]
-                ex, ey = segments[p, 1, 0] - ax, segments[p, 1, 1] - ay
-                ox, oy = ax - origin[0], ay - origin[1]
-                denom = dx * ey - dy * ex
-                distance = np.inf
-                if abs(denom) > DENOM_EPS:
-                    t = (ox * ey - oy * ex) / denom
-                    u = (ox * dy - oy * dx) / denom
-                    if t >= 0.0 and u >= 0.0 and u <= 1.0:
-                        distance = t
+                distance = ray_segment(origin[0], origin[1], dx, dy, segments[p], 0.0)
             else:
                 distance = circle_distances[w, p - segments.shape[0]]
             depth = distance * cos
@@ -83,3 +90,39 @@ def paint_runs(image: np.ndarray, columns: np.ndarray, first_rows: np.ndarray, l
         for row in range(first_rows[k], last_rows[k] + 1):
             for channel in range(3):
                 image[row, column, channel] = colors[k, channel]
+
+
+@_compile
+def mark_beams(seen: np.ndarray, x: float, y: float, cos_heading: np.ndarray, sin_heading: np.ndarray,
+               lengths: np.ndarray, along: np.ndarray, origin_x: float, origin_y: float, resolution: float) -> None:
+    """Set the cells of ``seen`` (H, W) bool (rows with y, columns with x, ``resolution`` m, lower left corner at
+    (``origin_x``, ``origin_y``) m) that beams from (``x``, ``y``) m cross: beam b along (``cos_heading[b]``,
+    ``sin_heading[b]``), sampled at ``along`` (S,) m up to its length ``lengths[b]`` m (past it, its end again)."""
+    height, width = seen.shape
+    for b in range(lengths.shape[0]):
+        for s in range(along.shape[0]):
+            reach = min(along[s], lengths[b])
+            col = np.floor((x + cos_heading[b] * reach - origin_x) / resolution)
+            row = np.floor((y + sin_heading[b] * reach - origin_y) / resolution)
+            if 0 <= row < height and 0 <= col < width:
+                seen[int(row), int(col)] = True
+
+
+@_compile
+def first_hits(origin: np.ndarray, directions: np.ndarray, segments: np.ndarray, circle_distances: np.ndarray,
+               t_min: float) -> Tuple[np.ndarray, np.ndarray]:
+    """Per ray (``directions`` (N, 2) from ``origin`` (2,) m), the nearest hit beyond ``t_min`` m among
+    ``segments`` (S, 2, 2) m then circles, whose distances (N, C) m are given: (distances (N,) m, inf for
+    none; shape numbers (N,), the first of equal distances, 0 for none), as raycast.first_hits's argmin."""
+    count = directions.shape[0]
+    distances = np.full(count, np.inf)
+    which = np.zeros(count, dtype=np.int64)
+    for n in range(count):
+        for p in range(segments.shape[0] + circle_distances.shape[1]):
+            if p < segments.shape[0]:
+                distance = ray_segment(origin[0], origin[1], directions[n, 0], directions[n, 1], segments[p], t_min)
+            else:
+                distance = circle_distances[n, p - segments.shape[0]]
+            if distance < distances[n]:
+                distances[n], which[n] = distance, p
+    return distances, which

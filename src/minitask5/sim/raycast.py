@@ -9,6 +9,8 @@ from typing import Tuple
 
 import numpy as np
 
+from minitask5.sim import kernels
+
 
 def ray_segment_distances(origin: np.ndarray, directions: np.ndarray, segments: np.ndarray,
                           t_min: float = 0.0) -> np.ndarray:
@@ -54,10 +56,12 @@ def ray_circle_distances(origin: np.ndarray, directions: np.ndarray, circles: np
 def first_hits(origin: np.ndarray, directions: np.ndarray, segments: np.ndarray, circles: np.ndarray,
                t_min: float = 0.0) -> Tuple[np.ndarray, np.ndarray]:
     """Nearest hit per ray: distances (N,) and which shape, as an index into segments then circles."""
-    both = np.concatenate([ray_segment_distances(origin, directions, segments, t_min),
-                           ray_circle_distances(origin, directions, circles, t_min)], axis=1)
-    if both.shape[1] == 0:
+    circle_distances = ray_circle_distances(origin, directions, circles, t_min)
+    if segments.shape[0] + circles.shape[0] == 0:
         return np.full(directions.shape[0], np.inf), np.full(directions.shape[0], -1)
+    if kernels.COMPILED:
+        return kernels.first_hits(origin, directions, segments, circle_distances, t_min)
+    both = np.concatenate([ray_segment_distances(origin, directions, segments, t_min), circle_distances], axis=1)
     which = np.argmin(both, axis=1)
     return both[np.arange(both.shape[0]), which], which
 
