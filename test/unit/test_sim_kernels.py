@@ -13,6 +13,7 @@ from minitask5.sim.scene import build_scene
 from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
+KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
 
@@ -160,3 +161,12 @@ def test_laser_coverage_marks_the_cells_of_the_numpy_code(compiled, monkeypatch)
             coverage.add((draw.uniform(-3.5, 3.0), draw.uniform(-3.0, 2.5), draw.uniform(-3.0, 3.0)), angles, lengths)
         layers[use_kernel] = coverage.seen
     assert layers[True].any() and np.array_equal(layers[True], layers[False])
+
+
+@needs_numba
+def test_a_warmed_up_simulator_compiles_nothing_more_in_a_mission(tmp_path):
+    from minitask5.evaluation.inprocess import run_inprocess
+    kernels.warm_up()
+    compiled = [kernel.signatures[:] for kernel in KERNELS]
+    run_inprocess(open_world("comp4034_training"), tmp_path, None, 2, 15.0)
+    assert [kernel.signatures for kernel in KERNELS] == compiled

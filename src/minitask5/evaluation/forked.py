@@ -2,8 +2,9 @@
 
 A fresh interpreter spends about a second importing numpy, SciPy, OpenCV and the engine before a mission's
 first step; over the 99-mission table that was a minute and a half of two cores. multiprocessing's forkserver
-imports them once and forks a child per mission, so each mission still runs in a process of its own (its own
-memory, its own log, a crash or a kill ends only it) and starts at once. The child leads a session of its
+imports them once, with the simulator's compiled kernels loaded (evaluation/preload.py), and forks a child per
+mission, so each mission still runs in a process of its own (its own memory, its own log, a crash or a kill
+ends only it) and starts at once. The child leads a session of its
 own, as ``subprocess.Popen(start_new_session=True)`` does, so that the runner ends it by process group.
 """
 from __future__ import annotations
@@ -16,7 +17,7 @@ import subprocess
 import sys
 from typing import List, Optional
 
-ENGINE_MODULE = "minitask5.evaluation.inprocess"
+PRELOAD_MODULE = "minitask5.evaluation.preload"  # the engine and the simulator's kernels, ready
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
 KEEP_FREED = 1 << 30  # bytes: mmap and trim thresholds (freed large blocks kept); runner.ALLOCATOR_ENV too
 
@@ -27,7 +28,7 @@ def _forkserver() -> multiprocessing.context.BaseContext:
     global _context
     if _context is None:
         _context = multiprocessing.get_context("forkserver")
-        _context.set_forkserver_preload([ENGINE_MODULE])
+        _context.set_forkserver_preload([PRELOAD_MODULE])
     return _context
 
 

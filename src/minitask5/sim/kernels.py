@@ -126,3 +126,18 @@ def first_hits(origin: np.ndarray, directions: np.ndarray, segments: np.ndarray,
             if distance < distances[n]:
                 distances[n], which[n] = distance, p
     return distances, which
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) every kernel for the argument types the simulator passes, so that
+    processes forked after this call never compile (evaluation/forked.py's server calls it once)."""
+    if numba is None:
+        return
+    origin, directions = np.zeros(2), np.array([[1.0, 0.0]])
+    segments, no_circles = np.array([[[1.0, -1.0], [1.0, 1.0]]]), np.zeros((1, 0))
+    nearest_layers(origin, directions, np.ones(1), segments, no_circles, 30.0, 1)
+    first_hits(origin, directions, segments, no_circles, 0.12)
+    for columns in (np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)[::2]):  # np.nonzero gives either
+        paint_runs(np.zeros((2, 1, 3), dtype=np.uint8), columns, np.zeros(1, dtype=np.int32),
+                   np.ones(1, dtype=np.int32), np.zeros((1, 3), dtype=np.uint8))
+    mark_beams(np.zeros((2, 2), dtype=bool), 0.0, 0.0, np.ones(1), np.zeros(1), np.ones(1), np.zeros(1), 0.0, 0.0, 0.05)

@@ -1,0 +1,7 @@
+"""What the in-process missions' forkserver (evaluation/forked.py) imports once for all its children: the
+engine, and the simulator's compiled kernels loaded (numba's cache) or compiled, so no mission spends its first
+second on them."""
+from minitask5.evaluation import inprocess  # noqa: F401 - imported for the children
+from minitask5.sim import kernels
+
+kernels.warm_up()
