@@ -107,7 +107,8 @@ def test_keepout_is_lethal_closed_to_half_a_body_and_inflated_beyond_like_an_obs
 def test_a_costmap_that_lived_through_changes_costs_as_one_made_from_its_final_layers():
     """The keepout's inflation is kept while the tiles stay and the driven cells are added one by one: after any
     history of maps (some grown), tiles, driven cells and scans, the costs and the tiles' hard limit are those of a
-    costmap given the final layers at once."""
+    costmap given the final layers at once; so are the cells closed to the robot's centre, which the navigator
+    reads along its plan from the layers alone while the combined grid is out of date."""
     rng = np.random.default_rng(4)
     for _ in range(15):
         lived, geometry = Costmap(), GridGeometry(RES, -2.0, -2.0, 80, 70)
@@ -140,6 +141,10 @@ def test_a_costmap_that_lived_through_changes_costs_as_one_made_from_its_final_l
             made.obstacles = lived.obstacles.copy()
             if keepout is not None:
                 made.set_keepout(keepout, lived._keepout_geometry)
+            rows, cols = np.indices(geometry.shape).reshape(2, -1)
+            closed = lived.closed_at(rows, cols)  # from the layers alone where the combined grid is stale
+            want = made.costs(traps=False).ravel()
+            assert np.array_equal(closed, (want >= INSCRIBED) & (want != NO_INFORMATION))
             assert np.array_equal(lived.costs(), made.costs())
             assert np.array_equal(lived._tile_band, made._tile_band)
 

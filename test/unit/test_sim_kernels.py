@@ -1,11 +1,13 @@
-"""The simulator's compiled kernels (sim/kernels.py) give the numpy code's arrays exactly: the nearest layers per
-column ray, painted runs, and whole camera images. Where numba is absent (the Noetic tier) the kernels' Python
-loops are checked on small cases; with numba, the compiled ones on large cases and on images of the worlds."""
+"""The simulator's and the navigator's compiled kernels (sim/kernels.py, gridgeom.ray_cells's) give the numpy
+code's arrays exactly: the nearest layers per column ray, painted runs, first hits, marked beams, crossed cells
+and whole camera images. Where numba is absent (the Noetic tier) the kernels' Python loops are checked on small
+cases; with numba, the compiled ones on large cases and on images of the worlds."""
 import math
 
 import numpy as np
 import pytest
 
+from minitask5.common import gridgeom
 from minitask5.sim import kernels
 from minitask5.sim.camera import MAX_LAYERS, Camera, CameraConfig
 from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
@@ -13,7 +15,7 @@ from minitask5.sim.scene import build_scene
 from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
-KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams)
+KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams, gridgeom._mark_crossed)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
 
@@ -166,7 +168,24 @@ def test_laser_coverage_marks_the_cells_of_the_numpy_code(compiled, monkeypatch)
 @needs_numba
 def test_a_warmed_up_simulator_compiles_nothing_more_in_a_mission(tmp_path):
     from minitask5.evaluation.inprocess import run_inprocess
-    kernels.warm_up()
+    import minitask5.evaluation.preload  # noqa: F401 - warms every kernel up, as the forkserver does
     compiled = [kernel.signatures[:] for kernel in KERNELS]
     run_inprocess(open_world("comp4034_training"), tmp_path, None, 2, 15.0)
     assert [kernel.signatures for kernel in KERNELS] == compiled
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
+def test_ray_cells_kernel_crosses_the_cells_of_the_numpy_code(compiled, monkeypatch):
+    rng = np.random.default_rng(8)
+    geometry = gridgeom.GridGeometry(0.05, -2.0, -1.5, 70 if compiled else 20, 60 if compiled else 15)
+    if not compiled:
+        monkeypatch.setattr(gridgeom, "_mark_crossed", python_loops(gridgeom._mark_crossed))
+    for _ in range(30 if compiled else 4):  # ends inside and outside the grid, one beam of zero length
+        origin = rng.uniform(-2.5, 2.0, 2)
+        ends = np.vstack([origin + rng.uniform(-3.0, 3.0, (40 if compiled else 6, 2)), origin])
+        cells = {}
+        for use_kernel in (True, False):
+            monkeypatch.setattr(gridgeom, "COMPILED", use_kernel)
+            cells[use_kernel] = gridgeom.ray_cells(geometry, origin, ends)
+        for a, b in zip(cells[True], cells[False]):
+            assert a.dtype == b.dtype and np.array_equal(a, b)

@@ -11,6 +11,8 @@ from typing import List, Tuple
 
 import numpy as np
 
+from minitask5.common.compiled import COMPILED, compile_loops
+
 
 @dataclass(frozen=True)
 class GridGeometry:
@@ -59,8 +61,9 @@ class GridGeometry:
 def ray_cells(geometry: GridGeometry, origin: np.ndarray, ends: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
     """Cells crossed by the segments from ``origin`` (2,) to each of ``ends`` (N, 2), end cells excluded.
 
-    Samples every segment at a third of a cell, so no crossed cell is skipped; returns unique
-    (rows, cols) inside the grid.
+    Samples every segment at a third of a cell, so no crossed cell is skipped (short of the end cell); returns
+    unique (rows, cols) inside the grid, in row-major order. The samples are a compiled kernel where numba is
+    installed (common/compiled.py), the same cells.
     """
     ends = np.asarray(ends, dtype=float).reshape(-1, 2)
     if ends.shape[0] == 0:
@@ -69,18 +72,39 @@ def ray_cells(geometry: GridGeometry, origin: np.ndarray, ends: np.ndarray) -> T
     step = geometry.resolution / 3.0
     samples = int(np.ceil(lengths.max() / step)) + 1
     t = np.arange(samples) * step  # (S,)
-    inside_segment = t[None, :] < (lengths[:, None] - step)  # stop short of the end cell
     directions = (ends - origin) / np.maximum(lengths, 1e-12)[:, None]
-    # cells_of per axis: the (N, S, 2) points array and cells_of's reshaping took 4.8 ms of this function's 0.7
-    xs = (origin[0] + directions[:, 0, None] * t[None, :])[inside_segment]
-    ys = (origin[1] + directions[:, 1, None] * t[None, :])[inside_segment]
-    cols = np.floor((xs - geometry.origin_x) / geometry.resolution).astype(np.int64)
-    rows = np.floor((ys - geometry.origin_y) / geometry.resolution).astype(np.int64)
-    keep = geometry.inside(rows, cols)
-    crossed = np.zeros(geometry.height * geometry.width, dtype=bool)  # a scatter, not a sort, makes them unique
-    crossed[rows[keep] * geometry.width + cols[keep]] = True
+    crossed = np.zeros((geometry.height, geometry.width), dtype=bool)  # a scatter, not a sort, makes them unique
+    if COMPILED:
+        _mark_crossed(crossed, origin[0], origin[1], directions, t, lengths - step, geometry.origin_x,
+                      geometry.origin_y, geometry.resolution)
+    else:
+        inside_segment = t[None, :] < (lengths[:, None] - step)  # stop short of the end cell
+        # cells_of per axis: the (N, S, 2) points array and cells_of's reshaping took 4.8 ms of this function's 0.7
+        xs = (origin[0] + directions[:, 0, None] * t[None, :])[inside_segment]
+        ys = (origin[1] + directions[:, 1, None] * t[None, :])[inside_segment]
+        cols = np.floor((xs - geometry.origin_x) / geometry.resolution).astype(np.int64)
+        rows = np.floor((ys - geometry.origin_y) / geometry.resolution).astype(np.int64)
+        keep = geometry.inside(rows, cols)
+        crossed[rows[keep], cols[keep]] = True
     flat = np.flatnonzero(crossed)
     return flat // geometry.width, flat % geometry.width
+
+
+@compile_loops
+def _mark_crossed(crossed: np.ndarray, x: float, y: float, directions: np.ndarray, t: np.ndarray,
+                  short_of_end: np.ndarray, origin_x: float, origin_y: float, resolution: float) -> None:
+    """:func:`ray_cells`'s samples as a kernel: set the cells of ``crossed`` (H, W) bool at (``x``, ``y``) +
+    ``directions[n]`` x ``t[s]`` m for every ``t[s]`` below ``short_of_end[n]`` m (cells of ``resolution`` m from
+    (``origin_x``, ``origin_y``) m)."""
+    height, width = crossed.shape
+    for n in range(directions.shape[0]):
+        for s in range(t.shape[0]):
+            if not t[s] < short_of_end[n]:
+                continue
+            col = np.floor((x + directions[n, 0] * t[s] - origin_x) / resolution)
+            row = np.floor((y + directions[n, 1] * t[s] - origin_y) / resolution)
+            if 0 <= row < height and 0 <= col < width:
+                crossed[int(row), int(col)] = True
 
 
 def resample_nearest(data: np.ndarray, source: GridGeometry, target: GridGeometry, fill: int) -> np.ndarray:

@@ -227,6 +227,15 @@ class Costmap:
     def _tiles_inflated(self, keepout: np.ndarray) -> np.ndarray:
         """The keepout layer's uint8 cost, its hard limit yielding on driven cells (sets ``_tile_band``). What
         depends on the tiles alone is kept until they change; the driven cells change as the robot moves."""
+        cached, yielding = self._tile_layer(keepout)
+        inflated = cached.cost.copy()
+        inflated[yielding] = BAND_COST
+        self._tile_band = cached.band & ~yielding
+        return inflated
+
+    def _tile_layer(self, keepout: np.ndarray) -> Tuple[_TileInflation, np.ndarray]:
+        """The tiles' cached inflation (worked out again when ``keepout`` changed) and the cells where its hard
+        limit yields (driven cells beyond DRIVEN_TILE_CLEARANCE)."""
         assert self.geometry is not None
         cached = self._tile_inflation
         if cached is None or cached.mask.shape != keepout.shape or not np.array_equal(cached.mask, keepout):
@@ -238,11 +247,50 @@ class Costmap:
         if self._driven_grid is None or self._driven_grid.shape != keepout.shape:
             self._driven_grid = driven_mask(self.geometry, self.driven)
         # clear_of_tiles within the hard limit (whose radius is the clearance): beyond the driven one on a driven cell
-        yielding = self._driven_grid & cached.beyond_driven_clearance
-        inflated = cached.cost.copy()
-        inflated[yielding] = BAND_COST
-        self._tile_band = cached.band & ~yielding
-        return inflated
+        return cached, self._driven_grid & cached.beyond_driven_clearance
+
+    def closed_at(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Per cell (index arrays inside the grid): whether ``costs(traps=False)`` is inscribed or more there,
+        unknown cells aside (255 is no block). Read from the combined grid while it is up to date, else from the
+        layers at these cells alone: the navigator asks this along its plan after every scan, and combining the
+        whole grid each time cost more than the rest of its cycle."""
+        if self._cost is not None:
+            assert self._cost_untrapped is not None
+            cost = self._cost_untrapped[rows, cols]
+            return (cost >= INSCRIBED) & (cost != NO_INFORMATION)
+        assert self.static is not None and self.obstacles is not None and self.geometry is not None
+        lethal = (self.static >= self.config.lethal_threshold) | self.obstacles
+        keepout = self.keepout_mask()
+        closed = lethal[rows, cols] | keepout[rows, cols]
+        if lethal.any():
+            closed |= self._within_inscribed(lethal, rows, cols)
+        if keepout.any():
+            cached, yielding = self._tile_layer(keepout)
+            closed |= cached.band[rows, cols] & ~yielding[rows, cols]
+        return closed
+
+    def _within_inscribed(self, lethal: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Whether each cell lies within the robot's radius of a ``lethal`` cell's edge, exactly as
+        :meth:`_inflated` finds it (cv2's precise L2 distance is the float32 root of the squared cell distance, and
+        the arithmetic after it float32 too), from the lethal cells in a window round each."""
+        assert self.geometry is not None
+        res, radius = self.geometry.resolution, self.config.robot_radius
+        if rows.size == 0:
+            return np.zeros(0, dtype=bool)
+        reach = int(np.ceil((radius + res) / res)) + 1  # cells: beyond this no edge is within the radius
+        offsets = np.arange(-reach, reach + 1)
+        near_rows = rows[:, None, None] + offsets[None, :, None]  # (N, K, 1)
+        near_cols = cols[:, None, None] + offsets[None, None, :]  # (N, 1, K)
+        height, width = lethal.shape
+        inside = (near_rows >= 0) & (near_rows < height) & (near_cols >= 0) & (near_cols < width)
+        hit = inside & lethal[np.clip(near_rows, 0, height - 1), np.clip(near_cols, 0, width - 1)]
+        none = np.iinfo(np.int64).max
+        squared = offsets[:, None] ** 2 + offsets[None, :] ** 2  # (K, K) cells^2
+        nearest = np.where(hit, squared[None, :, :], none).reshape(rows.size, -1).min(axis=1)
+        found = nearest < none
+        distance = np.sqrt(np.where(found, nearest, 0).astype(np.float32))
+        distance = np.maximum(distance * res - res / 2.0, 0.0)
+        return found & (distance <= radius)
 
     def narrowed(self, rows: np.ndarray, cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """(hard, narrow) per cell (index arrays inside the grid): ``hard`` cells are closed for good (an

@@ -24,7 +24,7 @@ import numpy as np
 from minitask5.common.geometry import Pose, wrap_angle
 from minitask5.navigation.controller import (ControllerConfig, closest_index, follow, follow_reverse,
                                              path_heading_error, turn_to)
-from minitask5.navigation.costmap import INSCRIBED, NO_INFORMATION, Costmap
+from minitask5.navigation.costmap import Costmap
 from minitask5.navigation.escape import EscapeConfig, EscapeMove
 from minitask5.navigation.outcome import Output, Status
 from minitask5.navigation.recovery import Recovery
@@ -313,8 +313,7 @@ class Navigator:
         if goal.plan is None or self.costmap.geometry is None:
             return False
         _, rows, cols = self._remaining_cells(goal)
-        cost = self.costmap.costs(traps=False)[rows, cols]
-        closed = (cost >= INSCRIBED) & (cost != NO_INFORMATION)
+        closed = self.costmap.closed_at(rows, cols)
         if goal.kept:
             closed &= self.costmap.narrowed(rows, cols)[0]
         return bool(np.any(closed))

@@ -1,34 +1,25 @@
-"""Compiled inner loops of the simulator's camera, laser and laser coverage (numba), used where numba is installed.
+"""Compiled inner loops of the simulator's camera, laser and laser coverage, where numba is installed.
 
-Each kernel gives exactly the arrays of the numpy code it stands in for (sim/camera.py, raycast.py and coverage.py keep
-that code; test_sim_kernels compares the two, bytes and all, on random scenes and the worlds): the same floating-point
-operations in the same order, one rounding each, and the same tie order as a stable sort. Without numba
-(or with the environment variable MINITASK5_NUMPY_SIM=1) the simulator runs the numpy code. The kernels are
-plain Python loops underneath, so the tests can check their logic where numba is absent too, on small cases.
-numba caches the compiled code beside this file (or in its user cache where that is read-only).
+Each kernel gives exactly the arrays of the numpy code it stands in for (sim/camera.py, raycast.py and
+coverage.py keep that code; test_sim_kernels compares the two, bytes and all, on random scenes and the
+worlds): the same floating-point operations in the same order, one rounding each, and the same tie order as a
+stable sort. Without numba (or with MINITASK5_NUMPY_SIM=1: common/compiled.py) the simulator runs the numpy
+code. The kernels are plain Python loops underneath, so the tests check their logic where numba is absent too,
+on small cases.
 """
 from __future__ import annotations
 
-import os
-from typing import Callable, Tuple, TypeVar
+from typing import Tuple
 
 import numpy as np
 
-try:  # an optional accelerator: Debian's python3-numba, or pip's numba
-    import numba
-except ImportError:  # pragma: no cover - exercised on the Noetic tier, which has no numba
-    numba = None
+from minitask5.common.compiled import COMPILED, compile_loops, numba
 
-F = TypeVar("F", bound=Callable)
-COMPILED = numba is not None and os.environ.get("MINITASK5_NUMPY_SIM", "") != "1"
+__all__ = ["COMPILED", "first_hits", "mark_beams", "nearest_layers", "paint_runs", "warm_up"]
 DENOM_EPS = 1e-12  # raycast.ray_segment_distances: rays parallel to a segment miss it
 
 
-def _compile(function: F) -> F:
-    return numba.njit(cache=True, nogil=True)(function) if numba is not None else function
-
-
-@_compile
+@compile_loops
 def ray_segment(x: float, y: float, dx: float, dy: float, segment: np.ndarray, t_min: float) -> float:
     """Distance (m) from (``x``, ``y``) m along the unit vector (``dx``, ``dy``) to ``segment`` (2, 2) m, inf for
     a miss or a hit nearer than ``t_min`` m: raycast.ray_segment_distances for one ray and one segment."""
@@ -44,7 +35,7 @@ def ray_segment(x: float, y: float, dx: float, dy: float, segment: np.ndarray, t
     return np.inf
 
 
-@_compile
+@compile_loops
 def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarray, segments: np.ndarray,
                    circle_distances: np.ndarray, max_depth: float, layers: int
                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -80,7 +71,7 @@ def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarr
     return order, layer_distance, layer_depth
 
 
-@_compile
+@compile_loops
 def paint_runs(image: np.ndarray, columns: np.ndarray, first_rows: np.ndarray, last_rows: np.ndarray,
                colors: np.ndarray) -> None:
     """Paint vertical runs of ``image`` (H, W, 3) uint8 in place: column ``columns[k]``, rows ``first_rows[k]``
@@ -92,7 +83,7 @@ def paint_runs(image: np.ndarray, columns: np.ndarray, first_rows: np.ndarray, l
                 image[row, column, channel] = colors[k, channel]
 
 
-@_compile
+@compile_loops
 def mark_beams(seen: np.ndarray, x: float, y: float, cos_heading: np.ndarray, sin_heading: np.ndarray,
                lengths: np.ndarray, along: np.ndarray, origin_x: float, origin_y: float, resolution: float) -> None:
     """Set the cells of ``seen`` (H, W) bool (rows with y, columns with x, ``resolution`` m, lower left corner at
@@ -108,7 +99,7 @@ def mark_beams(seen: np.ndarray, x: float, y: float, cos_heading: np.ndarray, si
                 seen[int(row), int(col)] = True
 
 
-@_compile
+@compile_loops
 def first_hits(origin: np.ndarray, directions: np.ndarray, segments: np.ndarray, circle_distances: np.ndarray,
                t_min: float) -> Tuple[np.ndarray, np.ndarray]:
     """Per ray (``directions`` (N, 2) from ``origin`` (2,) m), the nearest hit beyond ``t_min`` m among
