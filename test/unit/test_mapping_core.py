@@ -269,6 +269,25 @@ def test_camera_coverage_stops_at_walls_and_respects_range_and_view():
     assert 0.0 < layer.fraction_of(known & ~occupied) < 0.3
 
 
+def test_counts_in_sight_from_many_places_are_those_of_one_place_at_a_time():
+    from minitask5.mapping.coverage import cells_in_sight, counts_in_sight
+
+    rng = np.random.default_rng(6)
+    geometry = GridGeometry(0.05, -2.0, -1.5, 80, 70)
+    offsets = np.linspace(-0.54, 0.54, 24)
+    for _ in range(10):
+        occupied = rng.random(geometry.shape) < 0.05
+        where = rng.random(geometry.shape) < 0.6
+        xs, ys = rng.uniform(-2.5, 2.5, 12), rng.uniform(-2.0, 2.0, 12)  # some off the grid
+        yaws = rng.uniform(-math.pi, math.pi, 12)
+        near = 0.26 / np.cos(offsets)
+        counts = counts_in_sight(occupied, geometry, xs, ys, np.stack([yaw + offsets for yaw in yaws]), 2.5, 0.025,
+                                 where, near)
+        one_by_one = [cells_in_sight(occupied, geometry, float(x), float(y), float(yaw) + offsets, 2.5, 0.025, where,
+                                     near).size for x, y, yaw in zip(xs, ys, yaws)]
+        assert counts.tolist() == one_by_one and max(one_by_one) > 0
+
+
 def test_the_floor_checked_for_tiles_stops_short_of_walls_and_at_the_detectors_range():
     from minitask5.mapping.coverage import FloorCheck
 

@@ -12,7 +12,7 @@ import numpy as np
 from minitask5.explorer.target import Target
 from minitask5.common.gridgeom import cells_by_label
 from minitask5.mapping.blacklist import Blacklist
-from minitask5.mapping.coverage import cells_in_sight
+from minitask5.mapping.coverage import counts_in_sight
 from minitask5.navigation.escape import TURN_RADIUS
 from minitask5.robot import WAFFLE
 
@@ -104,11 +104,12 @@ class CameraTargets:
         where = np.zeros(geometry.shape, dtype=bool)
         where[rows, cols] = True
         occupied = self.model.grid.occupied()
+        candidates = self._view_candidates(rows, cols, viewable)
+        places = [geometry.center_of(row, col) for row, col, _ in candidates]
+        yaws = [math.atan2(centre[1] - y, centre[0] - x) for x, y in places]
         best: Optional[Tuple[float, float, float]] = None
         best_score = math.inf
-        for row, col, path in self._view_candidates(rows, cols, viewable):
-            x, y = geometry.center_of(row, col)
-            in_view = self._in_view_m2(occupied, where, x, y, math.atan2(centre[1] - y, centre[0] - x))
+        for (_, _, path), (x, y), in_view in zip(candidates, places, self._in_view_m2(occupied, where, places, yaws)):
             score = path - self.model.config.frontiers.gain_weight * in_view
             if in_view > min_in_view and score < best_score:
                 best, best_score = (x, y, path), score
@@ -136,12 +137,19 @@ class CameraTargets:
         width = window.shape[1]
         return [(r0 + int(flat) // width, c0 + int(flat) % width, float(window.flat[flat])) for flat in order]
 
-    def _in_view_m2(self, occupied: np.ndarray, where: np.ndarray, x: float, y: float, yaw: float) -> float:
-        """Area (m^2) of the ``where`` cells the camera would see from (x, y) facing ``yaw`` (m, rad, map)."""
+    def _in_view_m2(self, occupied: np.ndarray, where: np.ndarray, places: List[Tuple[float, float]],
+                    yaws: List[float]) -> List[float]:
+        """Area (m^2) of the ``where`` cells the camera would see from each of ``places`` (x, y) facing the yaw of
+        ``yaws`` (m, rad, map)."""
+        if not places:
+            return []
         cfg, res = self.model.config.coverage, self.model.grid.geometry.resolution
         offsets = np.linspace(-cfg.hfov / 2, cfg.hfov / 2, VIEW_RAYS)
-        return cells_in_sight(occupied, self.model.grid.geometry, x, y, yaw + offsets, cfg.max_range, res * 0.5, where,
-                              self.model.near_floor / np.cos(offsets)).size * res ** 2
+        xs, ys = zip(*places)
+        angles = np.stack([yaw + offsets for yaw in yaws])
+        counts = counts_in_sight(occupied, self.model.grid.geometry, np.array(xs), np.array(ys), angles,
+                                 cfg.max_range, res * 0.5, where, self.model.near_floor / np.cos(offsets))
+        return [int(count) * res ** 2 for count in counts]
 
     def _turn_safe(self, checked: np.ndarray) -> np.ndarray:
         """Cells (bool grid) where the body can turn on the spot over ``checked`` floor or walls only: nothing

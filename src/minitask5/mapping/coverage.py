@@ -51,18 +51,7 @@ def sight_and_check(occupied: np.ndarray, geometry: GridGeometry, x: float, y: f
                     max_range: float, step: float, where: np.ndarray, min_range=0.0,
                     check: Optional[FloorCheck] = None) -> Tuple[np.ndarray, np.ndarray]:
     """As :func:`cells_in_sight`, and the flat indices of those cells that ``check`` vouches for (none without)."""
-    t = np.arange(step, max_range + 1e-9, step)
-    px = x + np.cos(angles)[:, None] * t[None, :]
-    py = y + np.sin(angles)[:, None] * t[None, :]
-    cols = np.floor((px - geometry.origin_x) / geometry.resolution).astype(np.int64)
-    rows = np.floor((py - geometry.origin_y) / geometry.resolution).astype(np.int64)
-    inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
-    flat = np.where(inside, rows * geometry.width + cols, 0)  # samples outside the grid read cell 0, masked out
-    blocked = np.take(occupied, flat) & inside
-    # everything after the first occupied sample of a ray is hidden
-    hidden = np.cumsum(blocked, axis=1) - blocked > 0
-    near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[:, None]
-    reached = inside & ~hidden & np.take(where, flat) & (t[None, :] >= near)
+    t, flat, blocked, reached = _ray_samples(occupied, geometry, x, y, angles, max_range, step, where, min_range)
     seen = _distinct(flat[reached])
     if check is None:
         return seen, np.zeros(0, dtype=np.int64)
@@ -71,6 +60,39 @@ def sight_and_check(occupied: np.ndarray, geometry: GridGeometry, x: float, y: f
     face = first_blocked - 0.5 * geometry.resolution
     vouched = reached & (t[None, :] <= check.max_range) & (t[None, :] < face - check.margin(t)[None, :])
     return seen, _distinct(flat[vouched])
+
+
+def counts_in_sight(occupied: np.ndarray, geometry: GridGeometry, xs: np.ndarray, ys: np.ndarray,
+                    angles: np.ndarray, max_range: float, step: float, where: np.ndarray, min_range=0.0) -> np.ndarray:
+    """How many cells :func:`cells_in_sight` finds from each of K places at once: (K,) counts for rays from
+    (``xs[k]``, ``ys[k]``) m along ``angles[k]`` (K, R) rad (``min_range`` one for all or (R,) per ray)."""
+    _, flat, _, reached = _ray_samples(occupied, geometry, np.asarray(xs, dtype=float)[:, None, None],
+                                       np.asarray(ys, dtype=float)[:, None, None], angles, max_range, step, where,
+                                       min_range)
+    place = np.broadcast_to(np.arange(angles.shape[0])[:, None, None], flat.shape)
+    keys = np.unique(place[reached] * occupied.size + flat[reached])  # (place, cell) pairs, each once
+    return np.bincount(keys // occupied.size, minlength=angles.shape[0])
+
+
+def _ray_samples(occupied: np.ndarray, geometry: GridGeometry, x, y, angles: np.ndarray, max_range: float,
+                 step: float, where: np.ndarray, min_range) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(t, flat, blocked, reached): the sample distances (S,) m every ``step`` m up to ``max_range`` m along rays
+    from (``x``, ``y``) m (scalars, or arrays broadcasting against ``angles`` (..., R) rad with a samples axis),
+    and per sample (..., R, S) its flat cell (0 outside the grid), whether it is occupied and whether the camera
+    reaches it (inside, a ``where`` cell, not behind an occupied one, from ``min_range`` m on)."""
+    t = np.arange(step, max_range + 1e-9, step)
+    px = x + np.cos(angles)[..., None] * t
+    py = y + np.sin(angles)[..., None] * t
+    cols = np.floor((px - geometry.origin_x) / geometry.resolution).astype(np.int64)
+    rows = np.floor((py - geometry.origin_y) / geometry.resolution).astype(np.int64)
+    inside = (rows >= 0) & (rows < geometry.height) & (cols >= 0) & (cols < geometry.width)
+    flat = np.where(inside, rows * geometry.width + cols, 0)  # samples outside the grid read cell 0, masked out
+    blocked = np.take(occupied, flat) & inside
+    # everything after the first occupied sample of a ray is hidden
+    hidden = np.cumsum(blocked, axis=-1) - blocked > 0
+    near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[..., None]
+    reached = inside & ~hidden & np.take(where, flat) & (t >= near)
+    return t, flat, blocked, reached
 
 
 def _distinct(cells: np.ndarray) -> np.ndarray:
