@@ -154,6 +154,8 @@ def detect_blobs(image: np.ndarray, config: BlobConfig = BlobConfig(), encoding:
     min_area = max(config.min_area_fraction * height * width, 1.0)
     kernel = _kernel(width, config)
     use_coarse = coarse_hsv is not None and not config.one_per_class and _opens_to_nothing_without_squares(kernel)
+    if hsv is None and not use_coarse:
+        hsv = to_hsv(image, encoding)  # every class's mask is made over the whole image: convert it once
     blobs: List[Blob] = []
     for name, color in config.classes.items():
         if classes and name not in classes:

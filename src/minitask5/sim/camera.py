@@ -24,6 +24,7 @@ from minitask5.sim.scene import Scene
 MAX_LAYERS = 8  # nearest hits painted per column; farther ones are behind a tall one in practice
 NEAR_PLANE = 0.02  # m: floor polygons are clipped at this depth before projection
 VIEW_MARGIN = 1e-6  # rad: the view's wedge is widened by this when segments out of view are left out
+DEPTH_MARGIN = 1e-6  # m: tiles behind the near plane by more than this are left out before clipping
 
 
 def encode_jpeg(pixels: np.ndarray, quality: int) -> bytes:
@@ -144,7 +145,9 @@ class Camera:
         """Fill each tile's perspective projection (clipped at the near plane) in the tile colour."""
         cfg = self.config
         color = tuple(float(c) * 255.0 * 0.95 for c in cfg.tile_color)
-        for quad in self.tiles:
+        # a tile wholly behind the near plane clips to nothing (tested with a margin: the loop's own products decide)
+        ahead = ((self.tiles - origin) @ forward >= NEAR_PLANE - DEPTH_MARGIN).any(axis=1)
+        for quad in self.tiles[ahead]:
             rel = quad - origin
             depth, lateral = rel @ forward, rel @ right
             polygon = _clip_near(np.stack([depth, lateral], axis=1), NEAR_PLANE)
