@@ -90,6 +90,12 @@ def ray_cells(geometry: GridGeometry, origin: np.ndarray, ends: np.ndarray) -> T
     return flat // geometry.width, flat % geometry.width
 
 
+def warm_up() -> None:
+    """Compile (or load from numba's cache) :func:`ray_cells`' kernel now rather than at the first scan."""
+    if COMPILED:
+        ray_cells(GridGeometry(0.05, 0.0, 0.0, 2, 2), np.zeros(2), np.ones((1, 2)))
+
+
 @compile_loops
 def _mark_crossed(crossed: np.ndarray, x: float, y: float, directions: np.ndarray, t: np.ndarray,
                   short_of_end: np.ndarray, origin_x: float, origin_y: float, resolution: float) -> None:

@@ -33,6 +33,7 @@ from minitask5.common.params import ParamError, read_params
 from minitask5.ros.conversions import private_names
 from minitask5.ros.sim_messages import (camera_info, compressed_image, laser_scan, odometry, raw_image,
                                         static_transforms, transform, yaw_quaternion)
+from minitask5.sim import kernels
 from minitask5.sim.localiser import LocaliserModel
 from minitask5.sim.pacing import Pacer
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
@@ -219,6 +220,7 @@ def main() -> None:
     except (ParamError, WorldError, ValueError) as err:
         rospy.logfatal(f"sim: {err}")
         sys.exit(1)
+    kernels.warm_up()  # before the clock starts: numba compiles (or loads) them now, not at the first frame
     node = SimNode(sim, settings)
     rospy.on_shutdown(node.write_stats)
     pace = f"{settings.speed}x real time" if settings.speed > 0 else "as fast as the synced nodes allow"

@@ -29,7 +29,7 @@ def ray_segment_distances(origin: np.ndarray, directions: np.ndarray, segments: 
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (offset[None, :, 0] * edge[None, :, 1] - offset[None, :, 1] * edge[None, :, 0]) / denom
         u = (offset[None, :, 0] * dy - offset[None, :, 1] * dx) / denom
-    hit = (np.abs(denom) > 1e-12) & (t >= t_min) & (u >= 0.0) & (u <= 1.0)
+        hit = (np.abs(denom) > 1e-12) & (t >= t_min) & (u >= 0.0) & (u <= 1.0)  # NaN (a point segment): no hit
     return np.where(hit, t, np.inf)
 
 
