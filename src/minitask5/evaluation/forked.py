@@ -4,8 +4,8 @@ A fresh interpreter spends about a second importing numpy, SciPy, OpenCV and the
 first step; over the 99-mission table that was a minute and a half of two cores. multiprocessing's forkserver
 imports them once, with the simulator's compiled kernels loaded (evaluation/preload.py), and forks a child per
 mission, so each mission still runs in a process of its own (its own memory, its own log, a crash or a kill
-ends only it) and starts at once. The child leads a session of its
-own, as ``subprocess.Popen(start_new_session=True)`` does, so that the runner ends it by process group.
+ends only it) and starts at once. The child leads a session of its own, as
+``subprocess.Popen(start_new_session=True)`` does, so that the runner ends it by process group.
 """
 from __future__ import annotations
 

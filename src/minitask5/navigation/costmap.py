@@ -215,10 +215,8 @@ class Costmap:
         decaying to 0 beyond the inflation radius (widened by what ``radius`` exceeds the robot's)."""
         assert self.geometry is not None
         cfg, res = self.config, self.geometry.resolution
-        distance = cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-        # to an obstacle cell's edge; to a tile cell's centre, since the tile layer marks every cell a
-        # tile point fell in and so is wider than the tile by half a cell on average
-        distance = np.maximum(distance * res - (res / 2.0 if to_edge else 0.0), 0.0)
+        distance = _metres(cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE),
+                           res, to_edge)
         inflated = np.where(distance <= radius, INSCRIBED,
                             252.0 * np.exp(-cfg.cost_scaling_factor * (distance - radius)))
         inflated[distance > cfg.inflation_radius + (radius - cfg.robot_radius)] = 0
@@ -288,8 +286,7 @@ class Costmap:
         squared = offsets[:, None] ** 2 + offsets[None, :] ** 2  # (K, K) cells^2
         nearest = np.where(hit, squared[None, :, :], none).reshape(rows.size, -1).min(axis=1)
         found = nearest < none
-        distance = np.sqrt(np.where(found, nearest, 0).astype(np.float32))
-        distance = np.maximum(distance * res - res / 2.0, 0.0)
+        distance = _metres(np.sqrt(np.where(found, nearest, 0).astype(np.float32)), res, to_edge=True)
         return found & (distance <= radius)
 
     def narrowed(self, rows: np.ndarray, cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
@@ -328,3 +325,11 @@ class Costmap:
         out[cost == LETHAL] = 100
         out[cost == NO_INFORMATION] = -1
         return out.astype(np.int8)
+
+
+def _metres(cells: np.ndarray, resolution: float, to_edge: bool) -> np.ndarray:
+    """Distances in cells (float32, cv2's precise L2: centre to centre) as metres to the nearest cell's edge
+    (``to_edge``) or centre, in float32 as the inflation's thresholds take them. To an obstacle cell's edge; to a
+    tile cell's centre, since the tile layer marks every cell a tile point fell in and so is wider than the tile
+    by half a cell on average."""
+    return np.maximum(cells * resolution - (resolution / 2.0 if to_edge else 0.0), 0.0)
