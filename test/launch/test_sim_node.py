@@ -79,3 +79,51 @@ def test_sim_time_never_outruns_a_synced_heartbeat(nodes, ros_client):
     finally:
         clock_sub.unregister()
         beat.unregister()
+
+
+def test_sim_time_starts_only_once_every_subscriber_is_connected(nodes, ros_client):
+    import rosgraph
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Header
+
+    seen = []
+    clock_sub = ros_client.Subscriber("/clock", Clock, lambda msg: seen.append(msg.clock.to_sec()))
+    beat = ros_client.Publisher("/gate_test/heartbeat", Header, queue_size=1, latch=True)
+    beat.publish(Header(stamp=ros_client.Time.from_sec(100.0)))  # heard, and never in the way
+    # a subscriber of /scan the master lists but that never connects (its node's address refuses)
+    late = rosgraph.Master("/gate_test_reader")
+    late_api = "http://127.0.0.1:1/"
+    late.registerSubscriber("/scan", "sensor_msgs/LaserScan", late_api)
+    try:
+        proc = start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/gate_test/heartbeat]",
+                         "_sync_startup_timeout:=60.0")
+        assert wait_for(lambda: seen, 60)
+        time.sleep(3.0)
+        assert max(seen) == 0.0, "sim time ran before /scan's subscriber was connected"
+        late.unregisterSubscriber("/scan", late_api)  # it has gone: nothing left to wait for
+        assert wait_for(lambda: max(seen) > 1.0, 30)
+        assert "sim time held at its start until connected: /scan" in nodes.output(proc)
+        assert "every subscriber connected after" in nodes.output(proc)
+    finally:
+        clock_sub.unregister()
+        beat.unregister()
+        late.unregisterSubscriber("/scan", late_api)
+
+
+def test_sim_time_starts_after_the_startup_timeout_when_a_subscriber_never_connects(nodes, ros_client):
+    import rosgraph
+    from rosgraph_msgs.msg import Clock
+
+    seen = []
+    clock_sub = ros_client.Subscriber("/clock", Clock, lambda msg: seen.append(msg.clock.to_sec()))
+    late = rosgraph.Master("/gate_test_reader")
+    late_api = "http://127.0.0.1:1/"
+    late.registerSubscriber("/tf", "tf2_msgs/TFMessage", late_api)
+    try:
+        proc = start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/gate_test/silent]",
+                         "_sync_startup_timeout:=4.0")
+        assert wait_for(lambda: seen and max(seen) > 1.0, 60)
+        assert "starting after 4 s (wall) though /tf is not connected yet" in nodes.output(proc)
+    finally:
+        clock_sub.unregister()
+        late.unregisterSubscriber("/tf", late_api)

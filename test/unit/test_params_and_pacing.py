@@ -6,7 +6,7 @@ import pytest
 from ros_modules import ros_module
 
 from minitask5.common.params import ParamError, ParamSpec, check_yaml_defaults, markdown_table, read_params
-from minitask5.sim.pacing import PERIOD_MARGIN, Pacer
+from minitask5.sim.pacing import PERIOD_MARGIN, Pacer, StartupGate
 from minitask5.sim.settings import SIM_PARAMS, sim_config
 
 REPO = Path(__file__).resolve().parents[2]
@@ -121,6 +121,26 @@ def test_expected_nodes_hold_sim_time_from_the_start_until_startup_timeout():
     assert pacer.blocking(0.26, wall_now=31.0) == []  # never came: the simulation goes on
     pacer.beat("/explorer/heartbeat", 0.2, wall_time=31.0)
     assert pacer.blocking(0.5, wall_now=32.0) == ["/explorer/heartbeat"]
+
+
+def test_the_start_waits_for_the_heartbeats_and_every_subscriber_then_stays_open():
+    pacer = Pacer(speed=0.0)
+    pacer.expect("/explorer/heartbeat", 0.0, wall_time=0.0)
+    gate = StartupGate(timeout=30.0)
+    connected = {"/scan": (2, 2), "/tf": (2, 2)}
+    assert gate.holds(pacer.all_heard(), connected, wall_now=0.0)  # the explorer not heard yet
+    pacer.beat("/explorer/heartbeat", 0.0, wall_time=0.5)
+    assert gate.holds(pacer.all_heard(), {"/scan": (2, 2), "/tf": (2, 1)}, wall_now=0.6)
+    assert gate.waiting_for == ["/tf"]  # its tf listener registered, not connected yet
+    assert not gate.holds(pacer.all_heard(), connected, wall_now=0.7) and not gate.timed_out
+    assert not gate.holds(False, {"/tf": (3, 0)}, wall_now=0.8)  # once open, open for good
+
+
+def test_the_start_is_held_no_longer_than_the_timeout():
+    gate = StartupGate(timeout=30.0)
+    assert gate.holds(True, {"/tf": (1, 0)}, wall_now=10.0)
+    assert gate.holds(True, {"/tf": (1, 0)}, wall_now=39.9)
+    assert not gate.holds(True, {"/tf": (1, 0)}, wall_now=40.0) and gate.timed_out and gate.waiting_for == ["/tf"]
 
 
 def test_fake_move_base_schedule_cycles_through_its_script():

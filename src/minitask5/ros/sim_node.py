@@ -30,18 +30,21 @@ from tf2_msgs.msg import TFMessage
 from minitask5.common.files import write_atomic
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.common.params import ParamError, read_params
+from minitask5.ros.connections import connection_counts
 from minitask5.ros.conversions import private_names
 from minitask5.ros.sim_messages import (camera_info, compressed_image, laser_scan, odometry, raw_image,
                                         static_transforms, transform, yaw_quaternion)
 from minitask5.sim import kernels
 from minitask5.sim.localiser import LocaliserModel
-from minitask5.sim.pacing import Pacer
+from minitask5.sim.pacing import Pacer, StartupGate
 from minitask5.sim.settings import SIM_PARAMS, NodeSettings, sim_config
 from minitask5.sim.simulator import Simulator
 from minitask5.world import WorldError, open_world
 
 Pose3 = Tuple[float, float, float]
 CLOCK_REPEAT_WALL_S = 0.05  # while held by a heartbeat, /clock is repeated this often (wall s)
+GATE_CHECK_WALL_S = 0.05  # while held at the start, the master is asked who subscribes this often (wall s)
+GATE_QUIET_WALL_S = 2.0  # held at the start longer than this (wall s), the simulator says what it waits for
 
 
 class SimNode:
@@ -70,11 +73,13 @@ class SimNode:
         self.stats_pub = rospy.Publisher("sim/stats", String, queue_size=1, latch=True)
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         self.static_tf.sendTransform(static_transforms())
-        rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
+        self.cmd_sub = rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
         for topic in settings.sync_topics:
             self.pacer.expect(topic, sim.time, time.monotonic())
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
         self.camera_info = camera_info(sim.config.camera)
+        self.gate = StartupGate(settings.sync_startup_timeout, open=not settings.sync_topics)
+        self._gate_checked = -math.inf
         self._stats_written = False
         self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0),
                                 ending=rospy.is_shutdown)
@@ -134,6 +139,8 @@ class SimNode:
         while not rospy.is_shutdown():
             with self._lock:
                 blocking = self.pacer.blocking(sim_time, time.monotonic())
+            if not blocking and self._held_at_start():
+                blocking = self.gate.waiting_for or ["heartbeats"]
             if not blocking:
                 break
             waited = True
@@ -143,6 +150,31 @@ class SimNode:
             time.sleep(0.0005)
         if waited:
             self.pacer.wall_start = None  # re-anchor real-time pacing after waiting for a node
+
+    def _held_at_start(self) -> bool:
+        """Whether the startup gate still holds sim time (asking the master at most every GATE_CHECK_WALL_S)."""
+        if self.gate.open:
+            return False
+        now = time.monotonic()
+        if now - self._gate_checked < GATE_CHECK_WALL_S:
+            return True
+        self._gate_checked = now
+        outputs = (self.clock_pub, self.scan_pub, self.odom_pub, self.image_pub, self.info_pub, self.tf_pub,
+                   self.static_tf.pub_tf, self.truth_pub)
+        with self._lock:
+            all_heard = self.pacer.all_heard()
+        if self.gate.holds(all_heard, connection_counts(outputs, [self.cmd_sub]), now):
+            if now - self.gate.wall_start > GATE_QUIET_WALL_S:
+                rospy.loginfo_throttle(5.0, "sim: sim time held at its start until connected: "
+                                       + (", ".join(self.gate.waiting_for) or "the heartbeats"))
+            return True
+        if self.gate.timed_out:
+            rospy.logwarn(f"sim: starting after {self.gate.timeout:.0f} s (wall) though "
+                          + (", ".join(self.gate.waiting_for) or "a synced node") + " is not connected yet")
+        else:
+            rospy.loginfo(f"sim: every subscriber connected after {now - self.gate.wall_start:.1f} s (wall); "
+                          "sim time starts")
+        return False
 
     # ----------------------------------------------------------------- publishers
 

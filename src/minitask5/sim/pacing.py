@@ -15,13 +15,17 @@ reported sim time 0, so sim time waits for it from the start, for up to ``startu
 wall seconds (nodes take a few seconds to start). A heartbeat silent for ``timeout`` wall
 seconds is no longer waited for until it speaks again, so a dead node cannot freeze the
 simulation.
+
+Before its first step a synced simulator also waits (:class:`StartupGate`) until every node that has
+subscribed to its topics is connected to them: at full speed, the second a late subscriber's connection
+takes would be many seconds of sim time its node misses (a start 10 s late, seen under load).
 """
 from __future__ import annotations
 
 import statistics
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Deque, Dict, List, Optional
+from typing import Deque, Dict, List, Mapping, Optional, Tuple
 
 PERIOD_MARGIN = 0.02  # s of sim time past a node's next cycle that the bound allows (two physics steps)
 SPACINGS_KEPT = 5  # beats' spacings the period is the median of
@@ -83,3 +87,34 @@ class Pacer:
         return [name for name, beat in sorted(self.heartbeats.items())
                 if sim_time > beat.sim_time + max(self.lag, beat.period() + PERIOD_MARGIN)
                 and wall_now - beat.wall_time < (self.timeout if beat.heard else self.startup_timeout)]
+
+    def all_heard(self) -> bool:
+        """Whether every synced node has reported at least once."""
+        return all(beat.heard for beat in self.heartbeats.values())
+
+
+@dataclass
+class StartupGate:
+    """Holds sim time at its start until the synced nodes are heard and every subscriber of the simulator's
+    topics is connected, or for ``timeout`` wall seconds at most."""
+
+    timeout: float
+    wall_start: Optional[float] = None
+    open: bool = False
+    timed_out: bool = False
+    waiting_for: List[str] = field(default_factory=list)  # topics with a registered subscriber not connected
+
+    def holds(self, all_heard: bool, subscribers: Mapping[str, Tuple[int, int]], wall_now: float) -> bool:
+        """Whether to hold sim time still; ``subscribers``: per topic, (subscribers the master lists other than
+        the simulator, connections the simulator's publisher has). Once open it stays open."""
+        if self.open:
+            return False
+        if self.wall_start is None:
+            self.wall_start = wall_now
+        self.waiting_for = [topic for topic, (registered, connected) in sorted(subscribers.items())
+                            if connected < registered]
+        if all_heard and not self.waiting_for:
+            self.open = True
+        elif wall_now - self.wall_start >= self.timeout:
+            self.open = self.timed_out = True
+        return not self.open

@@ -87,8 +87,9 @@ SIM_PARAMS: Tuple[ParamSpec, ...] = (
       "node's cycle period + 0.02 s where that is more); a little over the nodes' period keeps them in "
       "lockstep with sim time, more runs faster but lets each command act up to this late.", 0.0),
     P("sync_timeout", float, 2.0, "s (wall)", "A heartbeat silent this long is no longer waited for.", 0.1),
-    P("sync_startup_timeout", float, 30.0, "s (wall)", "How long to wait for a synced node's first heartbeat.",
-      0.1),
+    P("sync_startup_timeout", float, 30.0, "s (wall)", "How long to wait for a synced node's first heartbeat, "
+      "and before the first step for every subscriber of the simulator's topics (and publisher of cmd_vel) to "
+      "connect.", 0.1),
 )
 
 
