@@ -1,4 +1,5 @@
-"""The sim node as a process: outputs, bad parameters, stats on shutdown, pacing by heartbeats."""
+"""The sim node as a process: outputs, bad parameters, stats on shutdown, pacing by heartbeats, the held start."""
+import contextlib
 import itertools
 import json
 import math
@@ -81,49 +82,47 @@ def test_sim_time_never_outruns_a_synced_heartbeat(nodes, ros_client):
         beat.unregister()
 
 
-def test_sim_time_starts_only_once_every_subscriber_is_connected(nodes, ros_client):
+@contextlib.contextmanager
+def clock_and_a_reader_that_never_connects(ros_client, topic: str, msg_type: str):
+    """(sim times seen on /clock, a callable that unregisters the reader): a subscriber of ``topic`` that the
+    master lists but that never connects (its node's address refuses), unregistered at the end."""
     import rosgraph
     from rosgraph_msgs.msg import Clock
-    from std_msgs.msg import Header
 
     seen = []
     clock_sub = ros_client.Subscriber("/clock", Clock, lambda msg: seen.append(msg.clock.to_sec()))
-    beat = ros_client.Publisher("/gate_test/heartbeat", Header, queue_size=1, latch=True)
-    beat.publish(Header(stamp=ros_client.Time.from_sec(100.0)))  # heard, and never in the way
-    # a subscriber of /scan the master lists but that never connects (its node's address refuses)
-    late = rosgraph.Master("/gate_test_reader")
-    late_api = "http://127.0.0.1:1/"
-    late.registerSubscriber("/scan", "sensor_msgs/LaserScan", late_api)
+    reader, reader_api = rosgraph.Master("/gate_test_reader"), "http://127.0.0.1:1/"
+    reader.registerSubscriber(topic, msg_type, reader_api)
     try:
-        proc = start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/gate_test/heartbeat]",
-                         "_sync_startup_timeout:=60.0")
-        assert wait_for(lambda: seen, 60)
-        time.sleep(3.0)
-        assert max(seen) == 0.0, "sim time ran before /scan's subscriber was connected"
-        late.unregisterSubscriber("/scan", late_api)  # it has gone: nothing left to wait for
-        assert wait_for(lambda: max(seen) > 1.0, 30)
-        assert "sim time held at its start until connected: /scan" in nodes.output(proc)
-        assert "every subscriber connected after" in nodes.output(proc)
+        yield seen, lambda: reader.unregisterSubscriber(topic, reader_api)
     finally:
         clock_sub.unregister()
+        reader.unregisterSubscriber(topic, reader_api)
+
+
+def test_sim_time_starts_only_once_every_subscriber_is_connected(nodes, ros_client):
+    from std_msgs.msg import Header
+
+    beat = ros_client.Publisher("/gate_test/heartbeat", Header, queue_size=1, latch=True)
+    beat.publish(Header(stamp=ros_client.Time.from_sec(100.0)))  # heard, and never in the way
+    try:
+        with clock_and_a_reader_that_never_connects(ros_client, "/scan", "sensor_msgs/LaserScan") as (seen, leave):
+            proc = start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/gate_test/heartbeat]",
+                             "_sync_startup_timeout:=60.0")
+            assert wait_for(lambda: seen, 60)
+            time.sleep(3.0)
+            assert max(seen) == 0.0, "sim time ran before /scan's subscriber was connected"
+            leave()  # it has gone: nothing left to wait for
+            assert wait_for(lambda: max(seen) > 1.0, 30)
+            assert "sim time held at its start until connected: /scan" in nodes.output(proc)
+            assert "every subscriber connected after" in nodes.output(proc)
+    finally:
         beat.unregister()
-        late.unregisterSubscriber("/scan", late_api)
 
 
 def test_sim_time_starts_after_the_startup_timeout_when_a_subscriber_never_connects(nodes, ros_client):
-    import rosgraph
-    from rosgraph_msgs.msg import Clock
-
-    seen = []
-    clock_sub = ros_client.Subscriber("/clock", Clock, lambda msg: seen.append(msg.clock.to_sec()))
-    late = rosgraph.Master("/gate_test_reader")
-    late_api = "http://127.0.0.1:1/"
-    late.registerSubscriber("/tf", "tf2_msgs/TFMessage", late_api)
-    try:
+    with clock_and_a_reader_that_never_connects(ros_client, "/tf", "tf2_msgs/TFMessage") as (seen, _):
         proc = start_sim(nodes, "_speed:=0.0", "_camera_rate:=0.0", "_sync_topics:=[/gate_test/silent]",
                          "_sync_startup_timeout:=4.0")
         assert wait_for(lambda: seen and max(seen) > 1.0, 60)
         assert "starting after 4 s (wall) though /tf is not connected yet" in nodes.output(proc)
-    finally:
-        clock_sub.unregister()
-        late.unregisterSubscriber("/tf", late_api)
