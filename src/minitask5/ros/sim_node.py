@@ -79,6 +79,8 @@ class SimNode:
             rospy.Subscriber(topic, Header, self._on_heartbeat, callback_args=topic, queue_size=10)
         self.camera_info = camera_info(sim.config.camera)
         self.gate = StartupGate(settings.sync_startup_timeout, open=not settings.sync_topics)
+        self._outputs = (self.clock_pub, self.scan_pub, self.odom_pub, self.image_pub, self.info_pub, self.tf_pub,
+                         self.static_tf.pub_tf, self.truth_pub)  # whose subscribers the gate waits for
         self._gate_checked = -math.inf
         self._stats_written = False
         self.guard = CycleGuard("sim", rospy.logerr, on_error=lambda: self.sim.command(0.0, 0.0),
@@ -138,10 +140,8 @@ class SimNode:
         last_clock = time.monotonic()
         while not rospy.is_shutdown():
             with self._lock:
-                blocking = self.pacer.blocking(sim_time, time.monotonic())
-            if not blocking and self._held_at_start():
-                blocking = self.gate.waiting_for or ["heartbeats"]
-            if not blocking:
+                blocked = bool(self.pacer.blocking(sim_time, time.monotonic()))
+            if not blocked and not self._held_at_start():
                 break
             waited = True
             if time.monotonic() - last_clock > CLOCK_REPEAT_WALL_S:
@@ -159,11 +159,9 @@ class SimNode:
         if now - self._gate_checked < GATE_CHECK_WALL_S:
             return True
         self._gate_checked = now
-        outputs = (self.clock_pub, self.scan_pub, self.odom_pub, self.image_pub, self.info_pub, self.tf_pub,
-                   self.static_tf.pub_tf, self.truth_pub)
         with self._lock:
             all_heard = self.pacer.all_heard()
-        if self.gate.holds(all_heard, connection_counts(outputs, [self.cmd_sub]), now):
+        if self.gate.holds(all_heard, connection_counts(self._outputs, [self.cmd_sub]), now):
             if now - self.gate.wall_start > GATE_QUIET_WALL_S:
                 rospy.loginfo_throttle(5.0, "sim: sim time held at its start until connected: "
                                        + (", ".join(self.gate.waiting_for) or "the heartbeats"))
