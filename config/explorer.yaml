@@ -78,6 +78,8 @@ keepout_margin: 0.05
 keepout_cloud_height: 0.1
 # Front sector range (from the laser) that triggers avoid-obstacle. [m]
 obstacle_distance: 0.3
+# True: a return within obstacle_distance ahead triggers avoid-obstacle while the robot turns on the spot too (the original design); false: only while it drives or stands, as a turn on the spot sweeps the front sector over things beside the body without nearing them. [-]
+obstacle_on_turns: false
 # Rear sector range that stops a reverse. [m]
 back_obstacle_distance: 0.2
 # Tile triggers in a row before a full turn-around. [-]

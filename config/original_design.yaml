@@ -20,4 +20,5 @@ approach_found_objects: true    # drives on to stop at 0.5 m in front of each ob
 reachable_targets_only: false   # the nearest frontier goes to move_base, reachable or not (it plans on a prebuilt map)
 goal_max_interruptions: 1000000 # it never gave a goal up for being interrupted
 min_unknown_pocket: 0.0         # every frontier counts, however small the unknown behind it
+obstacle_on_turns: true         # anything within obstacle_distance ahead turns it away, turning on the spot or not
 gain_weight: 0.5                # its camera-coverage targets (ours, not the coursework's) as measured in session 4

@@ -419,6 +419,32 @@ def test_a_live_config_change_reaches_every_behaviour():
     assert all(b.config.approach_speed == 0.1 for b in arb.behaviours)
 
 
+def turning_context(now, yaw, front):
+    ctx = context(now=now, front=front, goal_state="active")
+    ctx.pose = (1.377, -2.181, yaw)
+    return ctx
+
+
+@pytest.mark.parametrize("on_turns", [False, True])
+def test_a_turn_on_the_spot_past_a_wall_corner_is_no_obstacle_ahead(on_turns):
+    """scenario_pocket seed 10: move_base turned the robot on the spot toward its path, the front sector swept
+    over the L's jamb 0.27 m off, avoid obstacle turned it back the other way, and the two took turns for 26 s.
+    A turn on the spot nears nothing; driving or standing with the return there still triggers."""
+    arb = Arbiter(default_behaviours(BehaviourConfig(obstacle_on_turns=on_turns), lambda text: None))
+    assert arb.step(turning_context(0.0, 0.0, 0.5))[1].name == "explore"
+    names = [arb.step(turning_context(0.1 * k, 0.16 * k, 0.27))[1].name for k in range(1, 6)]
+    assert names == ["avoid obstacle" if on_turns else "explore"] * 5
+    arb = arbiter()
+    arb.step(turning_context(0.0, 0.0, 0.5))
+    assert arb.step(turning_context(0.1, 0.0, 0.27))[1].name == "avoid obstacle"  # standing
+    arb = arbiter()
+    arb.step(context(now=0.0, front=0.5, x=0.0))
+    assert arb.step(context(now=0.1, front=0.27, x=0.02))[1].name == "avoid obstacle"  # driving on
+    ctx = context(now=0.2, front=0.27, x=0.02)
+    ctx.pose = (0.02, 0.0, 0.2)  # once avoiding, its own turn away holds it until clear
+    assert arb.step(ctx)[1].name == "avoid obstacle"
+
+
 def test_with_no_room_to_turn_the_robot_eases_back_before_turning():
     arb = arbiter()
     ctx = context(front=0.25)

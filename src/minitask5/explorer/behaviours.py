@@ -14,7 +14,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
 from minitask5.explorer.model import ObjectInView
-from minitask5.explorer.progress import MotionClock
+from minitask5.explorer.progress import CycleMotion, MotionClock
 from minitask5.explorer.safety import ESCAPE_SPEED
 from minitask5.explorer.targets import Target
 from minitask5.common.geometry import Pose, wrap_angle
@@ -38,6 +38,8 @@ TILE_HOLD_LIMIT = 20.0  # s with a tile ahead all the while after which avoiding
 TILE_QUIET_TIME = 15.0  # s after that hand-back in which a tile ahead does not take control again
 TRIGGER_WINDOW = 10.0  # s: tile triggers this soon after the last one count toward blue_escape_count
 TILE_TRIGGER_MOTION = 0.005  # m a cycle's forward motion must exceed for a tile ahead to trigger (0.05 m/s at 10 Hz)
+SPOT_TURN = 0.01  # rad a cycle's turn must reach (0.1 rad/s at 10 Hz) to be a turn on the spot for avoid obstacle
+SPOT_DRIFT = 0.002  # m a turn on the spot may move the body either way in a cycle (0.02 m/s at 10 Hz)
 SAME_OBJECT = 0.8  # m: a blob this near where an approach ended, or near a found object, is that object
 LOST_TIME = 1.5  # s an approach goes on turning toward an object out of view
 SEARCH_TURN = 0.4  # rad/s: the turn toward where an object was last seen
@@ -93,6 +95,7 @@ class BehaviourConfig:
     obstacle_distance: float = 0.30
     back_obstacle_distance: float = 0.20
     clear_margin: float = 0.08
+    obstacle_on_turns: bool = False  # True: a return near ahead triggers avoid obstacle in turns on the spot too
     turn_speed: float = 0.8
     blue_escape_count: int = 3
     approach_speed: float = 0.2
@@ -165,6 +168,9 @@ class HoldStill(Behaviour):
 
 
 class AvoidObstacle(Behaviour):
+    """A return nearer than ``obstacle_distance`` in the front sector while the robot drives or stands (or turns
+    on the spot, with ``obstacle_on_turns``): turn toward the freer side until clear (see :meth:`act`)."""
+
     name = "avoid obstacle"
 
     def __init__(self, config: BehaviourConfig):
@@ -174,10 +180,19 @@ class AvoidObstacle(Behaviour):
         self.switched = False  # the side was switched once in this avoidance: from now on, ease back instead
         self.escape: Optional[Tuple[float, float]] = None  # (v m/s, w rad/s) of the escape move under way
         self.escape_until = -math.inf  # s: when it may be replaced
+        self.motion = CycleMotion()  # since the previous cycle
+
+    def observe(self, ctx: Context) -> None:
+        self.motion.note(ctx.pose)
 
     def wants(self, ctx: Context) -> bool:
         limit = self.config.obstacle_distance + (self.config.clear_margin if self.turning else 0.0)
-        return ctx.front_range < limit
+        if ctx.front_range >= limit:
+            return False
+        # a turn on the spot (move_base facing its path) sweeps the front sector over things beside the body
+        # without nearing them; turned back each time, the two locked in a dance in an L's corner (pocket s10)
+        return bool(self.turning) or self.config.obstacle_on_turns \
+            or not self.motion.turning_on_the_spot(SPOT_TURN, SPOT_DRIFT)
 
     def act(self, ctx: Context) -> Command:
         if self.escape is not None and ctx.now < self.escape_until:
@@ -232,14 +247,13 @@ class AvoidTile(Behaviour):
         self.turn_around_until: Optional[float] = None
         self.last_release = -math.inf
         self.active_since = math.inf  # s: when the tile ahead came (inf: none ahead)
-        self.last_pose: Optional[Pose] = None  # at the previous cycle
-        self.forward = False  # the robot drove forward since the previous cycle
+        self.motion = CycleMotion()  # since the previous cycle
         self.quiet_until = -math.inf  # s: handed control back after TILE_HOLD_LIMIT; no trigger until then
 
     def observe(self, ctx: Context) -> None:
         """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
         start a half turn."""
-        self._observe_motion(ctx.pose)
+        self.motion.note(ctx.pose)
         if self.active and ctx.now - self.active_since >= TILE_HOLD_LIMIT:
             self.active, self.last_release = False, ctx.now
             self.quiet_until, self.turn_around_until = ctx.now + TILE_QUIET_TIME, None
@@ -255,19 +269,11 @@ class AvoidTile(Behaviour):
             self.active = False
             self.last_release = ctx.now
 
-    def _observe_motion(self, pose: Optional[Pose]) -> None:
-        """Whether the robot drove forward (more than TILE_TRIGGER_MOTION along its heading) since the last cycle."""
-        last, self.last_pose = self.last_pose, pose
-        if pose is None or last is None:
-            self.forward = pose is not None  # no motion known yet: as if driving, the guard errs on the safe side
-            return
-        self.forward = math.cos(pose[2]) * (pose[0] - last[0]) + math.sin(pose[2]) * (pose[1] - last[1]) \
-            > TILE_TRIGGER_MOTION
-
     def _wanted(self, ctx: Context) -> bool:
         if ctx.now < self.quiet_until:
             return False
-        tile = ctx.tile_ahead and (self.active or self.forward)
+        # a first pose (no motion known yet) counts as driving: the guard errs on the safe side
+        tile = ctx.tile_ahead and (self.active or self.motion.forward > TILE_TRIGGER_MOTION)
         return tile or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
 
     def wants(self, ctx: Context) -> bool:

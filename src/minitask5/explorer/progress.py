@@ -1,5 +1,7 @@
 """Clocks of motion: how long the robot has gone without driving, and whether the mission still gets anywhere.
 
+:class:`CycleMotion` says how the robot moved between two cycles (driving forward, turning on the spot).
+
 One :class:`MotionClock` per question: since when has the robot not driven ``min_motion`` m (path length)?
 The explore behaviour keeps two (a goal stalls: restarted at each send; a robot wedged: not restarted by a
 send, stopped by a pause), the mission one more in :class:`ProgressWatch` (with finds). Times in sim s.
@@ -8,6 +10,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Optional
+
+from minitask5.common.geometry import Pose, wrap_angle
 
 
 @dataclass
@@ -65,3 +70,25 @@ class ProgressWatch:
 
     def hold(self) -> None:
         self._clock.hold()
+
+
+@dataclass
+class CycleMotion:
+    """How the robot moved between the poses (map frame) of the two latest cycles given to :meth:`note`."""
+
+    last: Optional[Pose] = None
+    forward: float = 0.0  # m along the heading since the previous cycle (inf: a first pose, no motion known yet)
+    turned: float = 0.0  # rad turned since the previous cycle, left positive
+
+    def note(self, pose: Optional[Pose]) -> None:
+        """Take this cycle's pose (None: none known: neither driving nor turning)."""
+        last, self.last = self.last, pose
+        if pose is None or last is None:
+            self.forward, self.turned = (0.0 if pose is None else math.inf), 0.0
+            return
+        self.forward = math.cos(pose[2]) * (pose[0] - last[0]) + math.sin(pose[2]) * (pose[1] - last[1])
+        self.turned = wrap_angle(pose[2] - last[2])
+
+    def turning_on_the_spot(self, min_turn: float, max_forward: float) -> bool:
+        """Whether it turned at least ``min_turn`` rad while moving at most ``max_forward`` m either way."""
+        return abs(self.turned) >= min_turn and abs(self.forward) <= max_forward

@@ -94,6 +94,9 @@ EXPLORER_PARAMS: Tuple[ParamSpec, ...] = (
     # behaviours
     P("obstacle_distance", float, 0.30, "m", "Front sector range (from the laser) that triggers avoid-obstacle.",
       0.05, 2.0, live=True),
+    P("obstacle_on_turns", bool, False, "-", "True: a return within obstacle_distance ahead triggers avoid-obstacle "
+      "while the robot turns on the spot too (the original design); false: only while it drives or stands, as a "
+      "turn on the spot sweeps the front sector over things beside the body without nearing them.", live=True),
     P("back_obstacle_distance", float, 0.20, "m", "Rear sector range that stops a reverse.", 0.05, 2.0, live=True),
     P("blue_escape_count", int, 3, "-", "Tile triggers in a row before a full turn-around.", 1),
     P("approach_speed", float, 0.2, "m/s", "Approach speed toward a new object.", 0.01, 0.26, live=True),
@@ -228,6 +231,7 @@ def behaviour_config(p: Dict[str, Any]) -> BehaviourConfig:
     """The behaviours' config from the parameters."""
     return BehaviourConfig(
         obstacle_distance=p["obstacle_distance"], back_obstacle_distance=p["back_obstacle_distance"],
+        obstacle_on_turns=p["obstacle_on_turns"],
         blue_escape_count=p["blue_escape_count"], approach_speed=p["approach_speed"],
         approach_slow_speed=p["approach_slow_speed"], approach_slow_distance=p["approach_slow_distance"],
         stop_distance=p["stop_distance"], approach_timeout=p["approach_timeout"],
