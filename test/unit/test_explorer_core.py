@@ -1300,7 +1300,7 @@ def test_approach_cells_lead_back_along_the_cheapest_way():
 
     price = np.ones((20, 20))
     price[5:15, 10] = np.inf  # a wall between the start and the goal's column
-    costs, _ = cost_wave(price, 0.05, (10, 2))
+    costs = cost_wave(price, 0.05, (10, 2))
     way = approach_cells(costs, (10, 18), 30)
     assert way[-1] == (10, 2) and len(way) < 30  # ends at the start
     assert all(costs[b] < costs[a] for a, b in zip([(10, 18)] + way, way))

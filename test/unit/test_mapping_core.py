@@ -188,7 +188,7 @@ def test_scorings_rank_a_near_small_and_a_far_large_frontier_differently():
     assert lite_default[0].centroid[0] < 2.0  # explore_lite's shipped weights (3, 1): distance wins
     from minitask5.common.gridgraph import cost_wave
 
-    costs, _ = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
+    costs = cost_wave(np.where(free, 1.0, np.inf), 0.1, geometry.cell_of(*robot))
     ours = find_frontiers(free, unknown, geometry, robot, FrontierConfig(**config), path_costs=costs)
     assert ours[0].centroid[0] < 2.0 and ours[0].path_cost < 1.0 and ours[1].path_cost > 8.0
 

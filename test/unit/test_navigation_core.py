@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from minitask5.common.gridgeom import GridGeometry, ray_cells, resample_nearest
-from minitask5.common.gridgraph import cost_wave, path_to
+from minitask5.common.gridgraph import cost_wave, path_back
 from minitask5.maps import rasterize_tiles, rasterize_world
 from minitask5.navigation.controller import follow
 from minitask5.navigation.costmap import BAND_COST, INSCRIBED, LETHAL, NO_INFORMATION, Costmap, CostmapConfig
@@ -43,13 +43,23 @@ def costmap_of(grid, geometry, **config):
 def test_cost_wave_finds_the_shortest_path_around_a_blocked_column():
     price = np.ones((20, 20))
     price[2:20, 10] = np.inf  # a wall with a gap at rows 0-1
-    costs, pred = cost_wave(price, 1.0, (10, 2))
-    cells = path_to(pred, 20, (10, 2), (10, 17))
+    costs = cost_wave(price, 1.0, (10, 2))
+    cells = path_back(costs, price, 1.0, (10, 2), (10, 17))
     assert cells[0] == (10, 2) and cells[-1] == (10, 17)
     assert all(c[1] != 10 or c[0] < 2 for c in cells)
     assert costs[10, 17] == pytest.approx(8 * math.sqrt(2) + 1 + 7 * math.sqrt(2) + 2)  # octile, via the gap
     assert math.isinf(cost_wave(np.where(np.arange(20)[None, :] == 10, np.inf, 1.0) * np.ones((20, 1)),
-                                1.0, (0, 0))[0][0, 19])
+                                1.0, (0, 0))[0, 19])
+
+
+def test_a_path_over_open_floor_keeps_to_the_straight_line():
+    """Of the many cheapest 8-connected paths over open floor, the one nearest the line from start to goal
+    (no staircase, no diagonal run then a straight one)."""
+    price = np.ones((30, 30))
+    start, goal = (5, 2), (14, 27)  # 9 rows up over 25 columns
+    cells = path_back(cost_wave(price, 0.05, start, stop_at=goal), price, 0.05, start, goal)
+    off = [abs((r - start[0]) * 25 - (c - start[1]) * 9) / math.hypot(25, 9) for r, c in cells]
+    assert len(cells) == 26 and max(off) < 1.0
 
 
 def test_ray_cells_and_resampling():

@@ -1,13 +1,13 @@
-"""The simulator's and the navigator's compiled kernels (sim/kernels.py, gridgeom.ray_cells's) give the numpy
-code's arrays exactly: the nearest layers per column ray, painted runs, first hits, marked beams, crossed cells
-and whole camera images. Where numba is absent (the Noetic tier) the kernels' Python loops are checked on small
+"""The simulator's and the navigator's compiled kernels (sim/kernels.py, gridgeom.ray_cells's, gridgraph's
+wave) give the numpy (or scipy) code's arrays exactly: the nearest layers per column ray, painted runs, first
+hits, marked beams, crossed cells, path costs and whole camera images. Where numba is absent (the Noetic tier) the kernels' Python loops are checked on small
 cases; with numba, the compiled ones on large cases and on images of the worlds."""
 import math
 
 import numpy as np
 import pytest
 
-from minitask5.common import gridgeom
+from minitask5.common import gridgeom, gridgraph
 from minitask5.sim import kernels
 from minitask5.sim.camera import MAX_LAYERS, Camera, CameraConfig
 from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
@@ -15,7 +15,8 @@ from minitask5.sim.scene import build_scene
 from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
-KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams, gridgeom._mark_crossed)
+KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams, gridgeom._mark_crossed,
+           gridgraph._wave)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
 
@@ -189,3 +190,40 @@ def test_ray_cells_kernel_crosses_the_cells_of_the_numpy_code(compiled, monkeypa
             cells[use_kernel] = gridgeom.ray_cells(geometry, origin, ends)
         for a, b in zip(cells[True], cells[False]):
             assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+def random_prices(rng, height, width):
+    """Open floor (1.0), inflated cells, unknown (2.0) and walls (inf), in blobs and specks."""
+    price = np.where(rng.random((height, width)) < 0.5, 1.0, 1.0 + 3.0 * rng.integers(0, 253, (height, width)) / 252.0)
+    price[rng.random((height, width)) < 0.1] = 2.0
+    price[rng.random((height, width)) < 0.15] = np.inf
+    price[height // 3, : width - 3] = np.inf  # a wall with a gap
+    return price
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
+def test_the_wave_kernel_gives_scipys_costs_and_the_same_paths(compiled, monkeypatch):
+    rng = np.random.default_rng(11)
+    size = (60, 80) if compiled else (12, 15)
+    if not compiled:
+        monkeypatch.setattr(gridgraph, "_wave", python_loops(gridgraph._wave))
+    for trial in range(12 if compiled else 3):
+        price = random_prices(rng, *size)
+        if trial == 0:
+            price[:] = 1.0  # open floor: ties everywhere
+        start = (int(rng.integers(0, size[0])), int(rng.integers(0, size[1])))
+        price[start] = 1.0
+        limit = np.inf if trial % 3 else 0.8
+        waves = {}
+        for use_kernel in (True, False):
+            monkeypatch.setattr(gridgraph, "COMPILED", use_kernel)
+            waves[use_kernel] = gridgraph.cost_wave(price, 0.05, start, limit)
+        assert np.isfinite(waves[True]).sum() > 1 and np.array_equal(waves[True], waves[False])
+        reached = np.argwhere(np.isfinite(waves[False]))
+        for goal in map(tuple, reached[rng.choice(len(reached), 5)]):
+            monkeypatch.setattr(gridgraph, "COMPILED", True)
+            early = gridgraph.cost_wave(price, 0.05, start, limit, stop_at=goal)
+            assert early[goal] == waves[False][goal]
+            full_path = gridgraph.path_back(waves[False], price, 0.05, start, goal)
+            assert gridgraph.path_back(early, price, 0.05, start, goal) == full_path
+            assert full_path[0] == start and full_path[-1] == goal

@@ -104,7 +104,7 @@ def oracle_tour_length(world: World, config: OracleConfig = OracleConfig()) -> O
              for obj in world.objects]
     if any(len(s) == 0 for s in stops):
         return None
-    from_spawn, _ = cost_wave(price, config.resolution, spawn)
+    from_spawn = cost_wave(price, config.resolution, spawn)
     all_stops = np.concatenate(stops)
     width = price.shape[1]
     waves = dijkstra(grid_graph(price, config.resolution), indices=all_stops[:, 0] * width + all_stops[:, 1])

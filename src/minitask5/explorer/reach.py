@@ -62,7 +62,7 @@ class Reachability:
             return None
         price = np.where(drivable, 1.0, np.inf)
         self._open_escape(price, start)
-        costs, _ = cost_wave(price, geometry.resolution, start)
+        costs = cost_wave(price, geometry.resolution, start)
         return costs, drivable, roomy
 
     def _open_escape(self, price: np.ndarray, start: Tuple[int, int], radius: float = 0.3) -> None:

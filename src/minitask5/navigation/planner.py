@@ -14,7 +14,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from minitask5.common.gridgeom import GridGeometry
-from minitask5.common.gridgraph import cost_wave, path_to
+from minitask5.common.gridgraph import cost_wave, path_back
 from minitask5.navigation.costmap import INSCRIBED, LETHAL, NO_INFORMATION
 
 
@@ -78,10 +78,10 @@ def plan_path(cost: np.ndarray, geometry: GridGeometry, start: Tuple[float, floa
         price, geometry, goal_cell, config.goal_search_radius)
     if target is None:
         return Plan(None, np.inf, "the goal lies in an obstacle, inscribed space or keepout")
-    costs, predecessors = cost_wave(price, geometry.resolution, start_cell)
+    costs = cost_wave(price, geometry.resolution, start_cell, stop_at=target)
     if not np.isfinite(costs[target]):
         return Plan(None, np.inf, "no path: the goal is not connected to the robot")
-    cells = path_to(predecessors, geometry.width, start_cell, target)
+    cells = path_back(costs, price, geometry.resolution, start_cell, target)
     if cells is None:
         return Plan(None, np.inf, "no path")
     rows, cols = np.array(cells).T

@@ -23,7 +23,7 @@ from move_base_msgs.msg import MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import LaserScan
 
-from minitask5.common import gridgeom
+from minitask5.common import gridgeom, gridgraph
 from minitask5.common.gridgeom import GridGeometry
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.navigation.costmap import Costmap
@@ -253,7 +253,8 @@ def main() -> None:
     except ParamError as err:
         rospy.logfatal(f"navigator: {err}")
         sys.exit(1)
-    gridgeom.warm_up()  # numba's raytrace kernel now, not at the first scan
+    gridgeom.warm_up()  # numba's raytrace and path cost kernels now, not at the first scan and plan
+    gridgraph.warm_up()
     node = NavigatorNode(values)
     rospy.loginfo(f"navigator: serving move_base; planning on {values['map_topic']}, keepout from "
                   f"{values['keepout_topic']}, frames {values['global_frame']} -> {values['robot_base_frame']}")

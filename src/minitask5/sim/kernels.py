@@ -128,7 +128,8 @@ def warm_up() -> None:
     segments, no_circles = np.array([[[1.0, -1.0], [1.0, 1.0]]]), np.zeros((1, 0))
     nearest_layers(origin, directions, np.ones(1), segments, no_circles, 30.0, 1)
     first_hits(origin, directions, segments, no_circles, 0.12)
-    for columns in (np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)[::2]):  # np.nonzero gives either
-        paint_runs(np.zeros((2, 1, 3), dtype=np.uint8), columns, np.zeros(1, dtype=np.int32),
-                   np.ones(1, dtype=np.int32), np.zeros((1, 3), dtype=np.uint8))
+    # np.nonzero gives either layout (a strided array of one element counts as contiguous: two are needed)
+    for columns in (np.zeros(2, dtype=np.int64), np.zeros(4, dtype=np.int64)[::2]):
+        paint_runs(np.zeros((2, 1, 3), dtype=np.uint8), columns, np.zeros(2, dtype=np.int32),
+                   np.ones(2, dtype=np.int32), np.zeros((2, 3), dtype=np.uint8))
     mark_beams(np.zeros((2, 2), dtype=bool), 0.0, 0.0, np.ones(1), np.zeros(1), np.ones(1), np.zeros(1), 0.0, 0.0, 0.05)
