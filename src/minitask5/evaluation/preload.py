@@ -1,6 +1,6 @@
 """What the in-process missions' forkserver (evaluation/forked.py) imports once for all its children: the
-engine, with the simulator's, the navigator's and the path costs' compiled kernels loaded (numba's cache) or compiled, so no
-mission spends its first second on them."""
+engine, with the simulator's, the navigator's and the path costs' compiled kernels loaded (numba's cache) or
+compiled, so no mission spends its first second on them."""
 from minitask5.common import gridgeom, gridgraph
 from minitask5.evaluation import inprocess  # noqa: F401 - imported for the children
 from minitask5.sim import kernels
