@@ -1,6 +1,6 @@
 """The simulator's and the navigator's compiled kernels (sim/kernels.py, gridgeom.ray_cells's, gridgraph's
 wave) give the numpy (or scipy) code's arrays exactly: the nearest layers per column ray, painted runs, first
-hits, marked beams, crossed cells, path costs and whole camera images. Where numba is absent (the Noetic tier)
+hits, marked beams, crossed cells, path costs, the camera coverage's cells and whole camera images. Where numba is absent (the Noetic tier)
 the kernels' Python loops are checked on small cases; with numba, the compiled ones on large cases and on images
 of the worlds."""
 import math
@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from minitask5.common import gridgeom, gridgraph
+from minitask5.mapping import coverage
 from minitask5.sim import kernels
 from minitask5.sim.camera import MAX_LAYERS, Camera, CameraConfig
 from minitask5.sim.raycast import ray_circle_distances, ray_segment_distances
@@ -17,7 +18,7 @@ from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
 KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams, gridgeom._mark_crossed,
-           gridgraph._wave)
+           gridgraph._wave, coverage._walk_rays, coverage._count_rays)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
 
@@ -228,3 +229,36 @@ def test_the_wave_kernel_gives_scipys_costs_and_the_same_paths(compiled, monkeyp
             full_path = gridgraph.path_back(waves[False], price, 0.05, start, goal)
             assert gridgraph.path_back(early, price, 0.05, start, goal) == full_path
             assert full_path[0] == start and full_path[-1] == goal
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
+def test_the_coverage_rays_kernels_reach_the_cells_of_the_numpy_code(compiled, monkeypatch):
+    rng = np.random.default_rng(12)
+    size = (50, 70) if compiled else (12, 16)
+    geometry = gridgeom.GridGeometry(0.05, -1.0, -0.5, size[1], size[0])
+    if not compiled:
+        for name in ("_walk_rays", "_count_rays", "_first_blocked"):
+            monkeypatch.setattr(coverage, name, python_loops(getattr(coverage, name)))
+    check = coverage.FloorCheck(1.2, lambda d: 0.02 + 0.05 * d)
+    sizes = []
+    for trial in range(10 if compiled else 3):
+        occupied = rng.random(size) < 0.04
+        known = rng.random(size) < 0.85
+        x, y = rng.uniform(-1.2, 2.7), rng.uniform(-0.7, 2.2)  # some places outside the grid
+        angles = rng.uniform(-math.pi, math.pi) + np.linspace(-0.54, 0.54, 16)
+        near = 0.2 if trial % 2 else rng.uniform(0.0, 0.4, 16)
+        xs, ys = rng.uniform(-1.0, 2.5, 5), rng.uniform(-0.5, 2.0, 5)
+        batch = rng.uniform(-math.pi, math.pi, (5, 1)) + np.linspace(-0.54, 0.54, 16)[None, :]
+        out = {}
+        for use_kernel in (True, False):
+            monkeypatch.setattr(coverage, "COMPILED", use_kernel)
+            out[use_kernel] = (coverage.sight_and_check(occupied, geometry, x, y, angles, 2.5, 0.025, known, near,
+                                                        check),
+                               coverage.sight_and_check(occupied, geometry, x, y, angles, 2.5, 0.025, known),
+                               coverage.counts_in_sight(occupied, geometry, xs, ys, batch, 2.5, 0.025, known, 0.2))
+        (seen, vouched), (plain, none), counts = out[True]
+        assert np.array_equal(seen, out[False][0][0]) and np.array_equal(vouched, out[False][0][1])
+        assert np.array_equal(plain, out[False][1][0]) and none.size == 0 == out[False][1][1].size
+        assert counts.dtype == out[False][2].dtype and np.array_equal(counts, out[False][2])
+        sizes.append((seen.size, vouched.size, int(counts.sum())))
+    assert all(min(column) < max(column) for column in zip(*sizes)), sizes  # empty and full cases among them

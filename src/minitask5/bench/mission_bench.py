@@ -13,6 +13,7 @@ from typing import Dict
 
 from minitask5.common import gridgeom, gridgraph
 from minitask5.evaluation.inprocess import run_inprocess
+from minitask5.mapping import coverage
 from minitask5.sim import kernels
 from minitask5.world import open_world
 
@@ -26,6 +27,7 @@ def bench_mission(world_name: str, seconds: float, seed: int) -> Dict[str, float
     kernels.warm_up()  # as the evaluator's forkserver does: numba's compile or cache load is no part's time
     gridgeom.warm_up()
     gridgraph.warm_up()
+    coverage.warm_up()
     with tempfile.TemporaryDirectory() as folder:
         started = time.perf_counter()
         mission = run_inprocess(world, Path(folder), None, seed, seconds)

@@ -3,8 +3,9 @@
 A kernel is written as plain Python loops over numpy arrays; :func:`compile_loops` compiles it where numba is
 installed (Debian's python3-numba, or pip's numba) and hands the function back unchanged where it is not.
 Callers keep the numpy (or scipy) code the kernel stands in for, run the kernel only when :data:`COMPILED`, and
-a test checks that both give the same arrays. The explorer uses one kernel, the path costs' (common/gridgraph.py),
-which gives scipy's costs bit for bit: on a robot's Python without numba it decides as it does with it.
+a test checks that both give the same arrays. The explorer uses two, the path costs' (common/gridgraph.py) and
+the camera coverage's rays (mapping/coverage.py), which give the same arrays bit for bit: on a robot's Python
+without numba it decides as it does with it.
 """
 from __future__ import annotations
 

@@ -3,7 +3,8 @@
 Rays fan out across the horizontal field of view from the camera's position; along each
 ray, cells are seen from ``min_range`` (the nearest floor the camera's lower edge shows) up to
 ``max_range`` or until the first occupied cell of the grid (that cell is seen too: its face was
-in view). Floor nearer than ``min_range`` is not seen: a tile there would go unnoticed.
+in view). Floor nearer than ``min_range`` is not seen: a tile there would go unnoticed. The rays' walk is a
+compiled kernel where numba is installed (common/compiled.py), the same cells as the numpy code.
 Unknown cells do not block the view but are not marked either: the camera cannot vouch for
 what the grid has not mapped. Searched space means seen by the camera, not only mapped by
 the laser.
@@ -20,6 +21,7 @@ from typing import Callable, Optional, Tuple
 
 import numpy as np
 
+from minitask5.common.compiled import COMPILED, compile_loops
 from minitask5.common.gridgeom import GridGeometry
 
 
@@ -51,6 +53,18 @@ def sight_and_check(occupied: np.ndarray, geometry: GridGeometry, x: float, y: f
                     max_range: float, step: float, where: np.ndarray, min_range=0.0,
                     check: Optional[FloorCheck] = None) -> Tuple[np.ndarray, np.ndarray]:
     """As :func:`cells_in_sight`, and the flat indices of those cells that ``check`` vouches for (none without)."""
+    if COMPILED:
+        t = np.arange(step, max_range + 1e-9, step)
+        seen = np.zeros(occupied.size, dtype=np.bool_)
+        vouched = np.zeros(occupied.size if check is not None else 1, dtype=np.bool_)
+        near = np.array(np.broadcast_to(np.asarray(min_range, dtype=float), np.shape(angles)))  # a writable copy
+        _walk_rays(occupied.ravel(), where.ravel(), geometry.height, geometry.width, geometry.origin_x,
+                   geometry.origin_y, geometry.resolution, float(x), float(y), np.cos(angles), np.sin(angles), t,
+                   near, check is not None,
+                   check.max_range if check is not None else 0.0,
+                   np.asarray(check.margin(t), dtype=float) * np.ones_like(t) if check is not None else t,
+                   seen, vouched)
+        return np.flatnonzero(seen), (np.flatnonzero(vouched) if check is not None else np.zeros(0, dtype=np.int64))
     t, flat, blocked, reached = _ray_samples(occupied, geometry, x, y, angles, max_range, step, where, min_range)
     seen = _distinct(flat[reached])
     if check is None:
@@ -66,6 +80,14 @@ def counts_in_sight(occupied: np.ndarray, geometry: GridGeometry, xs: np.ndarray
                     angles: np.ndarray, max_range: float, step: float, where: np.ndarray, min_range=0.0) -> np.ndarray:
     """How many cells :func:`cells_in_sight` finds from each of K places at once: (K,) counts for rays from
     (``xs[k]``, ``ys[k]``) m along ``angles[k]`` (K, R) rad (``min_range`` one for all or (R,) per ray)."""
+    if COMPILED:
+        t = np.arange(step, max_range + 1e-9, step)
+        near = np.array(np.broadcast_to(np.asarray(min_range, dtype=float), (angles.shape[1],)))  # a writable copy
+        counts = np.zeros(angles.shape[0], dtype=np.int64)
+        _count_rays(occupied.ravel(), where.ravel(), geometry.height, geometry.width, geometry.origin_x,
+                    geometry.origin_y, geometry.resolution, np.asarray(xs, dtype=float), np.asarray(ys, dtype=float),
+                    np.cos(angles), np.sin(angles), t, near, counts)
+        return counts
     _, flat, _, reached = _ray_samples(occupied, geometry, np.asarray(xs, dtype=float)[:, None, None],
                                        np.asarray(ys, dtype=float)[:, None, None], angles, max_range, step, where,
                                        min_range)
@@ -93,6 +115,81 @@ def _ray_samples(occupied: np.ndarray, geometry: GridGeometry, x, y, angles: np.
     near = np.broadcast_to(np.asarray(min_range, dtype=float), angles.shape)[..., None]
     reached = inside & ~hidden & np.take(where, flat) & (t >= near)
     return t, flat, blocked, reached
+
+
+@compile_loops
+def _first_blocked(occupied: np.ndarray, height: int, width: int, origin_x: float, origin_y: float,
+                   resolution: float, x: float, y: float, cos: float, sin: float, t: np.ndarray) -> int:
+    """Index of the first sample along a ray (``x`` + ``cos`` t, ``y`` + ``sin`` t) m in an ``occupied`` cell
+    inside the grid, or t's size."""
+    for s in range(t.shape[0]):
+        col = np.floor((x + cos * t[s] - origin_x) / resolution)
+        row = np.floor((y + sin * t[s] - origin_y) / resolution)
+        if 0 <= row < height and 0 <= col < width and occupied[int(row) * width + int(col)]:
+            return s
+    return t.shape[0]
+
+
+@compile_loops
+def _walk_rays(occupied: np.ndarray, where: np.ndarray, height: int, width: int, origin_x: float, origin_y: float,
+               resolution: float, x: float, y: float, cos: np.ndarray, sin: np.ndarray, t: np.ndarray,
+               near: np.ndarray, checking: bool, check_range: float, margins: np.ndarray, seen: np.ndarray,
+               vouched: np.ndarray) -> None:
+    """:func:`sight_and_check`'s samples as a kernel: mark in ``seen`` (H * W,) the cells :func:`_ray_samples`
+    reaches along each ray r (``cos[r]``, ``sin[r]``), and with ``checking`` in ``vouched`` those short of the
+    ray's first occupied sample's face by ``margins[s]`` m and within ``check_range`` m."""
+    for r in range(cos.shape[0]):
+        first = _first_blocked(occupied, height, width, origin_x, origin_y, resolution, x, y, cos[r], sin[r], t)
+        face = t[first] - 0.5 * resolution if first < t.shape[0] else np.inf
+        for s in range(min(first + 1, t.shape[0])):
+            if not t[s] >= near[r]:
+                continue
+            col = np.floor((x + cos[r] * t[s] - origin_x) / resolution)
+            row = np.floor((y + sin[r] * t[s] - origin_y) / resolution)
+            if not (0 <= row < height and 0 <= col < width):
+                continue
+            cell = int(row) * width + int(col)
+            if not where[cell]:
+                continue
+            seen[cell] = True
+            if checking and t[s] <= check_range and t[s] < face - margins[s]:
+                vouched[cell] = True
+
+
+@compile_loops
+def _count_rays(occupied: np.ndarray, where: np.ndarray, height: int, width: int, origin_x: float,
+                origin_y: float, resolution: float, xs: np.ndarray, ys: np.ndarray, cos: np.ndarray, sin: np.ndarray,
+                t: np.ndarray, near: np.ndarray, counts: np.ndarray) -> None:
+    """:func:`counts_in_sight` as a kernel: ``counts[k]``, the distinct cells the rays (``cos[k, r]``,
+    ``sin[k, r]``) from (``xs[k]``, ``ys[k]``) m reach, as :func:`_walk_rays` marks them."""
+    stamp = np.full(height * width, -1, dtype=np.int64)  # the last place that counted each cell
+    for k in range(xs.shape[0]):
+        x, y = xs[k], ys[k]
+        for r in range(cos.shape[1]):
+            first = _first_blocked(occupied, height, width, origin_x, origin_y, resolution, x, y, cos[k, r],
+                                   sin[k, r], t)
+            for s in range(min(first + 1, t.shape[0])):
+                if not t[s] >= near[r]:
+                    continue
+                col = np.floor((x + cos[k, r] * t[s] - origin_x) / resolution)
+                row = np.floor((y + sin[k, r] * t[s] - origin_y) / resolution)
+                if 0 <= row < height and 0 <= col < width:
+                    cell = int(row) * width + int(col)
+                    if where[cell] and stamp[cell] != k:
+                        stamp[cell] = k
+                        counts[k] += 1
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the rays' kernels now rather than at the first image."""
+    if COMPILED:
+        occupied = np.zeros((2, 2), dtype=bool)
+        check = FloorCheck(1.0, lambda d: 0.1 * d)
+        sight_and_check(occupied, GridGeometry(0.05, 0.0, 0.0, 2, 2), 0.0, 0.0, np.zeros(2), 0.1, 0.05,
+                        ~occupied, np.zeros(2), check)
+        sight_and_check(occupied, GridGeometry(0.05, 0.0, 0.0, 2, 2), 0.0, 0.0, np.zeros(2), 0.1, 0.05, ~occupied)
+        counts_in_sight(occupied, GridGeometry(0.05, 0.0, 0.0, 2, 2), np.zeros(1), np.zeros(1), np.zeros((1, 2)),
+                        0.1, 0.05, ~occupied)
 
 
 def _distinct(cells: np.ndarray) -> np.ndarray:

@@ -29,6 +29,7 @@ from minitask5.explorer.settings import EXPLORER_PARAMS
 from minitask5.guard import CycleGuard, InjectedErrors
 from minitask5.logs import ThrottledLog
 from minitask5.common import gridgraph
+from minitask5.mapping import coverage
 from minitask5.common.params import ParamError, read_params
 from minitask5.perception.objects import TrackedObject
 from minitask5.ros.conversions import private_names, store_latest
@@ -210,6 +211,7 @@ def main() -> None:
     except ParamError as err:
         rospy.logfatal(f"explorer: {err}")
         sys.exit(1)
-    gridgraph.warm_up()  # numba's path cost kernel (where installed) now, not at the first choice of a target
+    gridgraph.warm_up()  # numba's kernels (where installed) now, not at the first target and the first image
+    coverage.warm_up()
     ExplorerNode(values)
     rospy.spin()
