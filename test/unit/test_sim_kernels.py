@@ -1,8 +1,8 @@
 """The simulator's and the navigator's compiled kernels (sim/kernels.py, gridgeom.ray_cells's, gridgraph's
-wave) give the numpy (or scipy) code's arrays exactly: the nearest layers per column ray, painted runs, first
-hits, marked beams, crossed cells, path costs, the camera coverage's cells and whole camera images. Where numba is absent (the Noetic tier)
-the kernels' Python loops are checked on small cases; with numba, the compiled ones on large cases and on images
-of the worlds."""
+wave) and the camera coverage's give the numpy (or scipy) code's arrays exactly: the nearest layers per column
+ray, painted runs, first hits, marked beams, crossed cells, path costs, the coverage's cells and whole camera
+images. Where numba is absent (the Noetic tier) the kernels' Python loops are checked on small cases; with
+numba, the compiled ones on large cases and on images of the worlds."""
 import math
 
 import numpy as np
