@@ -17,7 +17,7 @@ from minitask5.sim.scene import build_scene
 from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
-KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_runs, kernels.mark_beams, gridgeom._mark_crossed,
+KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_columns, kernels.mark_beams, gridgeom._mark_crossed,
            gridgraph._wave, coverage._walk_rays, coverage._count_rays)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
@@ -77,51 +77,24 @@ def test_compiled_nearest_layers_equal_the_numpy_code(seed):
     assert_layers_equal(kernels.nearest_layers, seed, 120, 6, 30.0 if seed % 2 else 4.0, MAX_LAYERS)
 
 
-def random_runs(rng, width, height):
-    """Disjoint vertical runs in random columns, with random colours."""
-    columns, firsts, lasts = [], [], []
-    for column in range(width):
-        edges = np.sort(rng.choice(height + 1, size=2 * rng.integers(0, 4), replace=False))
-        for first, end in edges.reshape(-1, 2):
-            columns.append(column)
-            firsts.append(first)
-            lasts.append(end - 1)
-    colors = rng.integers(0, 256, (len(columns), 3)).astype(np.uint8)
-    return (np.array(columns, dtype=np.int64), np.array(firsts, dtype=np.int32), np.array(lasts, dtype=np.int32),
-            colors)
-
-
-def painted_by_numpy(background, columns, firsts, lasts, colors):
-    image = background.copy()
-    for column, first, last, color in zip(columns, firsts, lasts, colors):
-        image[first:last + 1, column] = color
-    return image
-
-
-@pytest.mark.parametrize("kernel_of", [python_loops, pytest.param(lambda k: k, marks=needs_numba)])
-def test_painted_runs_cover_exactly_their_rows(kernel_of):
-    rng = np.random.default_rng(3)
-    width, height = (24, 16) if kernel_of is python_loops else (640, 480)
-    background = rng.integers(0, 256, (height, width, 3)).astype(np.uint8)
-    columns, firsts, lasts, colors = random_runs(rng, width, height)
-    image = background.copy()
-    kernel_of(kernels.paint_runs)(image, columns, firsts, lasts, colors)
-    assert np.array_equal(image, painted_by_numpy(background, columns, firsts, lasts, colors))
-
-
 def world_named(name):
     return generate_world(3)[0] if name == "generated_3" else open_world(name)
 
 
-@needs_numba
-@pytest.mark.parametrize("name", ["comp4034_training", "generated_3"])
-def test_images_with_the_kernels_are_the_numpy_images_byte_for_byte(name, monkeypatch):
+@pytest.mark.parametrize("name, compiled", [(name, False) for name in ("comp4034_training", "generated_3")] +
+                         [pytest.param(name, True, marks=needs_numba) for name in ("comp4034_training", "generated_3")])
+def test_images_with_the_kernels_are_the_numpy_images_byte_for_byte(name, compiled, monkeypatch):
+    """Full-size images with the compiled kernels; without numba, the kernels' loops on images of 32 x 24 px."""
     world = world_named(name)
-    camera = Camera(build_scene(world), CameraConfig())
+    camera = Camera(build_scene(world), CameraConfig() if compiled else CameraConfig(width=32, height=24))
+    monkeypatch.setattr(kernels, "COMPILED", True)
+    if not compiled:
+        for kernel in ("nearest_layers", "paint_columns"):
+            monkeypatch.setattr(kernels, kernel, python_loops(getattr(kernels, kernel)))
     rng = np.random.default_rng(11)
     xmin, ymin, xmax, ymax = world.bounds(0.0)
     poses = [(rng.uniform(xmin, xmax), rng.uniform(ymin, ymax), rng.uniform(0.05, 0.4), rng.uniform(-math.pi, math.pi))
-             for _ in range(60)]
+             for _ in range(60 if compiled else 20)]
     compiled = [camera.render(*pose, rng) for pose in poses]
     monkeypatch.setattr(kernels, "COMPILED", False)
     for pose, image in zip(poses, compiled):

@@ -168,6 +168,11 @@ class Camera:
         if hits is None:
             return
         shapes, distances, depths = hits
+        if kernels.COMPILED:
+            cfg = self.config
+            kernels.paint_columns(image, origin, directions, shapes, distances, depths, self.heights, self.colors,
+                                  self.segment_normals, self.circles, z, cfg.cy, cfg.fx)
+            return
         columns, layer_of_run, first_rows, last_rows = self._shown_runs(depths, self.heights[shapes], z)
         colors = self._shaded_colors(origin, directions[columns], distances[columns, layer_of_run],
                                      shapes[columns, layer_of_run])  # (runs, 3)
@@ -225,9 +230,6 @@ class Camera:
         """Paint disjoint vertical runs (a column's rows ``first_rows``..``last_rows``) in ``colors`` (N, 3)."""
         cfg = self.config
         rgb = np.clip(colors, 0, 255).astype(np.uint8)
-        if kernels.COMPILED:
-            kernels.paint_runs(image, columns, first_rows, last_rows, rgb)
-            return
         # A column's rows are numbered by a running sum of each run's start (+code) and end (-code), code =
         # 1 + the run's number (0: not painted)
         code = np.arange(1, columns.size + 1, dtype=np.int32)

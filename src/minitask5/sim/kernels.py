@@ -15,7 +15,7 @@ import numpy as np
 
 from minitask5.common.compiled import COMPILED, compile_loops, numba
 
-__all__ = ["COMPILED", "first_hits", "mark_beams", "nearest_layers", "paint_runs", "warm_up"]
+__all__ = ["COMPILED", "first_hits", "mark_beams", "nearest_layers", "paint_columns", "warm_up"]
 DENOM_EPS = 1e-12  # raycast.ray_segment_distances: rays parallel to a segment miss it
 
 
@@ -72,15 +72,50 @@ def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarr
 
 
 @compile_loops
-def paint_runs(image: np.ndarray, columns: np.ndarray, first_rows: np.ndarray, last_rows: np.ndarray,
-               colors: np.ndarray) -> None:
-    """Paint vertical runs of ``image`` (H, W, 3) uint8 in place: column ``columns[k]``, rows ``first_rows[k]``
-    to ``last_rows[k]`` in ``colors[k]`` (N, 3) uint8."""
-    for k in range(columns.shape[0]):
-        column = columns[k]
-        for row in range(first_rows[k], last_rows[k] + 1):
+def paint_columns(image: np.ndarray, origin: np.ndarray, directions: np.ndarray, shapes: np.ndarray,
+                  distances: np.ndarray, depths: np.ndarray, heights: np.ndarray, colors: np.ndarray,
+                  segment_normals: np.ndarray, circles: np.ndarray, z: float, cy: float, fx: float) -> None:
+    """Paint each column's nearest hits (``shapes``, ``distances`` m, ``depths`` m: (W, L) as
+    :func:`nearest_layers` gives them) onto ``image`` (H, W, 3) uint8, nearer over farther, shaded by incidence:
+    camera._shown_runs, _shaded_colors and _paint_runs in one pass. Shapes number ``segment_normals`` (S, 2)
+    then ``circles`` (C, >= 2: centre first) and index ``heights`` (m) and ``colors`` (0-255); the camera is
+    ``z`` m up, its principal row ``cy`` px, focal length ``fx`` px; rays along ``directions`` (W, 2) from
+    ``origin`` (2,) m."""
+    height = image.shape[0]
+    n_segments = segment_normals.shape[0]
+    for w in range(shapes.shape[0]):
+        nearer_first = height  # the first row of every nearer hit drawn so far: a farther one shows only above
+        for layer in range(shapes.shape[1]):
+            depth, shape = depths[w, layer], shapes[w, layer]
+            top = cy - fx * (heights[shape] - z) / depth
+            bottom = cy + fx * z / depth
+            if np.isnan(top):
+                top = np.inf
+            if np.isnan(bottom):
+                bottom = -np.inf
+            first = int(min(max(np.ceil(top - 0.5), 0.0), float(height)))
+            last = int(min(max(np.floor(bottom - 0.5), -1.0), float(height - 1)))
+            if not (np.isfinite(depth) and first <= last):
+                continue
+            last_shown = min(last, nearer_first - 1)
+            nearer_first = min(nearer_first, first)
+            if first > last_shown:
+                continue
+            dx, dy = directions[w, 0], directions[w, 1]
+            if shape < n_segments:
+                nx, ny = segment_normals[shape, 0], segment_normals[shape, 1]
+            else:
+                distance = distances[w, layer]
+                nx = origin[0] + dx * distance - circles[shape - n_segments, 0]
+                ny = origin[1] + dy * distance - circles[shape - n_segments, 1]
+                norm = max(np.sqrt(nx * nx + ny * ny), 1e-12)
+                nx, ny = nx / norm, ny / norm
+            shade = 0.45 + 0.55 * abs(nx * dx + ny * dy)
             for channel in range(3):
-                image[row, column, channel] = colors[k, channel]
+                value = min(max(np.float32(colors[shape, channel] * shade), np.float32(0.0)), np.float32(255.0))
+                painted = np.uint8(value)
+                for row in range(first, last_shown + 1):
+                    image[row, w, channel] = painted
 
 
 @compile_loops
@@ -128,8 +163,7 @@ def warm_up() -> None:
     segments, no_circles = np.array([[[1.0, -1.0], [1.0, 1.0]]]), np.zeros((1, 0))
     nearest_layers(origin, directions, np.ones(1), segments, no_circles, 30.0, 1)
     first_hits(origin, directions, segments, no_circles, 0.12)
-    # np.nonzero gives either layout (a strided array of one element counts as contiguous: two are needed)
-    for columns in (np.zeros(2, dtype=np.int64), np.zeros(4, dtype=np.int64)[::2]):
-        paint_runs(np.zeros((2, 1, 3), dtype=np.uint8), columns, np.zeros(2, dtype=np.int32),
-                   np.ones(2, dtype=np.int32), np.zeros((2, 3), dtype=np.uint8))
+    image = np.zeros((2, 1, 3), dtype=np.uint8)
+    paint_columns(image, origin, directions, np.zeros((1, 1), dtype=np.int64), np.ones((1, 1)), np.ones((1, 1)),
+                  np.ones(1), np.ones((1, 3)), np.ones((1, 2)), np.zeros((0, 3)), 0.1, 1.0, 1.0)
     mark_beams(np.zeros((2, 2), dtype=bool), 0.0, 0.0, np.ones(1), np.zeros(1), np.ones(1), np.zeros(1), 0.0, 0.0, 0.05)
