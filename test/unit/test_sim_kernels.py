@@ -17,8 +17,8 @@ from minitask5.sim.scene import build_scene
 from minitask5.evaluation.worldgen import generate_world
 from minitask5.world import open_world
 
-KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_columns, kernels.mark_beams, gridgeom._mark_crossed,
-           gridgraph._wave, coverage._walk_rays, coverage._count_rays)
+KERNELS = (kernels.nearest_layers, kernels.first_hits, kernels.paint_columns, kernels.mark_beams,
+           gridgeom._mark_crossed, gridgraph._wave, coverage._walk_rays, coverage._count_rays)
 needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the kernels' Python "
                                  "loops are checked (apt install python3-numba)")
 
