@@ -76,11 +76,11 @@ class Blob:
 
 def class_mask(hsv: np.ndarray, color: ColorClass) -> np.ndarray:
     """uint8 mask (255 = in class) of an HSV image."""
-    mask = np.zeros(hsv.shape[:2], dtype=np.uint8)
+    mask: Optional[np.ndarray] = None
     for low, high in color.hue_bands:
         band = cv2.inRange(hsv, (low, color.min_saturation, color.min_value), (high, 255, 255))
-        mask = cv2.bitwise_or(mask, band)
-    return mask
+        mask = band if mask is None else cv2.bitwise_or(mask, band)
+    return np.zeros(hsv.shape[:2], dtype=np.uint8) if mask is None else mask
 
 
 def _kernel(width: int, config: BlobConfig) -> np.ndarray:
