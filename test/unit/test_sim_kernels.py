@@ -38,9 +38,10 @@ def numpy_layers(origin, directions, col_cos, segments, circles, max_depth, laye
     return order, np.take_along_axis(distance, order, axis=1), np.take_along_axis(depth, order, axis=1)
 
 
-def random_scene(rng, segment_count, circle_count):
+def random_scene(rng, segment_count, circle_count, parallel_ray=True):
     """Segments (some sharing ends, some coinciding, some parallel to the rays, one of zero length) and circles
-    round the origin; rays across a 1.085 rad view."""
+    round the origin; rays across a 1.085 rad view (with ``parallel_ray``, one of them turned along a segment:
+    the rays are then out of order)."""
     segments = rng.uniform(-4.0, 4.0, (segment_count, 2, 2))
     segments[1::5, 0] = segments[0::5, 1][:segments[1::5].shape[0]]  # meeting ends
     segments[2::7] = segments[3::7][:segments[2::7].shape[0]]  # coinciding faces: equal depths
@@ -52,18 +53,26 @@ def random_scene(rng, segment_count, circle_count):
     cos = 1.0 / np.sqrt(1.0 + slope ** 2)
     forward, right = np.array([math.cos(yaw), math.sin(yaw)]), np.array([math.sin(yaw), -math.cos(yaw)])
     directions = (forward[None, :] + slope[:, None] * right[None, :]) * cos[:, None]
-    directions[5] = (segments[4, 1] - segments[4, 0]) / max(np.linalg.norm(segments[4, 1] - segments[4, 0]), 1e-12)
+    if parallel_ray:
+        directions[5] = (segments[4, 1] - segments[4, 0]) / max(np.linalg.norm(segments[4, 1] - segments[4, 0]),
+                                                                1e-12)
+    else:  # segments through the origin's line of sight, and one ending at a column's ray
+        segments[6] = [origin + 0.5 * directions[10], origin + 3.0 * directions[10]]
+        segments[7, 0] = origin + 2.0 * directions[20]
     return origin, directions, cos, segments, circles
 
 
 def assert_layers_equal(kernel, seed, segment_count, circle_count, max_depth, layers):
     rng = np.random.default_rng(seed)
-    origin, directions, cos, segments, circles = random_scene(rng, segment_count, circle_count)
+    origin, directions, cos, segments, circles = random_scene(rng, segment_count, circle_count, seed % 2 == 0)
     circle_distances = ray_circle_distances(origin, directions, circles)
     got = kernel(origin, directions, cos, segments, circle_distances, max_depth, layers)
     want = numpy_layers(origin, directions, cos, segments, circles, max_depth, layers)
+    hit = np.isfinite(want[2])  # the layers left over say nothing but their depth, inf
+    assert np.array_equal(np.isfinite(got[2]), hit), f"hits differ (seed {seed})"
     for name, a, b in zip(("order", "distances", "depths"), got, want):
-        assert a.dtype == b.dtype and np.array_equal(a, b), f"{name} differ (seed {seed})"
+        assert a.dtype == b.dtype and np.array_equal(a[hit], b[hit]), f"{name} differ (seed {seed})"
+    return int(hit.sum())
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -40,35 +40,110 @@ def nearest_layers(origin: np.ndarray, directions: np.ndarray, col_cos: np.ndarr
                    circle_distances: np.ndarray, max_depth: float, layers: int
                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per column ray (``directions`` (W, 2) unit vectors from ``origin`` (2,) m, ``col_cos`` (W,) the cosine
-    to the optical axis), its ``layers`` nearest shapes by depth (distance x col_cos; inf beyond
-    ``max_depth`` m) among ``segments`` (S, 2, 2) m then circles, whose distances (W, C) m are given: (shape
-    numbers (W, L) into segments then circles, distances (W, L) m, depths (W, L) m), nearest first, equal
-    depths in shape order, as ``np.argsort(depth, kind="stable")[:, :layers]`` orders them."""
-    width, count = directions.shape[0], segments.shape[0] + circle_distances.shape[1]
+    to the optical axis), its ``layers`` nearest shapes by depth (distance x col_cos) among ``segments``
+    (S, 2, 2) m then circles, whose distances (W, C) m are given: (shape numbers (W, L) into segments then
+    circles, distances (W, L) m, depths (W, L) m), nearest first, equal depths in shape order, as
+    ``np.argsort(depth, kind="stable")[:, :layers]`` orders them, for every hit within ``max_depth`` m; the
+    layers left over hold depth inf (their shape numbers and distances say nothing).
+
+    Where the rays turn one way across less than half a circle (a camera's columns), a segment is tried only
+    on the columns whose rays lie in the angle it subtends (found by bisection, two columns wider either
+    side): the others miss it."""
+    width, n_segments = directions.shape[0], segments.shape[0]
     order = np.zeros((width, layers), dtype=np.int64)
     layer_distance = np.full((width, layers), np.inf)
     layer_depth = np.full((width, layers), np.inf)
-    for w in range(width):
-        dx, dy, cos = directions[w, 0], directions[w, 1], col_cos[w]
-        filled = 0
-        for p in range(count):
-            if p < segments.shape[0]:
-                distance = ray_segment(origin[0], origin[1], dx, dy, segments[p], 0.0)
-            else:
-                distance = circle_distances[w, p - segments.shape[0]]
-            depth = distance * cos
-            if depth > max_depth:
-                depth = np.inf
-            if filled == layers and not depth < layer_depth[w, layers - 1]:
-                continue  # not nearer than the farthest kept: an equal depth keeps the earlier shape
-            slot = min(filled, layers - 1)
-            while slot > 0 and layer_depth[w, slot - 1] > depth:
-                order[w, slot], layer_distance[w, slot] = order[w, slot - 1], layer_distance[w, slot - 1]
-                layer_depth[w, slot] = layer_depth[w, slot - 1]
-                slot -= 1
-            order[w, slot], layer_distance[w, slot], layer_depth[w, slot] = p, distance, depth
-            filled = min(filled + 1, layers)
+    filled = np.zeros(width, dtype=np.int64)
+    turn = _turn_of(directions)
+    for p in range(n_segments):
+        lo, hi = _columns_facing(origin, directions, segments[p], turn)
+        for w in range(lo, hi + 1):
+            distance = ray_segment(origin[0], origin[1], directions[w, 0], directions[w, 1], segments[p], 0.0)
+            _keep_nearest(w, p, distance, distance * col_cos[w], max_depth, order, layer_distance, layer_depth,
+                          filled)
+    for c in range(circle_distances.shape[1]):
+        for w in range(width):
+            distance = circle_distances[w, c]
+            _keep_nearest(w, n_segments + c, distance, distance * col_cos[w], max_depth, order, layer_distance,
+                          layer_depth, filled)
     return order, layer_distance, layer_depth
+
+
+@compile_loops
+def _keep_nearest(w: int, p: int, distance: float, depth: float, max_depth: float, order: np.ndarray,
+                  layer_distance: np.ndarray, layer_depth: np.ndarray, filled: np.ndarray) -> None:
+    """Insert shape ``p`` (tried in increasing order per column) into column ``w``'s nearest layers if its
+    ``depth`` (m) is within ``max_depth`` and nearer than the farthest kept (an equal depth keeps the earlier)."""
+    layers = order.shape[1]
+    if not depth <= max_depth:
+        return
+    if filled[w] == layers and not depth < layer_depth[w, layers - 1]:
+        return
+    slot = min(filled[w], layers - 1)
+    while slot > 0 and layer_depth[w, slot - 1] > depth:
+        order[w, slot], layer_distance[w, slot] = order[w, slot - 1], layer_distance[w, slot - 1]
+        layer_depth[w, slot] = layer_depth[w, slot - 1]
+        slot -= 1
+    order[w, slot], layer_distance[w, slot], layer_depth[w, slot] = p, distance, depth
+    filled[w] = min(filled[w] + 1, layers)
+
+
+@compile_loops
+def _turn_of(directions: np.ndarray) -> float:
+    """+1 (or -1) where every ray is turned left (right) of the one before and the last is turned the same way
+    from the first (they span less than half a circle), else 0."""
+    width = directions.shape[0]
+    if width < 2:
+        return 0.0
+    first = directions[0, 0] * directions[1, 1] - directions[0, 1] * directions[1, 0]
+    turn = 1.0 if first > 0.0 else -1.0
+    for w in range(width - 1):
+        if (directions[w, 0] * directions[w + 1, 1] - directions[w, 1] * directions[w + 1, 0]) * turn <= 0.0:
+            return 0.0
+    span = directions[0, 0] * directions[width - 1, 1] - directions[0, 1] * directions[width - 1, 0]
+    return turn if span * turn > 0.0 else 0.0
+
+
+@compile_loops
+def _columns_facing(origin: np.ndarray, directions: np.ndarray, segment: np.ndarray, turn: float
+                    ) -> Tuple[int, int]:
+    """(first, last) column whose ray may hit ``segment`` (all of them unless ``turn`` says how the rays are
+    ordered): those within the angle the segment subtends from ``origin``, two columns wider either side."""
+    width = directions.shape[0]
+    ax, ay = segment[0, 0] - origin[0], segment[0, 1] - origin[1]
+    bx, by = segment[1, 0] - origin[0], segment[1, 1] - origin[1]
+    spread = ax * by - ay * bx
+    if turn == 0.0 or abs(spread) <= 1e-9 * (abs(ax) + abs(ay)) * (abs(bx) + abs(by)) or spread != spread:
+        return 0, width - 1  # no order to search, or the origin in line with the segment: try them all
+    if spread < 0.0:
+        ax, ay, bx, by = bx, by, ax, ay  # a ray hits it where it lies counterclockwise of a and clockwise of b
+    lo, hi = _side_span(directions, ax, ay, 1.0)
+    lo2, hi2 = _side_span(directions, bx, by, -1.0)
+    lo, hi = max(lo, lo2), min(hi, hi2)
+    if lo > hi:
+        return 0, -1
+    return max(lo - 2, 0), min(hi + 2, width - 1)
+
+
+@compile_loops
+def _side_span(directions: np.ndarray, vx: float, vy: float, side: float) -> Tuple[int, int]:
+    """The columns whose rays d have side x cross(v, d) >= 0: a run at one end (the rays turn one way through
+    less than half a circle, so the sign changes once at most), found by bisection; (0, -1) if none."""
+    width = directions.shape[0]
+    first = side * (vx * directions[0, 1] - vy * directions[0, 0]) >= 0.0
+    last = side * (vx * directions[width - 1, 1] - vy * directions[width - 1, 0]) >= 0.0
+    if first and last:
+        return 0, width - 1
+    if not first and not last:
+        return 0, -1
+    lo, hi = 0, width - 1  # the predicate differs at lo and hi: find where it switches
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if (side * (vx * directions[mid, 1] - vy * directions[mid, 0]) >= 0.0) == first:
+            lo = mid
+        else:
+            hi = mid
+    return (0, lo) if first else (hi, width - 1)
 
 
 @compile_loops
