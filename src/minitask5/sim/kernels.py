@@ -190,42 +190,40 @@ def paint_columns(image: np.ndarray, origin: np.ndarray, directions: np.ndarray,
                 norm = max(np.sqrt(nx * nx + ny * ny), 1e-12)
                 nx, ny = nx / norm, ny / norm
             shade = 0.45 + 0.55 * abs(nx * dx + ny * dy)
-            # the runs are found nearest first, which is lowest first: kept in order of their first row
-            at = counts[w]
-            while at > 0 and firsts[w, at - 1] > first:
-                firsts[w, at], lasts[w, at], rgbs[w, at] = firsts[w, at - 1], lasts[w, at - 1], rgbs[w, at - 1]
-                at -= 1
+            # nearest first, each run wholly above the ones before it: filled from the last slot up, the runs end
+            # in order of their first row
+            counts[w] += 1
+            at = layers - counts[w]
             firsts[w, at], lasts[w, at] = first, last_shown
             for channel in range(3):
                 value = min(max(np.float32(colors[shape, channel] * shade), np.float32(0.0)), np.float32(255.0))
                 rgbs[w, at, channel] = np.uint8(value)
-            counts[w] += 1
     # painted row by row (the image's memory order; a column's runs are disjoint, so any order gives the same):
     # per column, the colour it paints now (if ``inside``), the run it is in or comes to next, and the row where
     # that changes
     colour = np.zeros((width, 3), dtype=np.uint8)
     inside = np.zeros(width, dtype=np.bool_)
-    run = np.zeros(width, dtype=np.int64)
+    run = layers - counts
     change = np.full(width, height, dtype=np.int64)
     for w in range(width):
         if counts[w] > 0:
-            change[w] = firsts[w, 0]
+            change[w] = firsts[w, run[w]]
     for row in range(height):
         for w in range(width):
             if row == change[w]:
-                _next_run(w, row, height, firsts, lasts, rgbs, counts, colour, inside, run, change)
+                _next_run(w, row, height, firsts, lasts, rgbs, colour, inside, run, change)
             if inside[w]:
                 image[row, w, 0], image[row, w, 1], image[row, w, 2] = colour[w, 0], colour[w, 1], colour[w, 2]
 
 
 @compile_loops
 def _next_run(w: int, row: int, height: int, firsts: np.ndarray, lasts: np.ndarray, rgbs: np.ndarray,
-              counts: np.ndarray, colour: np.ndarray, inside: np.ndarray, run: np.ndarray, change: np.ndarray) -> None:
+              colour: np.ndarray, inside: np.ndarray, run: np.ndarray, change: np.ndarray) -> None:
     """:func:`paint_columns`' column ``w`` at ``row``, where its run ends or the next begins: step on."""
     if inside[w]:  # the run ended on the row before
         inside[w] = False
         run[w] += 1
-        change[w] = firsts[w, run[w]] if run[w] < counts[w] else height
+        change[w] = firsts[w, run[w]] if run[w] < firsts.shape[1] else height
     if row == change[w]:
         k = run[w]
         inside[w], change[w] = True, lasts[w, k] + 1
