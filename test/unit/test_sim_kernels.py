@@ -219,7 +219,7 @@ def test_the_coverage_rays_kernels_reach_the_cells_of_the_numpy_code(compiled, m
     size = (50, 70) if compiled else (12, 16)
     geometry = gridgeom.GridGeometry(0.05, -1.0, -0.5, size[1], size[0])
     if not compiled:
-        for name in ("_walk_rays", "_count_rays", "_first_blocked"):
+        for name in ("_walk_rays", "_count_rays", "_first_blocked", "_cell_at"):
             monkeypatch.setattr(coverage, name, python_loops(getattr(coverage, name)))
     check = coverage.FloorCheck(1.2, lambda d: 0.02 + 0.05 * d)
     sizes = []

@@ -118,14 +118,25 @@ def _ray_samples(occupied: np.ndarray, geometry: GridGeometry, x, y, angles: np.
 
 
 @compile_loops
+def _cell_at(height: int, width: int, origin_x: float, origin_y: float, resolution: float, x: float, y: float,
+             cos: float, sin: float, t: float) -> int:
+    """Flat index of the cell under (``x`` + ``cos`` t, ``y`` + ``sin`` t) m (as :func:`_ray_samples` rounds it),
+    or -1 outside the grid."""
+    col = np.floor((x + cos * t - origin_x) / resolution)
+    row = np.floor((y + sin * t - origin_y) / resolution)
+    if 0 <= row < height and 0 <= col < width:
+        return int(row) * width + int(col)
+    return -1
+
+
+@compile_loops
 def _first_blocked(occupied: np.ndarray, height: int, width: int, origin_x: float, origin_y: float,
                    resolution: float, x: float, y: float, cos: float, sin: float, t: np.ndarray) -> int:
     """Index of the first sample along a ray (``x`` + ``cos`` t, ``y`` + ``sin`` t) m in an ``occupied`` cell
     inside the grid, or t's size."""
     for s in range(t.shape[0]):
-        col = np.floor((x + cos * t[s] - origin_x) / resolution)
-        row = np.floor((y + sin * t[s] - origin_y) / resolution)
-        if 0 <= row < height and 0 <= col < width and occupied[int(row) * width + int(col)]:
+        cell = _cell_at(height, width, origin_x, origin_y, resolution, x, y, cos, sin, t[s])
+        if cell >= 0 and occupied[cell]:
             return s
     return t.shape[0]
 
@@ -144,12 +155,8 @@ def _walk_rays(occupied: np.ndarray, where: np.ndarray, height: int, width: int,
         for s in range(min(first + 1, t.shape[0])):
             if not t[s] >= near[r]:
                 continue
-            col = np.floor((x + cos[r] * t[s] - origin_x) / resolution)
-            row = np.floor((y + sin[r] * t[s] - origin_y) / resolution)
-            if not (0 <= row < height and 0 <= col < width):
-                continue
-            cell = int(row) * width + int(col)
-            if not where[cell]:
+            cell = _cell_at(height, width, origin_x, origin_y, resolution, x, y, cos[r], sin[r], t[s])
+            if cell < 0 or not where[cell]:
                 continue
             seen[cell] = True
             if checking and t[s] <= check_range and t[s] < face - margins[s]:
@@ -171,13 +178,10 @@ def _count_rays(occupied: np.ndarray, where: np.ndarray, height: int, width: int
             for s in range(min(first + 1, t.shape[0])):
                 if not t[s] >= near[r]:
                     continue
-                col = np.floor((x + cos[k, r] * t[s] - origin_x) / resolution)
-                row = np.floor((y + sin[k, r] * t[s] - origin_y) / resolution)
-                if 0 <= row < height and 0 <= col < width:
-                    cell = int(row) * width + int(col)
-                    if where[cell] and stamp[cell] != k:
-                        stamp[cell] = k
-                        counts[k] += 1
+                cell = _cell_at(height, width, origin_x, origin_y, resolution, x, y, cos[k, r], sin[k, r], t[s])
+                if cell >= 0 and where[cell] and stamp[cell] != k:
+                    stamp[cell] = k
+                    counts[k] += 1
 
 
 def warm_up() -> None:
