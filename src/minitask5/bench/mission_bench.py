@@ -11,10 +11,8 @@ import time
 from pathlib import Path
 from typing import Dict
 
-from minitask5.common import gridgeom, gridgraph
+import minitask5.evaluation.preload  # noqa: F401 - the forkserver's warm-up: no part's time compiles a kernel
 from minitask5.evaluation.inprocess import run_inprocess
-from minitask5.mapping import coverage
-from minitask5.sim import kernels
 from minitask5.world import open_world
 
 TARGET_WALL_S = 10.0  # issue 18: a training-world mission in under this on one core
@@ -24,10 +22,6 @@ WHOLE_MISSION_S = 231.0  # s of sim time: the default policy's mean whole missio
 def bench_mission(world_name: str, seconds: float, seed: int) -> Dict[str, float]:
     """Run the mission for ``seconds`` of sim time (or until it ends); print and return the figures."""
     world = open_world(world_name)
-    kernels.warm_up()  # as the evaluator's forkserver does: numba's compile or cache load is no part's time
-    gridgeom.warm_up()
-    gridgraph.warm_up()
-    coverage.warm_up()
     with tempfile.TemporaryDirectory() as folder:
         started = time.perf_counter()
         mission = run_inprocess(world, Path(folder), None, seed, seconds)
