@@ -596,6 +596,16 @@ def test_original_design_spins_a_full_circle_after_every_five_metres():
     ctx.path_length = 9.0
     assert arb.step(ctx)[1].name == "explore"  # the next spin comes at 10 m
 
+    ctx.path_length, ctx.pose = 10.0, (0.0, 0.0, 0.0)  # no room to turn: the safety filter holds the body still
+    behaviours = []
+    for i in range(200):
+        ctx.now = 100.0 + 0.1 * i
+        behaviours.append(arb.step(ctx)[1].name)
+    assert behaviours[0] == "look around" and behaviours[-1] == "explore"
+    assert behaviours.index("explore") * 0.1 <= 2.0 * 2.0 * math.pi / 0.8 + 1.5  # given up after twice its time
+    ctx.path_length = 14.9
+    assert arb.step(ctx)[1].name == "explore"  # and tried again 5 m further on
+
 
 def test_the_start_looks_round_once_before_the_first_goal_and_gives_up_where_it_cannot_turn():
     from minitask5.explorer.behaviours import START_LOOK_ANGLE

@@ -1,5 +1,6 @@
 """Navigator core: grid graph, costmap layers, planner, safety check, controller and goal logic."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.planner import PlannerConfig, path_length, plan_path
 from minitask5.navigation.safety import footprint_clearance, is_safe, safe_command
 from minitask5.sim.drive import integrate_pose
-from minitask5.world import parse_world
+from minitask5.world import load_world, parse_world
 
 RES = 0.05
 
@@ -470,6 +471,71 @@ def test_navigator_backs_along_the_path_where_there_is_no_room_to_turn():
         t += 0.1
     assert status == Status.SUCCEEDED, (status, pose, messages[-3:])
     assert reversed_ > 10 and any("reversing" in m for m in messages)
+
+
+def wall_faces(world, step=0.02):
+    """Points (N, 2, map frame, m) every ``step`` m along the edges of ``world``'s walls, tiles and boxes."""
+    points = []
+    for thing in list(world.walls) + list(world.tiles) + list(world.objects) + list(world.obstacles):
+        if not hasattr(thing.footprint, "vertices"):
+            continue
+        corners = np.asarray(thing.footprint.vertices)
+        for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+            n = max(2, int(np.hypot(*(b - a)) / step))
+            points += [a + (b - a) * k / n for k in range(n)]
+    return np.array(points)
+
+
+def drive_among_faces(world, start, goal, limit, there=lambda pose: False):
+    """Drive the navigator from ``start`` to ``goal`` (x, y, yaw; m, rad) for at most ``limit`` s of sim time,
+    or until ``there(pose)``, with every face of ``world`` in sight, asserting the body never touches one;
+    (status, s, pose, messages, cycles spent turning on an arc)."""
+    grid = rasterize_world(world, RES, margin=0.3)
+    geometry = GridGeometry(RES, grid.origin[0], grid.origin[1], grid.width, grid.height)
+    faces = wall_faces(world)
+    messages = []
+    nav = Navigator(costmap_of(grid, geometry), NavigatorConfig(), log=messages.append)
+    nav.set_goal(*goal, now=0.0)
+    t, pose, status, arcs = 0.0, start, Status.ACTIVE, 0
+    while t < limit and status == Status.ACTIVE and not there(pose):
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        rel = faces - np.array(pose[:2])
+        body = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+        assert footprint_clearance(body, np.zeros((1, 3)))[0] > 0.0, pose  # never touching anything
+        out = nav.update(t, pose, body, clearance=3.0)
+        status, arcs = out.status, arcs + out.message.startswith("turning on an arc")
+        pose = integrate_pose(*pose, out.v, out.w, 0.1)
+        t += 0.1
+    return status, t, pose, messages, arcs
+
+
+def test_beside_a_wall_s_end_where_it_cannot_turn_on_the_spot_the_navigator_turns_on_arcs():
+    # scenario_retry: heading north 0.27 m east of the jamb's face, level with its end: turning on the spot swings
+    # a rear corner into the jamb; the goal lies east-south-east (it stood wedged here for 60 s in a mission)
+    world = load_world(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_retry.yaml")
+    status, t, pose, messages, arcs = drive_among_faces(world, (1.97, 1.50, math.pi / 2), (2.38, 1.33, -0.36), 30.0)
+    assert status == Status.SUCCEEDED and t < 10.0, (status, t, pose, messages)
+    assert arcs > 0 and not any("recovery" in m for m in messages)
+
+
+def test_at_its_goal_where_it_cannot_turn_on_the_spot_to_the_heading_the_navigator_turns_on_arcs():
+    # scenario_retry, beside the jamb's end: a view goal whose heading the body could not turn to there (the
+    # goal was aborted "at the goal but cannot turn to its heading", then the robot stood wedged for 41 s)
+    world = load_world(Path(__file__).resolve().parents[1] / "data" / "worlds" / "scenario_retry.yaml")
+    status, t, pose, messages, arcs = drive_among_faces(world, (1.94, 1.39, math.pi / 2), (1.98, 1.38, -0.47), 30.0)
+    assert status == Status.SUCCEEDED and t < 10.0, (status, t, pose, messages)
+    assert arcs > 0
+
+
+def test_at_a_gap_s_mouth_with_the_nose_under_a_box_s_corner_the_navigator_turns_on_arcs():
+    # the training world: below the green box, bound north-east through the 0.5 m gap between the box and the
+    # wall east of it; the robot reached the gap's mouth with its nose under the box's corner, where every way
+    # ahead and every turn on the spot was blocked, and the goal was given up after both recoveries
+    world = load_world(Path(__file__).resolve().parents[2] / "worlds" / "comp4034_training.yaml")
+    status, t, pose, messages, arcs = drive_among_faces(
+        world, (-1.72, -3.96, -0.14), (0.83, 3.43, -1.0), 60.0, there=lambda pose: pose[1] > -3.0)
+    assert status == Status.ACTIVE and pose[1] > -3.0 and pose[0] > -1.116, (status, t, pose, messages)
+    assert arcs > 0  # north of the box, through the east gap
 
 
 def test_the_first_goals_can_be_doomed_to_an_abort_whatever_the_share():

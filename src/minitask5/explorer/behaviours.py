@@ -386,6 +386,8 @@ class LookAround(Behaviour):
     The start's look takes in the floor all round the spawn in a few seconds (without it the explorer went for
     three views of it in turn, 8-12 s of short drives and turns). The periodic spin is the original design's,
     kept as an option so that it can be compared; the camera coverage layer makes it unnecessary by default.
+    Either is given up after twice its time where the body has no room to turn (the safety filter holds the
+    turn): a periodic spin that waited for room stood still until the mission was called stuck.
     """
 
     name = "look around"
@@ -396,7 +398,7 @@ class LookAround(Behaviour):
         self.turned = 0.0  # rad turned in the current spin
         self.last_yaw: Optional[float] = None
         self.start_due = config.start_spin_speed > 0.0  # the start's look is still to come (or under way)
-        self.start_began: Optional[float] = None  # s: when the start's look began
+        self.began: Optional[float] = None  # s: when the spin under way began
 
     def wants(self, ctx: Context) -> bool:
         if ctx.pose is None:
@@ -411,15 +413,15 @@ class LookAround(Behaviour):
         if self.last_yaw is not None:
             self.turned += abs(wrap_angle(yaw - self.last_yaw))
         self.last_yaw = yaw
+        if self.began is None:
+            self.began = ctx.now
         starting = self.start_due
-        if starting and self.start_began is None:
-            self.start_began = ctx.now
         angle = START_LOOK_ANGLE if starting else 2.0 * math.pi
         speed = self.config.start_spin_speed if starting else self.config.turn_speed
-        # a spawn with no room to turn (the safety filter stops the turn) gives the look up after twice its time
-        blocked = starting and ctx.now - self.start_began > 2.0 * angle / speed + 1.0
+        blocked = ctx.now - self.began > 2.0 * angle / speed + 1.0
         if self.turned >= angle or blocked:
             self.spun_at_length, self.turned, self.last_yaw, self.start_due = ctx.path_length, 0.0, None, False
+            self.began = None
             return Command(drive=(0.0, 0.0))
         return Command(drive=(0.0, speed), cancel=True)
 

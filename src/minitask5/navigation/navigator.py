@@ -11,6 +11,9 @@ timeout of path following. Backing off is the short drive, forward or back, stra
 arc, that best frees the body to turn (navigation/escape.py); where turning on the spot is not
 possible it comes first, and a robot at its goal that cannot turn to the goal's heading drives on
 to the goal point itself (when it lies ahead), then tries a backoff before giving the goal up.
+Where the turn the path or the goal's heading asks for is blocked on the spot (beside a wall's end),
+or the way ahead is blocked with the path off to one side (a nose under a box's corner at a gap's
+mouth), the robot turns the same way on a tight arc, back or forward, before any recovery is due.
 A logger (any callable taking a string) is handed in by the ROS layer.
 """
 from __future__ import annotations
@@ -38,6 +41,8 @@ RESEND_TOLERANCE = 0.3  # m: and this near the cancelled one
 CLOSE_IN_TOLERANCE = 0.05  # m: a robot at its goal that cannot turn there drives on to this near the goal point
 CLOSE_IN_MIN_DISTANCE = CLOSE_IN_TOLERANCE + 0.02  # m: nearer the goal point than this, driving on gains nothing
 CLOSE_IN_TIME = 6.0  # s it may take for that before it turns (or backs off) where it is
+ARC_TURN_SPEED = 0.06  # m/s of a turn on an arc where the turn on the spot is blocked (the crawl's speed)
+ARC_TURN_RADII = (0.15, 0.3, 0.5)  # m: the arcs tried, tightest first, each back first, then forward
 
 
 @dataclass(frozen=True)
@@ -145,8 +150,8 @@ class Navigator:
     def _at_goal(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray, distance: float) -> Output:
         """Within the goal's position tolerance (``distance`` m from the goal point): turn to its heading; where
         the turn is blocked both ways, drive on to the goal point first (the client chose it where the body has
-        room; xy_goal_tolerance short of it, it may not have), then make room by a backoff once; abort when the
-        turn stays blocked or does not settle."""
+        room; xy_goal_tolerance short of it, it may not have), else turn on arcs, then make room by a backoff
+        once; abort when the turn stays blocked or does not settle."""
         cfg = self.config
         error = abs(wrap_angle(goal.yaw - pose[2]))
         if error <= cfg.yaw_goal_tolerance:
@@ -164,13 +169,16 @@ class Navigator:
         if now - goal.turning_since > 2.0 * cfg.progress_timeout:
             return self._abort(f"at the goal but did not settle on its heading in {now - goal.turning_since:.0f} s")
         out = self._turn_to_heading(goal, now, pose[2], points)
-        if out.v == 0.0 and out.w == 0.0 and not goal.closed_in and distance > CLOSE_IN_MIN_DISTANCE:
+        if out.v != 0.0 or out.w != 0.0:
+            return out
+        if not goal.closed_in and distance > CLOSE_IN_MIN_DISTANCE:
             goal.closed_in = True  # once: a goal point behind or beside would need the turn it cannot make
             bearing = wrap_angle(math.atan2(goal.y - pose[1], goal.x - pose[0]) - pose[2])
             if abs(bearing) < cfg.controller.rotate_in_place_angle:
                 goal.closing_until, goal.progress_at = now + CLOSE_IN_TIME, now
                 self.log("navigator: no room to turn to the goal heading here; driving on to the goal point")
-        return out
+                return out
+        return self._arc_turn(points, wrap_angle(goal.yaw - pose[2])) or out
 
     def _follow_plan(self, goal: "_Goal", now: float, pose: Pose, points: np.ndarray, clearance: float) -> Output:
         """On the way: plan when due, watch progress (recoveries, then an abort that closes the spot to plans
@@ -199,11 +207,14 @@ class Navigator:
             if self.recovery.start(goal, now, pose, order, points, goal.progress_at):
                 return self.recovery.step(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
-        turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
+        turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller)
         if v == 0.0 and w != 0.0 and not self._turn_clear(points, w, turn):
-            out = self._back_along(goal, pose, points) or self._guarded(points, v, w)
+            out = self._back_along(goal, pose, points) or self._arc_turn(points, w) or \
+                self._guarded(points, v, w)
         else:
             out = self._guarded(points, v, w)
+            if out.v == 0.0 and out.w == 0.0 and v > 0.0 and turn != 0.0:
+                out = self._arc_turn(points, turn) or out  # a nose at an edge beside the way: turn toward it
         out.new_plan = new_plan
         return out
 
@@ -211,6 +222,20 @@ class Navigator:
         """Whether turning on the spot at ``w`` rad/s through ``angle`` rad keeps the body off every point."""
         duration = abs(angle) / max(abs(w), 1e-3)
         return is_safe(points, 0.0, w, replace(self.config.safety, horizon=max(duration, self.config.safety.step)))
+
+    def _arc_turn(self, points: np.ndarray, w: float) -> Optional[Output]:
+        """Turn the way of ``w`` (rad/s; its sign only) on an arc, back or forward (a body wedged there came
+        in forward), the tightest safe one first; else None. For a turn on the spot that is blocked (beside a
+        wall's end, the rear corners swing into it) and for a way ahead that is blocked while the path lies to
+        one side. Each arc turns the heading the same way, so arcs back and forward as the check allows make a
+        k-point turn (a wedge beside a jamb's end that recoveries did not undo cost a mission 60 s)."""
+        for radius in ARC_TURN_RADII:
+            arc_w = math.copysign(ARC_TURN_SPEED / radius, w)
+            for arc_v in (-ARC_TURN_SPEED, ARC_TURN_SPEED):
+                if is_safe(points, arc_v, arc_w, self.config.safety):
+                    return Output(arc_v, arc_w, Status.ACTIVE,
+                                  "turning on an arc: no room to turn on the spot or drive on")
+        return None
 
     def _back_along(self, goal: _Goal, pose: Pose, points: np.ndarray) -> Optional[Output]:
         """Back along the path when it lies behind and turning round is blocked (a narrow passage)."""
