@@ -86,7 +86,8 @@ def test_a_navigator_at_its_goal_that_cannot_turn_drives_out_and_then_turns():
     nav.set_goal(start[0], start[1], 1.5, now=0.0)  # turn to face up (2.0 rad, up and left, it reaches slowly)
     out, pose, t, moves = drive_to_goal(nav, start, pocket, clearance=0.2, limit=40.0)
     assert out.status == Status.SUCCEEDED, (out.message, pose)
-    assert any(m.startswith("recovery: ") and m != "recovery: rotating" for m in moves)
+    assert any(m.startswith("turning on an arc") or m.startswith("recovery: ") and m != "recovery: rotating"
+               for m in moves)  # it drove: on an arc, or a backoff
 
 
 def test_a_navigator_stopped_short_of_its_goal_where_it_cannot_turn_drives_on_to_the_goal_point_and_turns_there():

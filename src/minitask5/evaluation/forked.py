@@ -5,7 +5,10 @@ first step; over the 99-mission table that was a minute and a half of two cores.
 imports them once, with the simulator's compiled kernels loaded (evaluation/preload.py), and forks a child per
 mission, so each mission still runs in a process of its own (its own memory, its own log, a crash or a kill
 ends only it) and starts at once. The child leads a session of its own, as
-``subprocess.Popen(start_new_session=True)`` does, so that the runner ends it by process group.
+``subprocess.Popen(start_new_session=True)`` does, so that the runner ends it by process group, and a
+ForkedMission is returned only once the child leads it and takes SIGINT as Ctrl-C: a SIGINT sent in the child's
+first instants (the forkserver ignores SIGINT, and its children do until they set a handler) was lost, and the
+mission ran on to its end.
 """
 from __future__ import annotations
 
@@ -13,13 +16,15 @@ import ctypes
 import ctypes.util
 import multiprocessing
 import os
+import signal
 import subprocess
 import sys
-from typing import List, Optional
+from typing import Any, List, Optional
 
 PRELOAD_MODULE = "minitask5.evaluation.preload"  # the engine and the simulator's kernels, ready
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
 KEEP_FREED = 1 << 30  # bytes: mmap and trim thresholds (freed large blocks kept); runner.ALLOCATOR_ENV too
+READY_TIMEOUT = 30.0  # s a new child may take to lead its session and take Ctrl-C
 
 _context: Optional[multiprocessing.context.BaseContext] = None
 
@@ -45,9 +50,12 @@ def _keep_freed_memory() -> None:
         pass
 
 
-def _run(argv: List[str], log_path: str) -> None:
-    """The child: a session of its own, stdout and stderr into ``log_path``, then the engine's main."""
+def _run(argv: List[str], log_path: str, ready: Any) -> None:
+    """The child: a session of its own that takes SIGINT as Ctrl-C (then ``ready`` is set), stdout and stderr
+    into ``log_path``, then the engine's main."""
     os.setsid()
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    ready.set()
     log = os.open(log_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
     os.dup2(log, 1)
     os.dup2(log, 2)
@@ -62,9 +70,12 @@ class ForkedMission:
     (``pid``, ``poll``, ``wait``, ``returncode``: negative for a signal)."""
 
     def __init__(self, argv: List[str], log_path: str):
-        self._process = _forkserver().Process(target=_run, args=(list(argv), str(log_path)), daemon=False)
+        context = _forkserver()
+        ready = context.Event()
+        self._process = context.Process(target=_run, args=(list(argv), str(log_path), ready), daemon=False)
         self._process.start()
         self.pid = self._process.pid
+        ready.wait(READY_TIMEOUT)  # a child that died first (or never got there) is told by poll()
         self.args = argv
 
     @property
