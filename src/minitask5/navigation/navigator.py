@@ -227,8 +227,9 @@ class Navigator:
         """Turn the way of ``w`` (rad/s; its sign only) on an arc, back or forward (a body wedged there came
         in forward), the tightest safe one first; else None. For a turn on the spot (toward the path, or to the
         goal's heading) that is blocked (beside a wall's end, the rear corners swing into it) and for a way
-        ahead that is blocked while the path lies to one side. Each arc turns the heading the same way, so arcs back and forward as the check allows make a
-        k-point turn (a wedge beside a jamb's end that recoveries did not undo cost a mission 60 s)."""
+        ahead that is blocked while the path lies to one side. Each arc turns the heading the same way, so arcs
+        back and forward as the check allows make a k-point turn (a wedge beside a jamb's end that recoveries
+        did not undo cost a mission 60 s)."""
         for radius in ARC_TURN_RADII:
             arc_w = math.copysign(ARC_TURN_SPEED / radius, w)
             for arc_v in (-ARC_TURN_SPEED, ARC_TURN_SPEED):
