@@ -8,7 +8,7 @@ from minitask5.navigation.escape import TURN_RADIUS, best_escape, drive_poses, t
 from minitask5.navigation.navigator import Navigator, NavigatorConfig, Status
 from minitask5.navigation.safety import footprint_hits
 
-from test_navigation_core import costmap_of, room
+from test_navigation_core import costmap_of, in_base, room
 
 
 def outline(x0, y0, x1, y1, step=0.01):
@@ -22,13 +22,6 @@ def outline(x0, y0, x1, y1, step=0.01):
 # the box's corner 0.18 m from base_footprint, a wall 0.35 m to the right, the outer wall below.
 POCKET = np.concatenate([outline(-1.616, -3.636, -1.116, -3.136), outline(-0.62, -4.654, -0.47, -1.654),
                          outline(-2.2, -4.606, 4.0, -4.456)])
-
-
-def in_base(points, pose):
-    x, y, yaw = pose
-    c, s = math.cos(yaw), math.sin(yaw)
-    dx, dy = points[:, 0] - x, points[:, 1] - y
-    return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
 
 
 def drive(pose, v, w, dt):

@@ -461,9 +461,7 @@ def test_navigator_backs_along_the_path_where_there_is_no_room_to_turn():
     nav.set_goal(-1.5, 0.0, math.pi, now=0.0)
     t, pose, status, reversed_ = 0.0, (0.5, 0.0, 0.0), Status.ACTIVE, 0
     while t < 60.0 and status == Status.ACTIVE:
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        rel = faces - np.array(pose[:2])
-        body = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+        body = in_base(faces, pose)
         out = nav.update(t, pose, body, clearance=3.0)
         status, reversed_ = out.status, reversed_ + (out.v < 0)
         pose = integrate_pose(*pose, out.v, out.w, 0.1)
@@ -473,14 +471,21 @@ def test_navigator_backs_along_the_path_where_there_is_no_room_to_turn():
     assert reversed_ > 10 and any("reversing" in m for m in messages)
 
 
+def in_base(points, pose):
+    """``points`` (N, 2, map frame, m) in the base_footprint frame of a robot at ``pose`` (x, y, yaw)."""
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = points[:, 0] - x, points[:, 1] - y
+    return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+
+
 def wall_faces(world, step=0.02):
     """Points (N, 2, map frame, m) every ``step`` m along the edges of ``world``'s walls, tiles and boxes."""
     points = []
     for thing in list(world.walls) + list(world.tiles) + list(world.objects) + list(world.obstacles):
-        if not hasattr(thing.footprint, "vertices"):
+        if not hasattr(thing.footprint, "edges"):
             continue
-        corners = np.asarray(thing.footprint.vertices)
-        for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+        for a, b in thing.footprint.edges():
             n = max(2, int(np.hypot(*(b - a)) / step))
             points += [a + (b - a) * k / n for k in range(n)]
     return np.array(points)
@@ -498,9 +503,7 @@ def drive_among_faces(world, start, goal, limit, there=lambda pose: False):
     nav.set_goal(*goal, now=0.0)
     t, pose, status, arcs = 0.0, start, Status.ACTIVE, 0
     while t < limit and status == Status.ACTIVE and not there(pose):
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        rel = faces - np.array(pose[:2])
-        body = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+        body = in_base(faces, pose)
         assert footprint_clearance(body, np.zeros((1, 3)))[0] > 0.0, pose  # never touching anything
         out = nav.update(t, pose, body, clearance=3.0)
         status, arcs = out.status, arcs + out.message.startswith("turning on an arc")

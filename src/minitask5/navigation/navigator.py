@@ -207,14 +207,15 @@ class Navigator:
             if self.recovery.start(goal, now, pose, order, points, goal.progress_at):
                 return self.recovery.step(goal, now, pose, points)
         v, w = follow(goal.plan, pose, goal.path_index, clearance, remaining, cfg.controller)
-        turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller)
+        turn = path_heading_error(goal.plan, pose, goal.path_index, cfg.controller) if v == 0.0 else 0.0
         if v == 0.0 and w != 0.0 and not self._turn_clear(points, w, turn):
             out = self._back_along(goal, pose, points) or self._arc_turn(points, w) or \
                 self._guarded(points, v, w)
         else:
             out = self._guarded(points, v, w)
-            if out.v == 0.0 and out.w == 0.0 and v > 0.0 and turn != 0.0:
-                out = self._arc_turn(points, turn) or out  # a nose at an edge beside the way: turn toward it
+            if out.v == 0.0 and out.w == 0.0 and v > 0.0:  # a nose at an edge beside the way: turn toward it
+                out = self._arc_turn(points, path_heading_error(goal.plan, pose, goal.path_index, cfg.controller)) \
+                    or out
         out.new_plan = new_plan
         return out
 
@@ -225,11 +226,13 @@ class Navigator:
 
     def _arc_turn(self, points: np.ndarray, w: float) -> Optional[Output]:
         """Turn the way of ``w`` (rad/s; its sign only) on an arc, back or forward (a body wedged there came
-        in forward), the tightest safe one first; else None. For a turn on the spot (toward the path, or to the
-        goal's heading) that is blocked (beside a wall's end, the rear corners swing into it) and for a way
-        ahead that is blocked while the path lies to one side. Each arc turns the heading the same way, so arcs
-        back and forward as the check allows make a k-point turn (a wedge beside a jamb's end that recoveries
-        did not undo cost a mission 60 s)."""
+        in forward), the tightest safe one first; else (or for ``w`` 0: no way to turn) None. For a turn on the
+        spot (toward the path, or to the goal's heading) that is blocked (beside a wall's end, the rear corners
+        swing into it) and for a way ahead that is blocked while the path lies to one side. Each arc turns the
+        heading the same way, so arcs back and forward as the check allows make a k-point turn (a wedge beside a
+        jamb's end that recoveries did not undo cost a mission 60 s)."""
+        if w == 0.0:
+            return None
         for radius in ARC_TURN_RADII:
             arc_w = math.copysign(ARC_TURN_SPEED / radius, w)
             for arc_v in (-ARC_TURN_SPEED, ARC_TURN_SPEED):
