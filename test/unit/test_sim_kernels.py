@@ -214,6 +214,24 @@ def test_the_wave_kernel_gives_scipys_costs_and_the_same_paths(compiled, monkeyp
 
 
 @pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
+def test_waves_from_many_starts_are_each_starts_wave(compiled, monkeypatch):
+    """cost_waves (the oracle's pose-to-pose distances): per start, cost_wave's costs, kernel or scipy."""
+    rng = np.random.default_rng(13)
+    size = (40, 50) if compiled else (10, 12)
+    if not compiled:
+        monkeypatch.setattr(gridgraph, "_wave", python_loops(gridgraph._wave))
+    price = random_prices(rng, *size)
+    starts = np.argwhere(np.isfinite(price))[rng.choice(int(np.isfinite(price).sum()), 6, replace=False)]
+    for use_kernel in (True, False):
+        monkeypatch.setattr(gridgraph, "COMPILED", use_kernel)
+        waves = gridgraph.cost_waves(price, 0.05, starts)
+        assert waves.shape == (6, price.size)
+        for row, start in enumerate(starts):
+            assert np.array_equal(waves[row], gridgraph.cost_wave(price, 0.05, tuple(start)).ravel())
+        assert np.isfinite(waves).sum() > 6
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_numba)])
 def test_the_coverage_rays_kernels_reach_the_cells_of_the_numpy_code(compiled, monkeypatch):
     rng = np.random.default_rng(12)
     size = (50, 70) if compiled else (12, 16)

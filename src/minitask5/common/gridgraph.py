@@ -89,6 +89,21 @@ def cost_wave(price: np.ndarray, resolution: float, start: Cell, limit: float = 
     return costs.reshape(price.shape)
 
 
+def cost_waves(price: np.ndarray, resolution: float, starts: np.ndarray) -> np.ndarray:
+    """:func:`cost_wave` from each of ``starts`` (N, 2: rows, cols), as rows of an (N, H * W) array: the compiled
+    wave once per start, or scipy's Dijkstra from all of them at once (one graph; its full scan of every cell
+    made the evaluation's oracle take a second a world)."""
+    height, width = price.shape
+    flat = starts[:, 0] * width + starts[:, 1]
+    if not COMPILED:
+        return dijkstra(grid_graph(price, resolution), indices=flat).reshape(len(flat), height * width)
+    prices = np.ascontiguousarray(price, dtype=np.float64).ravel()
+    waves = np.full((len(flat), height * width), np.inf)
+    for row, start in enumerate(flat):
+        _wave(prices, height, width, resolution, int(start), FINITE_MAX, -1, waves[row])
+    return waves
+
+
 def path_back(costs: np.ndarray, price: np.ndarray, resolution: float, start: Cell, goal: Cell
               ) -> Optional[List[Cell]]:
     """Cells from ``start`` to ``goal`` down the ``costs`` of :func:`cost_wave` over ``price``, or None.

@@ -18,9 +18,7 @@ import cv2
 import numpy as np
 
 from minitask5.common.geometry import Circle
-from scipy.sparse.csgraph import dijkstra
-
-from minitask5.common.gridgraph import cost_wave, grid_graph
+from minitask5.common.gridgraph import cost_wave, cost_waves
 from minitask5.maps import OCCUPIED, GridMap, rasterize_tiles, rasterize_world
 from minitask5.robot import WAFFLE
 from minitask5.world import Solid, World
@@ -107,7 +105,7 @@ def oracle_tour_length(world: World, config: OracleConfig = OracleConfig()) -> O
     from_spawn = cost_wave(price, config.resolution, spawn)
     all_stops = np.concatenate(stops)
     width = price.shape[1]
-    waves = dijkstra(grid_graph(price, config.resolution), indices=all_stops[:, 0] * width + all_stops[:, 1])
+    waves = cost_waves(price, config.resolution, all_stops)
     flat = all_stops[:, 0] * width + all_stops[:, 1]
     between = waves[:, flat]  # (S, S): pose to pose
     bounds = np.cumsum([0] + [len(s) for s in stops])
