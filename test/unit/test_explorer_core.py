@@ -114,6 +114,18 @@ def test_a_tile_ahead_of_a_robot_turning_on_the_spot_does_not_trigger_but_one_it
     assert arb.step(context(now=4.0, x=0.02))[1].name == "explore"
 
 
+def test_a_behaviour_below_the_chosen_one_judges_the_last_cycles_motion_not_the_skipped_cycles():
+    """Avoid blue tile is not asked while avoid obstacle holds control: once asked again, the robot that drove
+    0.2 m in those cycles and now turns on the spot must not count as driving onto the tile ahead."""
+    arb = arbiter()
+    arb.step(context(now=0.0, goal_state="active"))
+    for i in range(1, 11):  # the obstacle ahead holds control while the body moves 2 cm a cycle
+        assert arb.step(context(now=0.1 * i, front=0.2, x=0.02 * i, goal_state="active"))[1].name == "avoid obstacle"
+    _, behaviour = arb.step(context(now=1.1, tile=True, x=0.2, goal_state="active"))  # clear; turning on the spot
+    assert behaviour.name == "explore"
+    assert arb.step(context(now=1.2, tile=True, x=0.22, goal_state="active"))[1].name == "avoid blue tile"
+
+
 def test_repeated_tile_triggers_turn_all_the_way_round():
     arb = arbiter()
     t = 0.0

@@ -9,7 +9,7 @@ in m/s and rad/s, distances in m, angles in rad (left positive), times in sim se
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, List, Optional, Sequence, Tuple
 
 from minitask5.explorer.giveup import GivenUp, RetryConfig, Unreached
@@ -77,6 +77,8 @@ class Context:
     # being updated: before the first scan is placed (its transform late) the grid is empty, not explored
     map_updated_at: float = -math.inf
     hold: Optional[str] = None  # why the robot must stand still this cycle (a stale scan, a blind camera, a pause)
+    # how the robot moved since the previous cycle: noted by the arbiter, once a cycle, for every behaviour
+    motion: CycleMotion = field(default_factory=CycleMotion)
 
 
 @dataclass
@@ -180,10 +182,6 @@ class AvoidObstacle(Behaviour):
         self.switched = False  # the side was switched once in this avoidance: from now on, ease back instead
         self.escape: Optional[Tuple[float, float]] = None  # (v m/s, w rad/s) of the escape move under way
         self.escape_until = -math.inf  # s: when it may be replaced
-        self.motion = CycleMotion()  # since the previous cycle
-
-    def observe(self, ctx: Context) -> None:
-        self.motion.note(ctx.pose)
 
     def wants(self, ctx: Context) -> bool:
         limit = self.config.obstacle_distance + (self.config.clear_margin if self.turning else 0.0)
@@ -192,7 +190,7 @@ class AvoidObstacle(Behaviour):
         # a turn on the spot (move_base facing its path) sweeps the front sector over things beside the body
         # without nearing them; turned back each time, the two locked in a dance in an L's corner (pocket s10)
         return bool(self.turning) or self.config.obstacle_on_turns \
-            or not self.motion.turning_on_the_spot(SPOT_TURN, SPOT_DRIFT)
+            or not ctx.motion.turning_on_the_spot(SPOT_TURN, SPOT_DRIFT)
 
     def act(self, ctx: Context) -> Command:
         if self.escape is not None and ctx.now < self.escape_until:
@@ -247,13 +245,11 @@ class AvoidTile(Behaviour):
         self.turn_around_until: Optional[float] = None
         self.last_release = -math.inf
         self.active_since = math.inf  # s: when the tile ahead came (inf: none ahead)
-        self.motion = CycleMotion()  # since the previous cycle
         self.quiet_until = -math.inf  # s: handed control back after TILE_HOLD_LIMIT; no trigger until then
 
     def observe(self, ctx: Context) -> None:
         """Count the triggers: ``blue_escape_count`` of them, each within TRIGGER_WINDOW of the last release,
         start a half turn."""
-        self.motion.note(ctx.pose)
         if self.active and ctx.now - self.active_since >= TILE_HOLD_LIMIT:
             self.active, self.last_release = False, ctx.now
             self.quiet_until, self.turn_around_until = ctx.now + TILE_QUIET_TIME, None
@@ -273,7 +269,7 @@ class AvoidTile(Behaviour):
         if ctx.now < self.quiet_until:
             return False
         # a first pose (no motion known yet) counts as driving: the guard errs on the safe side
-        tile = ctx.tile_ahead and (self.active or self.motion.forward > TILE_TRIGGER_MOTION)
+        tile = ctx.tile_ahead and (self.active or ctx.motion.forward > TILE_TRIGGER_MOTION)
         return tile or (self.turn_around_until is not None and ctx.now < self.turn_around_until)
 
     def wants(self, ctx: Context) -> bool:
@@ -729,13 +725,18 @@ def _still_useful(goal: Target, targets: Sequence[Target], tolerance: float) -> 
 
 @dataclass
 class Arbiter:
-    """Runs the highest behaviour that wants control; suppresses the one it replaces."""
+    """Runs the highest behaviour that wants control; suppresses the one it replaces. Each cycle it notes how
+    the robot moved since the last (``Context.motion``): the behaviours below the one chosen are not asked, and
+    a motion each kept for itself spanned the cycles it was skipped."""
 
     behaviours: List[Behaviour]
     active: Optional[Behaviour] = None
     switches: List[Tuple[float, str]] = field(default_factory=list)
+    motion: CycleMotion = field(default_factory=CycleMotion)
 
     def step(self, ctx: Context) -> Tuple[Command, Behaviour]:
+        self.motion.note(ctx.pose)
+        ctx = replace(ctx, motion=self.motion)
         chosen = next(b for b in self.behaviours if _observed(b, ctx).wants(ctx))
         if ctx.goal_state in ("succeeded", "aborted") and self.active is not None \
                 and (chosen.holds or chosen is not self.active):
