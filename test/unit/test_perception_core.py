@@ -239,6 +239,16 @@ def test_blobs_of_one_class_are_seen_apart_only_with_what_is_behind_them_between
     assert seen_apart(pairs[0], pairs[1], intrinsics, ranges_by_bearing(hits, camera), 0.4) is apart
 
 
+def test_a_frames_mean_brightness_is_numpys_mean_of_every_fourth_pixel():
+    from minitask5.perception.frames import mean_brightness
+
+    rng = np.random.default_rng(3)
+    full = rng.integers(0, 256, (480, 640, 3), dtype=np.uint8)
+    for pixels in (full, full[:240, :320].copy(), full[:241, :322].copy(), full[:, ::-1], full[:, :, :1].copy(),
+                   np.full((480, 640, 3), 255, dtype=np.uint8)):
+        assert mean_brightness(pixels) == float(pixels[::4, ::4].mean())
+
+
 def test_frames_repeated_after_the_camera_moved_are_frozen_and_dim_ones_dark():
     from minitask5.perception.frames import DARK, FRESH, FROZEN, REPEAT, FrameCheck
     from minitask5.perception.camera_model import CameraPose

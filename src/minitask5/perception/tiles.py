@@ -50,18 +50,20 @@ def sampled_tile_points(sampled_mask: np.ndarray, intrinsics: Intrinsics, pose: 
                         config: TileConfig = TileConfig()) -> np.ndarray:
     """As :func:`tile_points`, of the blue mask's every ``pixel_step``-th pixel in each direction."""
     step = config.pixel_step
-    if not sampled_mask.any():
-        return np.zeros((0, 2))
     sampled = np.ascontiguousarray(sampled_mask).astype(np.uint8)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(sampled, connectivity=8)
+    x0, y0, width, height = cv2.boundingRect(sampled)  # labelled there only: the same regions, the same order
+    if width == 0:
+        return np.zeros((0, 2))
+    blue = sampled[y0:y0 + height, x0:x0 + width]
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(blue, connectivity=8)
     # a blue region that reaches the horizon stands up (a postbox, a blue wall): none of it is floor
     horizon_row = (intrinsics.cy + config.horizon_margin) / step
     standing = np.zeros(count, dtype=bool)
-    standing[1:] = stats[1:, cv2.CC_STAT_TOP] <= horizon_row
-    rows, cols = np.nonzero(sampled)
+    standing[1:] = stats[1:, cv2.CC_STAT_TOP] + y0 <= horizon_row
+    rows, cols = np.nonzero(blue)
     keep = ~standing[labels[rows, cols]]
-    v = rows[keep] * step + 0.5
-    u = cols[keep] * step + 0.5
+    v = (rows[keep] + y0) * step + 0.5
+    u = (cols[keep] + x0) * step + 0.5
     if u.size == 0:
         return np.zeros((0, 2))
     points = floor_points(intrinsics, pose, u, v)
