@@ -22,6 +22,8 @@ from minitask5.scan import classify_scan
 from minitask5.sim.simulator import SimConfig, Simulator
 from minitask5.world import open_world, parse_world
 
+from test_navigation_core import in_base
+
 SCAN_PERIOD, CONTROL_PERIOD = 0.2, 0.1  # s
 
 
@@ -145,12 +147,10 @@ def drive_beside_a_wall(clearance: float, heading: float, asked, config: SafetyC
     for _ in range(cycles):
         xs = np.linspace(x - 1.0, x + 1.0, 101)
         c, s = math.cos(yaw), math.sin(yaw)
-
-        def in_base(wall):
-            dx, dy = xs - x, wall - y
-            return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
-        v, w, _ = safe_command(in_base(wall_y + rng.normal(0.0, 0.01, xs.size)), *asked, config)
-        worst = min(worst, footprint_clearance(in_base(np.full(xs.size, wall_y)), np.zeros((1, 3)))[0])
+        noisy = np.stack([xs, wall_y + rng.normal(0.0, 0.01, xs.size)], axis=1)
+        v, w, _ = safe_command(in_base(noisy, (x, y, yaw)), *asked, config)
+        true_wall = np.stack([xs, np.full(xs.size, wall_y)], axis=1)
+        worst = min(worst, footprint_clearance(in_base(true_wall, (x, y, yaw)), np.zeros((1, 3)))[0])
         stopped += v == 0.0 and w == 0.0
         x, y, yaw = arc_poses(v, w, 0.1, 0.1, 0.0)[-1] @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) + \
             np.array([x, y, yaw])

@@ -383,8 +383,7 @@ def test_navigator_turns_the_long_way_round_when_the_short_way_is_blocked():
     box = np.array([[0.25 * math.cos(math.radians(a)), 0.25 * math.sin(math.radians(a))] for a in (118, 120, 122)])
     t, yaw, out = 0.0, 0.0, None
     while t < 30.0:
-        c, s = math.cos(yaw), math.sin(yaw)
-        points = np.stack([c * box[:, 0] + s * box[:, 1], -s * box[:, 0] + c * box[:, 1]], axis=1)  # fixed in map
+        points = in_base(box, (0.0, 0.0, yaw))  # fixed in the map round the start
         out = nav.update(t, (-1.5, 0.0, yaw), points, clearance=0.2)
         if out.status != Status.ACTIVE:
             break
@@ -406,9 +405,7 @@ def test_navigator_turns_the_long_way_round_only_when_it_is_clear_all_the_way():
     t, pose, turned_left, out = 0.0, (-1.5, 0.0, 0.0), 0.0, None
     while t < 30.0:
         x, y, yaw = pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        dx, dy = box[:, 0] - (x + 1.5), box[:, 1] - y  # the posts are fixed in the map round the start
-        points = np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+        points = in_base(box, (x + 1.5, y, yaw))  # the posts are fixed in the map round the start
         assert footprint_clearance(points, np.zeros((1, 3)))[0] > 0.0, (t, pose)
         out = nav.update(t, pose, points, clearance=0.2)
         if out.status != Status.ACTIVE:
