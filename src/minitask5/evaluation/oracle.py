@@ -1,8 +1,13 @@
-"""A lower bound on time-to-all-objects for a robot that knows the world.
+"""A reference time-to-all-objects for a robot that knows the world and stops in front of each object.
+
+It is a lower bound for a robot that must stop in front of every object, as the original design's did (an
+approach to ``stop_distance`` before it announces); a robot that announces an object from farther away (the
+explorer's default, within ``~detection_range`` of its camera) can beat it (explore_lite's policy on the
+training world: 0.74 of it, session 29's table).
 
 The robot must stop once in front of every object: at ``stop_distance`` from its surface (within
 ``tolerance``), on a cell it can stand on, with a clear line of sight to the object's centre. The
-bound is the shortest tour from the spawn through one such pose per object, along the grid (8-
+time is the shortest tour from the spawn through one such pose per object, along the grid (8-
 connected Dijkstra over the true map, clearance of the body's inscribed radius), at the robot's
 top speed, with turning and slowing taken as free. Stopping poses are sampled around each object
 (``samples`` angular bins), so the tour is exact up to that sampling; the order and the poses are
@@ -85,7 +90,7 @@ def stopping_cells(world: World, obj: Solid, grid: GridMap, standing: np.ndarray
 
 
 def oracle_time(world: World, config: OracleConfig = OracleConfig()) -> Optional[float]:
-    """The lower bound (s) on time-to-all-objects, or None if some object cannot be reached."""
+    """The oracle's time (s) to all objects, or None if some object cannot be reached."""
     tour = oracle_tour_length(world, config)
     return None if tour is None else tour / config.speed
 

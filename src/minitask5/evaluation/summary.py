@@ -4,7 +4,7 @@ Success means all objects found, no collision, no tile entry, no false report an
 end (a mission that ended by itself with over 1 m^2 of reachable floor unseen; listed apart). Figures are
 means with sample standard deviations; time-to-all-objects is compared with the ``original``
 policy's on the same worlds (over the missions that found all, and with every mission that did
-not counted at its time limit), and with the oracle's bound.
+not counted at its time limit), and with the oracle's time (evaluation/oracle.py).
 """
 from __future__ import annotations
 
