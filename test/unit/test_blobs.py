@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 import pytest
 
-from minitask5.perception.blobs import BlobConfig, detect_blobs, every_other_pixel, to_hsv
+from minitask5.perception.blobs import BlobConfig, detect_blobs, every_nth_pixel, to_hsv
 from minitask5.sim.camera import CameraConfig
 from minitask5.sim.simulator import SimConfig, Simulator
 from minitask5.world import open_world
@@ -152,8 +152,8 @@ def test_the_coarse_image_gives_the_blobs_of_the_whole_one():
                                                             for name in sorted(EXPECTED)]
     found = 0
     for image in images:
-        coarse = to_hsv(every_other_pixel(image))
-        assert np.array_equal(every_other_pixel(image), image[::2, ::2])
+        coarse = to_hsv(every_nth_pixel(image, 2))
+        assert np.array_equal(every_nth_pixel(image, 2), image[::2, ::2])
         for config in (BlobConfig(), BlobConfig(min_area_fraction=0.0001)):
             whole = detect_blobs(image, config)
             assert detect_blobs(image, config, coarse_hsv=coarse) == whole

@@ -93,15 +93,11 @@ def cost_waves(price: np.ndarray, resolution: float, starts: np.ndarray) -> np.n
     """:func:`cost_wave` from each of ``starts`` (N, 2: rows, cols), as rows of an (N, H * W) array: the compiled
     wave once per start, or scipy's Dijkstra from all of them at once (one graph; its full scan of every cell
     made the evaluation's oracle take a second a world)."""
+    if COMPILED:
+        return np.stack([cost_wave(price, resolution, (int(row), int(col))).ravel() for row, col in starts])
     height, width = price.shape
     flat = starts[:, 0] * width + starts[:, 1]
-    if not COMPILED:
-        return dijkstra(grid_graph(price, resolution), indices=flat).reshape(len(flat), height * width)
-    prices = np.ascontiguousarray(price, dtype=np.float64).ravel()
-    waves = np.full((len(flat), height * width), np.inf)
-    for row, start in enumerate(flat):
-        _wave(prices, height, width, resolution, int(start), FINITE_MAX, -1, waves[row])
-    return waves
+    return dijkstra(grid_graph(price, resolution), indices=flat).reshape(len(flat), height * width)
 
 
 def path_back(costs: np.ndarray, price: np.ndarray, resolution: float, start: Cell, goal: Cell

@@ -19,7 +19,7 @@ from minitask5.mapping.frontiers import FrontierConfig
 from minitask5.mapping.occupancy import GridConfig, OccupancyGrid
 from minitask5.maps import GridMap
 from minitask5.perception.blobs import (DEFAULT_CLASSES, Blob, BlobConfig, class_mask, detect_blobs,
-                                        every_other_pixel, to_hsv)
+                                        every_nth_pixel, to_hsv)
 from minitask5.perception.camera_model import CameraPose, Intrinsics, nearest_floor
 from minitask5.perception.localise import LocaliseConfig, Sighting, localise, seen_apart
 from minitask5.perception.objects import MemoryConfig, ObjectMemory, TrackedObject
@@ -142,7 +142,7 @@ class WorldModel:
         """Detect objects and tiles in an rgb8/bgr8 image taken from ``camera``; update coverage."""
         cfg = self.config
         in_view: List[ObjectInView] = []
-        coarse = to_hsv(every_other_pixel(image), encoding)
+        coarse = to_hsv(every_nth_pixel(image, 2), encoding)
         ranges = ranges_by_bearing(self.laser_points, camera)
         self._frame += 1
         blobs = detect_blobs(image, cfg.blobs, encoding, classes=("red", "green"), coarse_hsv=coarse)
@@ -155,7 +155,7 @@ class WorldModel:
                                         known or self._is_found(sighting, camera, apart_from)))
         self.objects_in_view = in_view
         step = cfg.tiles.pixel_step
-        tile_hsv = coarse if step == 2 else to_hsv(np.ascontiguousarray(image[::step, ::step]), encoding)
+        tile_hsv = coarse if step == 2 else to_hsv(every_nth_pixel(image, step), encoding)
         blue = class_mask(tile_hsv, cfg.blobs.classes.get("blue", DEFAULT_CLASSES["blue"])) > 0
         self.blue_points = sampled_tile_points(blue, intrinsics, camera, ranges, cfg.tiles)
         self.keepout.add(self.blue_points)

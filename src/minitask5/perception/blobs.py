@@ -122,13 +122,14 @@ def to_hsv(image: np.ndarray, encoding: str = "rgb8") -> np.ndarray:
     return cv2.cvtColor(image, cv2.COLOR_RGB2HSV if encoding == "rgb8" else cv2.COLOR_BGR2HSV)
 
 
-def every_other_pixel(image: np.ndarray) -> np.ndarray:
-    """``image[::2, ::2]`` as a contiguous array (OpenCV's nearest-pixel halving gives the same pixels several times
-    faster than numpy's copy of the strided view, where the sides are even)."""
+def every_nth_pixel(image: np.ndarray, step: int) -> np.ndarray:
+    """``image[::step, ::step]`` as a contiguous array (OpenCV's nearest-pixel shrinking by a whole factor gives the
+    same pixels several times faster than numpy's copy of the strided view, where the sides are multiples of
+    ``step`` and the image is contiguous)."""
     height, width = image.shape[:2]
-    if height % 2 or width % 2:
-        return np.ascontiguousarray(image[::2, ::2])
-    return cv2.resize(image, (width // 2, height // 2), interpolation=cv2.INTER_NEAREST)
+    if height % step or width % step or not image.flags.c_contiguous:
+        return np.ascontiguousarray(image[::step, ::step])
+    return cv2.resize(image, (width // step, height // step), interpolation=cv2.INTER_NEAREST)
 
 
 def _region_round(coarse_mask: np.ndarray, kernel: np.ndarray, width: int, height: int) -> Tuple[int, int, int, int]:

@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 
 from minitask5.common.geometry import wrap_angle
+from minitask5.perception.blobs import every_nth_pixel
 from minitask5.perception.camera_model import CameraPose
 
 FRESH, REPEAT, FROZEN, DARK = "fresh", "repeat", "frozen", "dark"
@@ -65,10 +66,8 @@ class FrameCheck:
 
 def mean_brightness(pixels: np.ndarray) -> float:
     """The mean (0-255) of every fourth pixel's channels in both directions, ``pixels[::4, ::4].mean()``: the same
-    value (both are an exact integer sum over the same count), at a third of numpy's cost on a contiguous frame
-    whose sides are multiples of 4 (OpenCV's nearest-pixel quartering picks exactly those pixels)."""
-    height, width = pixels.shape[:2]
-    if height % 4 or width % 4 or pixels.ndim != 3 or pixels.shape[2] > 4 or not pixels.flags.c_contiguous:
+    value (both are an exact integer sum over the same count), at a third of numpy's cost."""
+    if pixels.ndim != 3 or pixels.shape[2] > 4:
         return float(pixels[::4, ::4].mean())
-    quarter = cv2.resize(pixels, (width // 4, height // 4), interpolation=cv2.INTER_NEAREST)
+    quarter = every_nth_pixel(pixels, 4)
     return sum(cv2.sumElems(quarter)[:pixels.shape[2]]) / quarter.size
